@@ -1,0 +1,33 @@
+"""shiplab: simulate ships, train and compare autonomous-navigation agents, teach manoeuvring.
+
+The core is functional: :func:`make_state` builds an immutable :class:`SimState` of all ships
+(struct-of-arrays), :func:`step` advances it purely, :func:`simulate` runs a scenario to the end
+and returns a :class:`Trajectory` whose records are a pandas DataFrame.
+
+Frames and units: x north, y east [m]; headings clockwise from north; SI inside, degrees and
+knots only in scenario files, records and user interfaces (and then the name says so).
+"""
+
+from shiplab import presets
+from shiplab.controls import Controls
+from shiplab.engine import make_state, step
+from shiplab.scenario import MapSpec, Scenario, ScenarioError, ScenarioWarning, ShipSpec
+from shiplab.state import ShipParams, ShipStatus, SimState
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "Controls",
+    "MapSpec",
+    "Scenario",
+    "ScenarioError",
+    "ScenarioWarning",
+    "ShipParams",
+    "ShipSpec",
+    "ShipStatus",
+    "SimState",
+    "__version__",
+    "make_state",
+    "presets",
+    "step",
+]

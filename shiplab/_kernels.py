@@ -1,0 +1,269 @@
+"""Compiled kernels of the step pipeline that do not depend on the dynamics model.
+
+``begin_step`` merges new orders and runs the autopilot's guidance on a fresh copy of the
+state's array; the model kernels (``shiplab.models.*``) then advance their ships in place on it,
+calling ``heading_control``/``speed_control``/``move_toward`` every sub-step; ``end_step``
+wraps headings, advances routes, marks arrivals and ship-ship collisions.  Inputs are never written.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from shiplab._layout import (
+    ARRIVAL_RADIUS,
+    AUTOPILOT,
+    N_ROUTE,
+    SCENARIO,
+    STATUS,
+    WAYPOINT,
+    ARRIVED,
+    BOW,
+    COLLIDED,
+    DELTA,
+    HEADING_INT,
+    HEADING_ORDER,
+    K_AUTOPILOT,
+    K_EXP,
+    K_HEADING,
+    K_N,
+    K_RUDDER,
+    K_SPEED,
+    LENGTH,
+    LOOKAHEAD,
+    N,
+    N_MAX,
+    N_MIN,
+    N_ORDER,
+    N_PER_U,
+    NOMOTO_K,
+    NOMOTO_T,
+    PSI,
+    RUDDER_MAX,
+    RUDDER_ORDER,
+    SAILING,
+    SPEED_ORDER,
+    T_EXP,
+    U,
+    U_REF,
+    WIDTH,
+    X,
+    Y,
+    R,
+    V,
+)
+
+TWO_PI = 2.0 * math.pi
+ZETA = 1.0  # closed-loop damping of the heading controller
+OMEGA_PER_U_L = 0.5  # closed-loop natural frequency = OMEGA_PER_U_L * u / L  [rad/s]
+SPEED_GAIN = 1.0  # proportional speed correction, in units of the feed-forward
+
+
+@njit(cache=True, inline="always")
+def wrap_pi(a: float) -> float:
+    """Angle wrapped to [-pi, pi)."""
+    return (a + math.pi) % TWO_PI - math.pi
+
+
+@njit(cache=True, inline="always")
+def move_toward(value: float, target: float, rate: float, h: float) -> float:
+    """``value`` moved toward ``target`` by at most ``rate * h``."""
+    step = rate * h
+    diff = target - value
+    if diff > step:
+        return value + step
+    if diff < -step:
+        return value - step
+    return target
+
+
+@njit(cache=True, inline="always")
+def heading_control(
+    psi: float, r: float, u: float, order: float, integral: float, h: float, tb: np.ndarray, i: int
+) -> tuple[float, float]:
+    """Rudder command [rad] of the heading set-point controller and the updated error integral.
+
+    A PID designed by pole placement on the first-order Nomoto model ``T r' + r = K delta``
+    (Fossen 2011, ch. 15): ``Kp = wn^2 T / K``, ``Kd = (2 zeta wn T - 1) / K``, ``Ki = wn Kp / 10``,
+    with ``K`` and ``T`` scheduled on the current speed and ``wn = 0.5 u / L``.  Critically damped,
+    it turns onto a new heading without the overshoot-and-hunt of the thesis's autopilot (4.7.3);
+    the integral is frozen while the rudder saturates (anti-windup).
+    """
+    if math.isnan(order):
+        return math.nan, integral
+    u_ref = tb[U_REF, i]
+    speed = max(abs(u), 0.25 * u_ref)
+    ratio = speed / u_ref
+    k = tb[NOMOTO_K, i] * ratio ** tb[K_EXP, i]
+    t = tb[NOMOTO_T, i] * ratio ** tb[T_EXP, i]
+    wn = OMEGA_PER_U_L * speed / tb[LENGTH, i]
+    kp = wn * wn * t / k
+    kd = max((2.0 * ZETA * wn * t - 1.0) / k, 0.0)
+    ki = 0.1 * wn * kp
+    e = wrap_pi(psi - order)
+    if u < 0.0:  # astern the rudder acts the other way
+        kp, kd, ki = -kp, -kd, -ki
+    cmd = -(kp * e + kd * r + ki * integral)
+    limit = tb[RUDDER_MAX, i]
+    if abs(cmd) < limit:
+        integral += e * h
+    return min(max(cmd, -limit), limit), integral
+
+
+@njit(cache=True, inline="always")
+def speed_control(u: float, order: float, tb: np.ndarray, i: int) -> float:
+    """Revolutions command [rev/s] for a speed set-point: steady-state feed-forward plus a P term."""
+    n_c = tb[N_PER_U, i] * (order + SPEED_GAIN * (order - u))
+    return min(max(n_c, tb[N_MIN, i]), tb[N_MAX, i])
+
+
+@njit(cache=True)
+def begin_step(d: np.ndarray, controls: np.ndarray, tb: np.ndarray, route: np.ndarray) -> None:
+    """Merge new orders and apply the autopilot's guidance, in place on the fresh array ``d``.
+
+    ``controls`` is ``(N_CONTROLS, n_ships)`` with NaN where a ship gets no new order, or
+    ``(N_CONTROLS, 0)`` for no orders at all.  A rudder order switches the heading set-point off,
+    an engine order the speed set-point; a rudder or heading order also switches the autopilot off
+    (manual override, as on a real bridge).
+    """
+    n_ships = d.shape[1]
+    has_controls = controls.shape[1] == n_ships and n_ships > 0
+    for i in range(n_ships):
+        if d[STATUS, i] != SAILING:
+            continue
+        if has_controls:
+            c = controls[K_AUTOPILOT, i]
+            if not math.isnan(c):
+                d[AUTOPILOT, i] = 1.0 if c != 0.0 else 0.0
+            c = controls[K_RUDDER, i]
+            if not math.isnan(c):
+                lim = tb[RUDDER_MAX, i]
+                d[RUDDER_ORDER, i] = min(max(c, -lim), lim)
+                d[HEADING_ORDER, i] = math.nan
+                d[AUTOPILOT, i] = 0.0
+            c = controls[K_HEADING, i]
+            if not math.isnan(c):
+                d[HEADING_ORDER, i] = c % TWO_PI
+                d[HEADING_INT, i] = 0.0
+                d[AUTOPILOT, i] = 0.0
+            c = controls[K_N, i]
+            if not math.isnan(c):
+                d[N_ORDER, i] = min(max(c, tb[N_MIN, i]), tb[N_MAX, i])
+                d[SPEED_ORDER, i] = math.nan
+            c = controls[K_SPEED, i]
+            if not math.isnan(c):
+                d[SPEED_ORDER, i] = c
+        if d[AUTOPILOT, i] != 0.0 and tb[N_ROUTE, i] > 0:
+            k = int(d[WAYPOINT, i])
+            px = route[i, k, 0]
+            py = route[i, k, 1]
+            if k == 0:  # pure pursuit of the first route point
+                target = math.atan2(py - d[Y, i], px - d[X, i])
+            else:  # line of sight along the leg from the previous route point
+                qx = route[i, k - 1, 0]
+                qy = route[i, k - 1, 1]
+                leg = math.atan2(py - qy, px - qx)
+                cross = -(d[X, i] - qx) * math.sin(leg) + (d[Y, i] - qy) * math.cos(leg)
+                target = leg + math.atan2(-cross, tb[LOOKAHEAD, i])
+            target = target % TWO_PI
+            old = d[HEADING_ORDER, i]
+            if math.isnan(old) or abs(wrap_pi(target - old)) > 0.5:
+                d[HEADING_INT, i] = 0.0
+            d[HEADING_ORDER, i] = target
+
+
+@njit(cache=True, inline="always")
+def _hull_axes(d: np.ndarray, tb: np.ndarray, i: int) -> tuple[float, float, float, float]:
+    """Centre (x, y) of ship ``i``'s hull rectangle and its heading's cosine and sine."""
+    c = math.cos(d[PSI, i])
+    s = math.sin(d[PSI, i])
+    back = 0.5 * tb[LENGTH, i] - tb[BOW, i]  # centre lies this far behind the reference
+    return d[X, i] - back * c, d[Y, i] - back * s, c, s
+
+
+@njit(cache=True)
+def hulls_overlap(d: np.ndarray, tb: np.ndarray, i: int, j: int) -> bool:
+    """Whether the hull rectangles of ships ``i`` and ``j`` touch (separating-axis test)."""
+    xi, yi, ci, si = _hull_axes(d, tb, i)
+    xj, yj, cj, sj = _hull_axes(d, tb, j)
+    ai = 0.5 * tb[LENGTH, i]
+    bi = 0.5 * tb[WIDTH, i]
+    aj = 0.5 * tb[LENGTH, j]
+    bj = 0.5 * tb[WIDTH, j]
+    tx = xj - xi
+    ty = yj - yi
+    axes = ((ci, si), (-si, ci), (cj, sj), (-sj, cj))
+    for ax, ay in axes:
+        dist = abs(tx * ax + ty * ay)
+        ri = ai * abs(ci * ax + si * ay) + bi * abs(-si * ax + ci * ay)
+        rj = aj * abs(cj * ax + sj * ay) + bj * abs(-sj * ax + cj * ay)
+        if dist > ri + rj:
+            return False
+    return True
+
+
+@njit(cache=True)
+def end_step(d: np.ndarray, tb: np.ndarray, route: np.ndarray) -> None:
+    """Wrap headings, advance routes, mark arrivals and hull-to-hull collisions (in place)."""
+    n_ships = d.shape[1]
+    for i in range(n_ships):
+        d[PSI, i] = d[PSI, i] % TWO_PI
+        if d[STATUS, i] != SAILING or tb[N_ROUTE, i] == 0:
+            continue
+        k = int(d[WAYPOINT, i])
+        dist = math.hypot(route[i, k, 0] - d[X, i], route[i, k, 1] - d[Y, i])
+        if dist <= tb[ARRIVAL_RADIUS, i]:
+            if k + 1 < tb[N_ROUTE, i]:
+                d[WAYPOINT, i] = k + 1
+            else:
+                d[STATUS, i] = ARRIVED
+    if n_ships > 1:
+        # sweep and prune along x within each scenario: sort by (scenario, x) and test only ships
+        # whose circumscribed circles can meet
+        radius = np.empty(n_ships)
+        cx = np.empty(n_ships)
+        for i in range(n_ships):
+            xi, yi, ci, si = _hull_axes(d, tb, i)
+            cx[i] = xi
+            radius[i] = 0.5 * math.hypot(tb[LENGTH, i], tb[WIDTH, i])
+        order = np.argsort(cx)
+        order = order[np.argsort(tb[SCENARIO][order], kind="mergesort")]
+        reach = 2.0 * radius.max()
+        for a in range(n_ships):
+            i = order[a]
+            for b in range(a + 1, n_ships):
+                j = order[b]
+                if tb[SCENARIO, j] != tb[SCENARIO, i] or cx[j] - cx[i] > reach:
+                    break
+                if d[STATUS, i] == ARRIVED or d[STATUS, j] == ARRIVED:
+                    continue
+                if d[STATUS, i] == COLLIDED and d[STATUS, j] == COLLIDED:
+                    continue
+                if hulls_overlap(d, tb, i, j):
+                    d[STATUS, i] = COLLIDED
+                    d[STATUS, j] = COLLIDED
+    for i in range(n_ships):
+        if d[STATUS, i] != SAILING:
+            d[U, i] = 0.0
+            d[V, i] = 0.0
+            d[R, i] = 0.0
+            d[N, i] = 0.0
+            d[N_ORDER, i] = 0.0
+            d[SPEED_ORDER, i] = math.nan
+            d[HEADING_ORDER, i] = math.nan
+            d[AUTOPILOT, i] = 0.0
+
+
+__all__ = [
+    "DELTA",
+    "begin_step",
+    "end_step",
+    "heading_control",
+    "hulls_overlap",
+    "move_toward",
+    "speed_control",
+    "wrap_pi",
+]

@@ -1,0 +1,38 @@
+"""The fused compiled step: one call per step for every ship of every built-in model.
+
+Built-in models have a ``kind`` id and a per-ship kernel ``advance_ship(d, tb, i, dt)``; this is
+where their branches meet.  Models registered from outside use ``kind = -1`` and are advanced
+from Python between ``begin_step`` and ``end_step`` (see :func:`shiplab.engine.step`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from shiplab._kernels import begin_step, end_step
+from shiplab._layout import MODEL_KIND, SAILING, STATUS
+from shiplab.models import thesis
+
+__all__ = ["advance_compiled", "step_kernel"]
+
+
+@njit(cache=True)
+def advance_compiled(d: np.ndarray, tb: np.ndarray, dt: float) -> None:
+    """Advance every sailing ship of a built-in model (in place on the fresh array ``d``)."""
+    for i in range(d.shape[1]):
+        if d[STATUS, i] != SAILING:
+            continue
+        kind = tb[MODEL_KIND, i]
+        if kind == thesis.KIND:
+            thesis.advance_ship(d, tb, i, dt)
+
+
+@njit(cache=True)
+def step_kernel(data: np.ndarray, controls: np.ndarray, tb: np.ndarray, route: np.ndarray, dt: float) -> np.ndarray:
+    """The new state array one step of ``dt`` seconds after ``data`` (inputs are not written)."""
+    d = data.copy()
+    begin_step(d, controls, tb, route)
+    advance_compiled(d, tb, dt)
+    end_step(d, tb, route)
+    return d

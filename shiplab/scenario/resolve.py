@@ -1,0 +1,61 @@
+"""Resolve a ship specification: apply its preset, the thesis's defaults, and check the result."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from shiplab.scenario.errors import ScenarioError, locate
+from shiplab.scenario.schema import MANDATORY_PHYSICS, ShipSpec
+
+__all__ = ["DEFAULTS", "resolve_ship"]
+
+# Defaults of optional fields (thesis 4.2 where it gives one).
+DEFAULTS: dict[str, Any] = {
+    "model": "thesis",
+    "speed_min_kn": 0.0,  # thesis: the ship cannot go astern unless a minimum speed is given
+    "rudder_max_deg": 35.0,  # thesis: +-35 deg to avoid stall
+    "engine_reversal_s": 20.0,
+}
+
+
+def resolve_ship(ship: ShipSpec, *, source: str | None = None, scenario: str | None = None) -> dict[str, Any]:
+    """All fields of ``ship`` with its preset and the defaults applied, checked for consistency.
+
+    Raises:
+        ScenarioError: a mandatory field is missing, the preset or model is unknown, or limits
+            contradict each other (min speed above max, astern rpm above ahead rpm).
+    """
+    from shiplab import models, presets
+
+    def fail(field: str | None, message: str) -> ScenarioError:
+        return ScenarioError(f"{locate(source, scenario, ship.id, field)}: {message}", source=source)
+
+    given = ship.model_dump(exclude_none=True, exclude_unset=False)
+    fields: dict[str, Any] = dict(DEFAULTS)
+    if ship.preset is not None:
+        try:
+            fields.update(presets.load(ship.preset).ship)
+        except KeyError:
+            raise fail("preset", f"unknown preset {ship.preset!r}; available: {presets.names()}") from None
+    explicit = ship.model_fields_set | {"id", "position"}
+    for key, value in given.items():
+        if key in explicit or key not in fields:
+            fields[key] = value
+    if ship.model_params:
+        merged = dict(fields.get("model_params") or {})
+        merged.update(ship.model_params)
+        fields["model_params"] = merged
+    missing = [f for f in MANDATORY_PHYSICS if fields.get(f) is None]
+    if missing:
+        raise fail(missing[0], "missing mandatory field" + ("s " if len(missing) > 1 else " ") + ", ".join(missing) + " (give it or a preset)")
+    if fields["model"] not in models.names():
+        raise fail("model", f"unknown dynamics model {fields['model']!r}; registered: {models.names()}")
+    if fields["speed_min_kn"] > fields["speed_max_kn"]:
+        raise fail("speed_min_kn", f"minimum speed {fields['speed_min_kn']} kn is above the maximum {fields['speed_max_kn']} kn")
+    if fields["rpm_min"] > fields["rpm_max"]:
+        raise fail("rpm_min", f"minimum rpm {fields['rpm_min']} is above the maximum {fields['rpm_max']}")
+    if fields.get("speed_kn", 0.0) > fields["speed_max_kn"] or fields.get("speed_kn", 0.0) < fields["speed_min_kn"]:
+        raise fail("speed_kn", f"start speed {fields['speed_kn']} kn is outside [{fields['speed_min_kn']}, {fields['speed_max_kn']}] kn")
+    if abs(fields.get("rudder_deg", 0.0)) > fields["rudder_max_deg"]:
+        raise fail("rudder_deg", f"start rudder {fields['rudder_deg']} deg is beyond the limit {fields['rudder_max_deg']} deg")
+    return fields

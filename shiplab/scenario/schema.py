@@ -1,0 +1,209 @@
+"""The scenario data model: what a scenario file (or the builder) may say, validated by pydantic.
+
+The format is the thesis's (ch. 4.2): a ``scenarios`` root of named scenarios with their ships, a
+``map`` root (image, scale, size, offset) and a ``land`` root of obstacle polygons; shiplab adds a
+``simulation`` root (step length, step limit, seed).  Keys carry their unit (``length_m``,
+``heading_deg``, ``speed_kn``, ``mass_t``...); positions are ``[x, y]`` in metres, x north, y east.
+Unknown keys are errors.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Any
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+__all__ = [
+    "MANDATORY_PHYSICS",
+    "MapSpec",
+    "Point",
+    "Scenario",
+    "ShipSpec",
+    "SimulationSpec",
+]
+
+Point = tuple[float, float]
+Positive = Annotated[float, Field(gt=0)]
+
+# Fields the thesis makes mandatory for the physics (4.2, 4.3.1); a preset can supply them.
+MANDATORY_PHYSICS: tuple[str, ...] = (
+    "length_m",
+    "width_m",
+    "mass_t",
+    "speed_max_kn",
+    "rudder_area_m2",
+    "rudder_coef",
+    "rudder_hard_over_s",
+    "prop_coef",
+    "prop_diameter_m",
+    "rpm_max",
+    "rpm_min",
+)
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=False)
+
+
+class ShipSpec(_Strict):
+    """One ship of a scenario, as written in the file (before its preset is applied).
+
+    Attributes:
+        id: ship name, unique within the scenario (mandatory).
+        preset: name of a preset (``shiplab.presets.names()``) whose fields fill the ones not given.
+        model: registered dynamics model (``shiplab.models.names()``); default ``thesis``.
+        position: ``[x, y]`` start position of the pivot point [m], x north, y east (mandatory).
+        heading_deg: start heading [deg], clockwise from north.
+        speed_kn: start surge speed [kn].
+        rudder_deg: start rudder angle [deg], positive to starboard.
+        rpm: start propeller revolutions [rev/min]; default: the revolutions that hold ``speed_kn``.
+        target_speed_kn: speed set-point [kn] held by the speed controller; default: none.
+        destination: ``[x, y]`` goal [m]; mandatory when ``autopilot`` is on.
+        waypoints: ``[[x, y], ...]`` route points before the destination [m].
+        autopilot: whether the autopilot steers the ship along its route.
+        agent: registered agent name that controls the ship; empty means no agent.
+        weights: file of the agent's weights (optional).
+        train: whether this is the ship trained upon.
+        arrival_radius_m: distance to a route point that counts as reached; default one length.
+        length_m, width_m, mass_t: length overall [m], breadth [m], displacement [t].
+        speed_max_kn, speed_min_kn: speed limits ahead and astern [kn]; ``speed_min_kn <= 0``
+            (thesis default 0: the ship cannot go astern).
+        rudder_max_deg: rudder limit [deg] (thesis default 35).
+        rudder_area_m2, rudder_coef: total rudder area [m^2] and rudder coefficient K_rd [kg/m^3].
+        rudder_hard_over_s: time from hard over to hard over [s] (pilot card); sets the rudder rate.
+        prop_coef, prop_diameter_m: propeller thrust coefficient K_pt [kg/m^3] and diameter [m].
+        rpm_max, rpm_min: revolutions limits ahead and astern [rev/min] (``rpm_min <= 0``).
+        engine_reversal_s: time from full ahead to full astern revolutions [s]; default 20 s.
+        drag_coef: hull drag coefficient b_d [1/m]; default from ``speed_max_kn``.
+        yaw_damping_per_s: yaw resistance coefficient b_y [1/s]; default ``u_max / (2 L)``.
+        model_params: further coefficients of the chosen model, by name.
+    """
+
+    id: str = Field(min_length=1)
+    preset: str | None = None
+    model: str | None = None
+    position: Point
+    heading_deg: float = 0.0
+    speed_kn: float = 0.0
+    rudder_deg: float = 0.0
+    rpm: float | None = None
+    target_speed_kn: float | None = None
+    destination: Point | None = None
+    waypoints: tuple[Point, ...] = ()
+    autopilot: bool = False
+    agent: str | None = None
+    weights: str | None = None
+    train: bool = False
+    arrival_radius_m: Positive | None = None
+    length_m: Positive | None = None
+    width_m: Positive | None = None
+    mass_t: Positive | None = None
+    speed_max_kn: Positive | None = None
+    speed_min_kn: Annotated[float, Field(le=0)] | None = None
+    rudder_max_deg: Annotated[float, Field(gt=0, le=90)] | None = None
+    rudder_area_m2: Positive | None = None
+    rudder_coef: Positive | None = None
+    rudder_hard_over_s: Positive | None = None
+    prop_coef: Positive | None = None
+    prop_diameter_m: Positive | None = None
+    rpm_max: Positive | None = None
+    rpm_min: Annotated[float, Field(le=0)] | None = None
+    engine_reversal_s: Positive | None = None
+    drag_coef: Positive | None = None
+    yaw_damping_per_s: Positive | None = None
+    model_params: dict[str, float] = Field(default_factory=dict)
+
+    @model_validator(mode="after")
+    def _autopilot_needs_destination(self) -> ShipSpec:
+        if self.autopilot and self.destination is None:
+            raise ValueError("autopilot is on but no destination is given")
+        return self
+
+
+class MapSpec(_Strict):
+    """The map root (thesis 4.5.1): ``size`` in pixels, metres = pixels / ``scale``.
+
+    Attributes:
+        image: path of a map image (relative to the scenario file), or none for open water.
+        scale: pixels per metre of the image (thesis default 0.1: 800 px span 8000 m).
+        size: ``[width, height]`` in pixels (taken from the image when one is given).
+        offset: ``[x, y]`` of the map's origin [m].
+    """
+
+    image: str | None = None
+    scale: Positive = 0.1
+    size: tuple[Annotated[int, Field(gt=0)], Annotated[int, Field(gt=0)]] = (800, 600)
+    offset: Point = (0.0, 0.0)
+
+    @property
+    def extent_m(self) -> tuple[float, float, float, float]:
+        """``(x_min, x_max, y_min, y_max)`` of the map [m]: width spans y (east), height x (north)."""
+        width_m = self.size[0] / self.scale
+        height_m = self.size[1] / self.scale
+        x0, y0 = self.offset
+        return (x0, x0 + height_m, y0, y0 + width_m)
+
+
+class SimulationSpec(_Strict):
+    """How to run the scenario.
+
+    Attributes:
+        dt_s: simulated seconds per step (thesis: 1 s).
+        max_steps: step limit of ``simulate`` (default 3600).
+        seed: seed of every random stream of the run.
+    """
+
+    dt_s: Positive = 1.0
+    max_steps: Annotated[int, Field(gt=0)] = 3600
+    seed: int = 0
+
+
+class Scenario(_Strict):
+    """One scenario: ships, map, land and run settings.
+
+    Attributes:
+        name: scenario name (the key under the ``scenarios`` root).
+        ships: the ships, in file order.
+        map: the map root.
+        land: obstacle polygons, each ``[[x, y], ...]`` with at least three corners [m].
+        simulation: run settings.
+    """
+
+    name: str = Field(min_length=1)
+    ships: tuple[ShipSpec, ...] = Field(min_length=1)
+    map: MapSpec = Field(default_factory=MapSpec)
+    land: tuple[tuple[Point, ...], ...] = ()
+    simulation: SimulationSpec = Field(default_factory=SimulationSpec)
+
+    @model_validator(mode="after")
+    def _unique_ids(self) -> Scenario:
+        seen: set[str] = set()
+        for ship in self.ships:
+            if ship.id in seen:
+                raise ValueError(f"duplicate ship id {ship.id!r}")
+            seen.add(ship.id)
+        for k, poly in enumerate(self.land):
+            if len(poly) < 3:
+                raise ValueError(f"land obstacle #{k} has {len(poly)} corners; at least 3 are needed")
+        return self
+
+    def ship(self, ship_id: str) -> ShipSpec:
+        """The ship named ``ship_id``."""
+        for s in self.ships:
+            if s.id == ship_id:
+                return s
+        raise KeyError(ship_id)
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain data of the scenario file format (only fields that differ from the defaults)."""
+        ships = [s.model_dump(exclude_defaults=True, mode="json") for s in self.ships]
+        out: dict[str, Any] = {"scenarios": {self.name: {"ships": ships}}}
+        m = self.map.model_dump(exclude_defaults=True, mode="json")
+        if m:
+            out["map"] = m
+        if self.land:
+            out["land"] = [[list(p) for p in poly] for poly in self.land]
+        sim = self.simulation.model_dump(exclude_defaults=True, mode="json")
+        if sim:
+            out["simulation"] = sim
+        return out
