@@ -16,6 +16,7 @@ from pydantic import BaseModel, ConfigDict, Field, model_validator
 __all__ = [
     "MANDATORY_PHYSICS",
     "MapSpec",
+    "OrderSpec",
     "Point",
     "Scenario",
     "ShipSpec",
@@ -43,6 +44,39 @@ MANDATORY_PHYSICS: tuple[str, ...] = (
 
 class _Strict(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True, strict=False)
+
+
+class OrderSpec(_Strict):
+    """One scheduled order of a ship (for trials such as turning circles and zig-zags).
+
+    Orders fire one after another: each waits for the previous one, then for its trigger, either
+    a time ``at_s`` [s] or a heading change ``when_heading_change_deg`` [deg] from the start heading
+    (positive to starboard: fires once the change reaches the value; negative: once it falls to it).
+    With no trigger an order fires at once.
+
+    Attributes:
+        at_s: simulated time at which the order fires [s].
+        when_heading_change_deg: heading change that fires the order [deg].
+        rudder_deg: rudder order [deg], positive to starboard.
+        engine: telegraph order in [-1, 1] (fraction of full ahead / full astern revolutions).
+        rpm: revolutions order [rev/min].
+        heading_deg: heading set-point [deg].
+        speed_kn: speed set-point [kn].
+    """
+
+    at_s: Annotated[float, Field(ge=0)] | None = None
+    when_heading_change_deg: float | None = None
+    rudder_deg: float | None = None
+    engine: Annotated[float, Field(ge=-1, le=1)] | None = None
+    rpm: float | None = None
+    heading_deg: float | None = None
+    speed_kn: float | None = None
+
+    @model_validator(mode="after")
+    def _one_trigger(self) -> OrderSpec:
+        if self.at_s is not None and self.when_heading_change_deg is not None:
+            raise ValueError("an order has either at_s or when_heading_change_deg, not both")
+        return self
 
 
 class ShipSpec(_Strict):
@@ -77,6 +111,7 @@ class ShipSpec(_Strict):
         drag_coef: hull drag coefficient b_d [1/m]; default from ``speed_max_kn``.
         yaw_damping_per_s: yaw resistance coefficient b_y [1/s]; default ``u_max / (2 L)``.
         model_params: further coefficients of the chosen model, by name.
+        orders: scheduled orders (see :class:`OrderSpec`), e.g. the rudder of a turning circle.
     """
 
     id: str = Field(min_length=1)
@@ -112,6 +147,7 @@ class ShipSpec(_Strict):
     drag_coef: Positive | None = None
     yaw_damping_per_s: Positive | None = None
     model_params: dict[str, float] = Field(default_factory=dict)
+    orders: tuple[OrderSpec, ...] = ()
 
     @model_validator(mode="after")
     def _autopilot_needs_destination(self) -> ShipSpec:

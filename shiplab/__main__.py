@@ -1,0 +1,7 @@
+"""``python -m shiplab`` runs the command line."""
+
+import sys
+
+from shiplab.cli import main
+
+sys.exit(main())

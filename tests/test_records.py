@@ -1,0 +1,117 @@
+"""Runs and records: simulate, the DataFrame's columns, Parquet/CSV round trips, summary, events."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+
+import shiplab
+from shiplab.records import load_records
+from shiplab.scenario.schema import OrderSpec, Scenario, ShipSpec, SimulationSpec
+from shiplab.simulate import simulate
+
+REQUIRED = ["t", "ship", "x", "y", "heading_deg", "speed_kn", "rudder_deg", "rpm", "status",
+            "dist_destination", "dist_closest_ship"]
+
+
+def _two_ships(max_steps: int = 400) -> Scenario:
+    return Scenario(
+        name="pair",
+        ships=(
+            ShipSpec(id="a", preset="lifeboat", position=(0, 0), speed_kn=10, destination=(1000, 0),
+                     autopilot=True),
+            ShipSpec(id="b", preset="lifeboat", position=(0, 300), speed_kn=8, destination=(1000, 300),
+                     autopilot=True),
+        ),
+        simulation=SimulationSpec(max_steps=max_steps),
+    )
+
+
+def test_dataframe_has_one_row_per_ship_per_step_and_the_contract_columns():
+    traj = simulate(_two_ships(), steps=50)
+    df = traj.to_dataframe()
+    assert len(df) == 2 * len(traj) == 2 * 51
+    for col in REQUIRED:
+        assert col in df.columns, col
+    assert df["t"].iloc[-1] == pytest.approx(50.0)
+
+
+def test_closest_ship_distance_and_bearing_match_a_hand_calculation():
+    df = simulate(_two_ships(), steps=1).to_dataframe()
+    first = df[df["step"] == 0].set_index("ship")
+    # a at (0, 0), b at (0, 300): 300 m apart, b bears 090 from a and a bears 270 from b
+    assert first.loc["a", "dist_closest_ship"] == pytest.approx(300.0)
+    assert first.loc["a", "bearing_closest_ship_deg"] == pytest.approx(90.0)
+    assert first.loc["b", "bearing_closest_ship_deg"] == pytest.approx(270.0)
+    assert first.loc["a", "closest_ship"] == "b"
+    assert first.loc["a", "dist_destination"] == pytest.approx(1000.0)
+
+
+def test_run_ends_when_every_ship_has_arrived_and_summary_reports_it():
+    traj = simulate(_two_ships())
+    assert traj.final.done
+    summary = traj.summary().set_index("ship")
+    assert (summary["status"] == "arrived").all()
+    # lifeboat at 10 kn (5.14 m/s) covers ~1000 m less one arrival radius (16 m) in ~190 s
+    assert 150 < summary.loc["a", "time_to_complete_s"] < 260
+    assert summary.loc["a", "min_dist_ship_m"] == pytest.approx(300.0, abs=30.0)
+    events = traj.events
+    assert set(events["event"]) == {"arrived"}
+    assert len(events) == 2
+
+
+@pytest.mark.parametrize("suffix", [".parquet", ".csv"])
+def test_records_round_trip_without_loss(tmp_path, suffix):
+    traj = simulate(_two_ships(), steps=60)
+    df = traj.to_dataframe()
+    path = traj.save(tmp_path / f"records{suffix}")
+    back = load_records(path)
+    pd.testing.assert_frame_equal(back, df, check_exact=True)
+
+
+def test_collision_is_an_event_and_stops_both_ships():
+    sc = Scenario(
+        name="bump",
+        ships=(
+            ShipSpec(id="a", preset="lifeboat", position=(0, 0), heading_deg=0, speed_kn=10),
+            ShipSpec(id="b", preset="lifeboat", position=(200, 0), heading_deg=180, speed_kn=10),
+        ),
+    )
+    traj = simulate(sc, steps=100)
+    assert traj.final.status.tolist() == [2, 2]
+    assert traj.final.done
+    ev = traj.events
+    assert list(ev["event"]) == ["collided", "collided"]
+    assert set(ev["with"]) == {"a", "b"}
+    # they close at 2 x 5.14 m/s; bows touch when the gap between pivots is L/3 + L/3 = 10.7 m
+    t_expected = (200 - 2 * 16 / 3) / (2 * 10 * 1852 / 3600)
+    assert ev["t"].iloc[0] == pytest.approx(math.ceil(t_expected), abs=1.0)
+
+
+def test_scheduled_orders_fire_on_time_and_on_heading_change():
+    sc = Scenario(
+        name="zz",
+        ships=(ShipSpec(id="a", preset="lifeboat", position=(0, 0), speed_kn=18, orders=(
+            OrderSpec(at_s=5, rudder_deg=20),
+            OrderSpec(when_heading_change_deg=20, rudder_deg=-20),
+        )),),
+    )
+    df = simulate(sc, steps=60).to_dataframe()
+    order = df["rudder_order_deg"].to_numpy()
+    assert np.all(order[:6] == 0.0)  # states at t = 0..5 s were taken before the order fired
+    assert order[6] == pytest.approx(20.0)
+    flip = int(np.argmax(order < 0))
+    assert flip > 6
+    # the flip happens on the first state after the heading change passed +20 deg
+    assert df["heading_deg"].iloc[flip - 1] >= 20.0
+    assert df["heading_deg"].iloc[flip - 2] < 20.0
+
+
+def test_trajectory_indexing_gives_states_and_jump_to_time():
+    traj = simulate(_two_ships(), steps=30)
+    assert isinstance(traj[10], shiplab.SimState)
+    assert traj[10].step_index == 10
+    assert traj.at_time(12.4).t == 12.0
