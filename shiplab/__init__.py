@@ -11,7 +11,17 @@ knots only in scenario files, records and user interfaces (and then the name say
 from shiplab import presets
 from shiplab.controls import Controls
 from shiplab.engine import make_state, step
+from shiplab.records import load_records, save_records
 from shiplab.scenario import MapSpec, Scenario, ScenarioError, ScenarioWarning, ShipSpec
+from shiplab.scenario.builder import ScenarioBuilder
+from shiplab.scenario.io import (
+    dump_scenario,
+    dump_scenarios,
+    load_scenario,
+    load_scenarios,
+    parse_scenarios,
+)
+from shiplab.simulate import Trajectory, simulate
 from shiplab.state import ShipParams, ShipStatus, SimState
 
 __version__ = "0.1.0"
@@ -20,14 +30,24 @@ __all__ = [
     "Controls",
     "MapSpec",
     "Scenario",
+    "ScenarioBuilder",
     "ScenarioError",
     "ScenarioWarning",
     "ShipParams",
     "ShipSpec",
     "ShipStatus",
     "SimState",
+    "Trajectory",
     "__version__",
+    "dump_scenario",
+    "dump_scenarios",
+    "load_records",
+    "load_scenario",
+    "load_scenarios",
     "make_state",
+    "parse_scenarios",
     "presets",
+    "save_records",
+    "simulate",
     "step",
 ]

@@ -49,7 +49,9 @@ def _data_dir() -> Any:
 
 def names() -> list[str]:
     """Names of the presets shipped with shiplab, sorted."""
-    return sorted(p.name[: -len(".yaml")] for p in _data_dir().iterdir() if p.name.endswith(".yaml"))
+    return sorted(
+        p.name[: -len(".yaml")] for p in _data_dir().iterdir() if p.name.endswith(".yaml")
+    )
 
 
 @cache
@@ -58,7 +60,10 @@ def _load(name: str) -> Preset:
     if not path.is_file():
         raise KeyError(f"unknown preset {name!r}; available: {names()}")
     raw = yaml.safe_load(path.read_text(encoding="utf-8"))
-    ship = {k: (float(v) if isinstance(v, int) and not isinstance(v, bool) else v) for k, v in raw["ship"].items()}
+    ship = {
+        k: (float(v) if isinstance(v, int) and not isinstance(v, bool) else v)
+        for k, v in raw["ship"].items()
+    }
     return Preset(
         name=raw.get("name", name),
         description=raw.get("description", ""),

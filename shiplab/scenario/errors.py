@@ -8,7 +8,9 @@ __all__ = ["ScenarioError", "ScenarioWarning", "locate"]
 class ScenarioError(ValueError):
     """A scenario that cannot be used; the message names the file, scenario, ship and field."""
 
-    def __init__(self, message: str, *, source: str | None = None, problems: list[str] | None = None):
+    def __init__(
+        self, message: str, *, source: str | None = None, problems: list[str] | None = None
+    ):
         self.source = source
         self.problems = problems or [message]
         super().__init__(message)

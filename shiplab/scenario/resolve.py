@@ -18,7 +18,9 @@ DEFAULTS: dict[str, Any] = {
 }
 
 
-def resolve_ship(ship: ShipSpec, *, source: str | None = None, scenario: str | None = None) -> dict[str, Any]:
+def resolve_ship(
+    ship: ShipSpec, *, source: str | None = None, scenario: str | None = None
+) -> dict[str, Any]:
     """All fields of ``ship`` with its preset and the defaults applied, checked for consistency.
 
     Raises:
@@ -28,7 +30,9 @@ def resolve_ship(ship: ShipSpec, *, source: str | None = None, scenario: str | N
     from shiplab import models, presets
 
     def fail(field: str | None, message: str) -> ScenarioError:
-        return ScenarioError(f"{locate(source, scenario, ship.id, field)}: {message}", source=source)
+        return ScenarioError(
+            f"{locate(source, scenario, ship.id, field)}: {message}", source=source
+        )
 
     given = ship.model_dump(exclude_none=True, exclude_unset=False)
     fields: dict[str, Any] = dict(DEFAULTS)
@@ -36,7 +40,9 @@ def resolve_ship(ship: ShipSpec, *, source: str | None = None, scenario: str | N
         try:
             fields.update(presets.load(ship.preset).ship)
         except KeyError:
-            raise fail("preset", f"unknown preset {ship.preset!r}; available: {presets.names()}") from None
+            raise fail(
+                "preset", f"unknown preset {ship.preset!r}; available: {presets.names()}"
+            ) from None
     explicit = ship.model_fields_set | {"id", "position"}
     for key, value in given.items():
         if key in explicit or key not in fields:
@@ -47,15 +53,37 @@ def resolve_ship(ship: ShipSpec, *, source: str | None = None, scenario: str | N
         fields["model_params"] = merged
     missing = [f for f in MANDATORY_PHYSICS if fields.get(f) is None]
     if missing:
-        raise fail(missing[0], "missing mandatory field" + ("s " if len(missing) > 1 else " ") + ", ".join(missing) + " (give it or a preset)")
+        raise fail(
+            missing[0],
+            "missing mandatory field"
+            + ("s " if len(missing) > 1 else " ")
+            + ", ".join(missing)
+            + " (give it or a preset)",
+        )
     if fields["model"] not in models.names():
-        raise fail("model", f"unknown dynamics model {fields['model']!r}; registered: {models.names()}")
+        raise fail(
+            "model", f"unknown dynamics model {fields['model']!r}; registered: {models.names()}"
+        )
     if fields["speed_min_kn"] > fields["speed_max_kn"]:
-        raise fail("speed_min_kn", f"minimum speed {fields['speed_min_kn']} kn is above the maximum {fields['speed_max_kn']} kn")
+        raise fail(
+            "speed_min_kn",
+            f"minimum speed {fields['speed_min_kn']} kn is above the maximum {fields['speed_max_kn']} kn",
+        )
     if fields["rpm_min"] > fields["rpm_max"]:
-        raise fail("rpm_min", f"minimum rpm {fields['rpm_min']} is above the maximum {fields['rpm_max']}")
-    if fields.get("speed_kn", 0.0) > fields["speed_max_kn"] or fields.get("speed_kn", 0.0) < fields["speed_min_kn"]:
-        raise fail("speed_kn", f"start speed {fields['speed_kn']} kn is outside [{fields['speed_min_kn']}, {fields['speed_max_kn']}] kn")
+        raise fail(
+            "rpm_min", f"minimum rpm {fields['rpm_min']} is above the maximum {fields['rpm_max']}"
+        )
+    if (
+        fields.get("speed_kn", 0.0) > fields["speed_max_kn"]
+        or fields.get("speed_kn", 0.0) < fields["speed_min_kn"]
+    ):
+        raise fail(
+            "speed_kn",
+            f"start speed {fields['speed_kn']} kn is outside [{fields['speed_min_kn']}, {fields['speed_max_kn']}] kn",
+        )
     if abs(fields.get("rudder_deg", 0.0)) > fields["rudder_max_deg"]:
-        raise fail("rudder_deg", f"start rudder {fields['rudder_deg']} deg is beyond the limit {fields['rudder_max_deg']} deg")
+        raise fail(
+            "rudder_deg",
+            f"start rudder {fields['rudder_deg']} deg is beyond the limit {fields['rudder_max_deg']} deg",
+        )
     return fields

@@ -43,7 +43,7 @@ MANDATORY_PHYSICS: tuple[str, ...] = (
 
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True, strict=False)
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=False, allow_inf_nan=False)
 
 
 class OrderSpec(_Strict):
@@ -220,7 +220,9 @@ class Scenario(_Strict):
             seen.add(ship.id)
         for k, poly in enumerate(self.land):
             if len(poly) < 3:
-                raise ValueError(f"land obstacle #{k} has {len(poly)} corners; at least 3 are needed")
+                raise ValueError(
+                    f"land obstacle #{k} has {len(poly)} corners; at least 3 are needed"
+                )
         return self
 
     def ship(self, ship_id: str) -> ShipSpec:
