@@ -15,12 +15,8 @@ from numba import njit
 
 from shiplab._layout import (
     ARRIVAL_RADIUS,
-    AUTOPILOT,
-    N_ROUTE,
-    SCENARIO,
-    STATUS,
-    WAYPOINT,
     ARRIVED,
+    AUTOPILOT,
     BOW,
     COLLIDED,
     DELTA,
@@ -34,32 +30,37 @@ from shiplab._layout import (
     K_SPEED,
     LENGTH,
     LOOKAHEAD,
-    N,
     N_MAX,
     N_MIN,
     N_ORDER,
     N_PER_U,
+    N_ROUTE,
     NOMOTO_K,
     NOMOTO_T,
     PSI,
     RUDDER_MAX,
     RUDDER_ORDER,
     SAILING,
+    SCENARIO,
     SPEED_ORDER,
+    STATUS,
     T_EXP,
-    U,
     U_REF,
+    WAYPOINT,
     WIDTH,
+    N,
+    R,
+    U,
+    V,
     X,
     Y,
-    R,
-    V,
 )
 
 TWO_PI = 2.0 * math.pi
 ZETA = 1.0  # closed-loop damping of the heading controller
 OMEGA_PER_U_L = 0.5  # closed-loop natural frequency = OMEGA_PER_U_L * u / L  [rad/s]
 SPEED_GAIN = 1.0  # proportional speed correction, in units of the feed-forward
+INTEGRATE_BELOW = math.radians(5.0)  # the heading integral only acts on small errors
 
 
 @njit(cache=True, inline="always")
@@ -90,7 +91,8 @@ def heading_control(
     (Fossen 2011, ch. 15): ``Kp = wn^2 T / K``, ``Kd = (2 zeta wn T - 1) / K``, ``Ki = wn Kp / 10``,
     with ``K`` and ``T`` scheduled on the current speed and ``wn = 0.5 u / L``.  Critically damped,
     it turns onto a new heading without the overshoot-and-hunt of the thesis's autopilot (4.7.3);
-    the integral is frozen while the rudder saturates (anti-windup).
+    the integral only accumulates small errors (below 5 deg) while the rudder is not saturated
+    (anti-windup), so large turns carry no stored error into the new heading.
     """
     if math.isnan(order):
         return math.nan, integral
@@ -108,7 +110,7 @@ def heading_control(
         kp, kd, ki = -kp, -kd, -ki
     cmd = -(kp * e + kd * r + ki * integral)
     limit = tb[RUDDER_MAX, i]
-    if abs(cmd) < limit:
+    if abs(cmd) < limit and abs(e) < INTEGRATE_BELOW:  # conditional integration (anti-windup)
         integral += e * h
     return min(max(cmd, -limit), limit), integral
 
@@ -157,22 +159,54 @@ def begin_step(d: np.ndarray, controls: np.ndarray, tb: np.ndarray, route: np.nd
             if not math.isnan(c):
                 d[SPEED_ORDER, i] = c
         if d[AUTOPILOT, i] != 0.0 and tb[N_ROUTE, i] > 0:
-            k = int(d[WAYPOINT, i])
-            px = route[i, k, 0]
-            py = route[i, k, 1]
-            if k == 0:  # pure pursuit of the first route point
-                target = math.atan2(py - d[Y, i], px - d[X, i])
-            else:  # line of sight along the leg from the previous route point
-                qx = route[i, k - 1, 0]
-                qy = route[i, k - 1, 1]
-                leg = math.atan2(py - qy, px - qx)
-                cross = -(d[X, i] - qx) * math.sin(leg) + (d[Y, i] - qy) * math.cos(leg)
-                target = leg + math.atan2(-cross, tb[LOOKAHEAD, i])
-            target = target % TWO_PI
-            old = d[HEADING_ORDER, i]
-            if math.isnan(old) or abs(wrap_pi(target - old)) > 0.5:
-                d[HEADING_INT, i] = 0.0
-            d[HEADING_ORDER, i] = target
+            d[HEADING_ORDER, i] = _guidance(d, tb, route, i)
+
+
+@njit(cache=True, inline="always")
+def _turning_radius(u: float, tb: np.ndarray, i: int) -> float:
+    """Steady turning radius [m] at hard-over rudder from the Nomoto gain at speed ``u``."""
+    u_ref = tb[U_REF, i]
+    speed = max(abs(u), 0.25 * u_ref)
+    k = tb[NOMOTO_K, i] * (speed / u_ref) ** tb[K_EXP, i]
+    return speed / max(k * tb[RUDDER_MAX, i], 1e-9)
+
+
+@njit(cache=True)
+def _guidance(d: np.ndarray, tb: np.ndarray, route: np.ndarray, i: int) -> float:
+    """Heading set-point [rad] of ship ``i``'s autopilot.
+
+    Line of sight along the leg from the previous route point (look-ahead ``LOOKAHEAD``), and pure
+    pursuit of the first point or of a point whose leg end the ship has already passed (so a ship
+    that misses the acceptance circle turns back instead of sailing on along the leg).
+    """
+    k = int(d[WAYPOINT, i])
+    px = route[i, k, 0]
+    py = route[i, k, 1]
+    pursuit = math.atan2(py - d[Y, i], px - d[X, i])
+    dist = math.hypot(py - d[Y, i], px - d[X, i])
+    if abs(wrap_pi(pursuit - d[PSI, i])) > 0.5 * math.pi and dist < 2.2 * _turning_radius(
+        d[U, i], tb, i
+    ):
+        # the point is behind and inside the turning circles: pursuit would orbit it for ever, so
+        # hold the heading until the ship is far enough to turn back onto it
+        target = d[PSI, i]
+    elif k == 0:
+        target = pursuit
+    else:
+        qx = route[i, k - 1, 0]
+        qy = route[i, k - 1, 1]
+        leg = math.atan2(py - qy, px - qx)
+        along = (px - d[X, i]) * math.cos(leg) + (py - d[Y, i]) * math.sin(leg)
+        if along <= 0.0:
+            target = pursuit
+        else:
+            cross = -(d[X, i] - qx) * math.sin(leg) + (d[Y, i] - qy) * math.cos(leg)
+            target = leg + math.atan2(-cross, tb[LOOKAHEAD, i])
+    target = target % TWO_PI
+    old = d[HEADING_ORDER, i]
+    if math.isnan(old) or abs(wrap_pi(target - old)) > 0.5:
+        d[HEADING_INT, i] = 0.0
+    return target
 
 
 @njit(cache=True, inline="always")
@@ -214,20 +248,28 @@ def end_step(d: np.ndarray, tb: np.ndarray, route: np.ndarray) -> None:
         if d[STATUS, i] != SAILING or tb[N_ROUTE, i] == 0:
             continue
         k = int(d[WAYPOINT, i])
-        dist = math.hypot(route[i, k, 0] - d[X, i], route[i, k, 1] - d[Y, i])
+        px = route[i, k, 0]
+        py = route[i, k, 1]
+        dist = math.hypot(px - d[X, i], py - d[Y, i])
+        last = k + 1 >= tb[N_ROUTE, i]
         if dist <= tb[ARRIVAL_RADIUS, i]:
-            if k + 1 < tb[N_ROUTE, i]:
-                d[WAYPOINT, i] = k + 1
-            else:
+            if last:
                 d[STATUS, i] = ARRIVED
+            else:
+                d[WAYPOINT, i] = k + 1
+        elif not last and k > 0:
+            # an intermediate point also counts as passed once the ship is beyond the line through
+            # it square to its leg (standard waypoint switching), so a missed circle does not stall
+            leg = math.atan2(py - route[i, k - 1, 1], px - route[i, k - 1, 0])
+            if (d[X, i] - px) * math.cos(leg) + (d[Y, i] - py) * math.sin(leg) > 0.0:
+                d[WAYPOINT, i] = k + 1
     if n_ships > 1:
         # sweep and prune along x within each scenario: sort by (scenario, x) and test only ships
         # whose circumscribed circles can meet
         radius = np.empty(n_ships)
         cx = np.empty(n_ships)
         for i in range(n_ships):
-            xi, yi, ci, si = _hull_axes(d, tb, i)
-            cx[i] = xi
+            cx[i] = _hull_axes(d, tb, i)[0]
             radius[i] = 0.5 * math.hypot(tb[LENGTH, i], tb[WIDTH, i])
         order = np.argsort(cx)
         order = order[np.argsort(tb[SCENARIO][order], kind="mergesort")]

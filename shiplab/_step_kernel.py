@@ -3,6 +3,10 @@
 Built-in models have a ``kind`` id and a per-ship kernel ``advance_ship(d, tb, i, dt)``; this is
 where their branches meet.  Models registered from outside use ``kind = -1`` and are advanced
 from Python between ``begin_step`` and ``end_step`` (see :func:`shiplab.engine.step`).
+
+numba's on-disk cache (``cache=True``) keys each function on its own file only: after editing a
+kernel in another module (``_kernels.py``, ``models/*.py``), touch this file or delete
+``__pycache__`` so the fused kernel is recompiled.
 """
 
 from __future__ import annotations
@@ -29,7 +33,9 @@ def advance_compiled(d: np.ndarray, tb: np.ndarray, dt: float) -> None:
 
 
 @njit(cache=True)
-def step_kernel(data: np.ndarray, controls: np.ndarray, tb: np.ndarray, route: np.ndarray, dt: float) -> np.ndarray:
+def step_kernel(
+    data: np.ndarray, controls: np.ndarray, tb: np.ndarray, route: np.ndarray, dt: float
+) -> np.ndarray:
     """The new state array one step of ``dt`` seconds after ``data`` (inputs are not written)."""
     d = data.copy()
     begin_step(d, controls, tb, route)

@@ -20,10 +20,16 @@ def _parser() -> argparse.ArgumentParser:
     sub = ap.add_subparsers(dest="command", required=True)
     run = sub.add_parser("run", help="run a scenario file headless; write records and a plot")
     run.add_argument("scenario_file", type=Path, help="scenario YAML file")
-    run.add_argument("--scenario", default=None, help="scenario name (default: the first in the file)")
-    run.add_argument("--steps", type=int, default=None, help="step limit (default: the file's max_steps)")
+    run.add_argument(
+        "--scenario", default=None, help="scenario name (default: the first in the file)"
+    )
+    run.add_argument(
+        "--steps", type=int, default=None, help="step limit (default: the file's max_steps)"
+    )
     run.add_argument("--out", type=Path, default=Path("shiplab-out"), help="output folder")
-    run.add_argument("--format", choices=("parquet", "csv"), default="parquet", help="records format")
+    run.add_argument(
+        "--format", choices=("parquet", "csv"), default="parquet", help="records format"
+    )
     run.add_argument("--no-plot", action="store_true", help="do not draw the trajectory plot")
     run.add_argument("--quiet", action="store_true", help="no progress bar")
     demo = sub.add_parser("demo", help="run the embedded demo scenario (records + plot)")

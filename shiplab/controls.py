@@ -76,7 +76,9 @@ class Controls:
         spd = None if speed_kn is None else np.asarray(speed_kn, dtype=float) * KNOT
         return cls(rudder=rad, engine=engine, rpm=rpm, heading=hdg, speed=spd, autopilot=autopilot)
 
-    def pack(self, n_ships: int, n_max: np.ndarray | None = None, n_min: np.ndarray | None = None) -> np.ndarray:
+    def pack(
+        self, n_ships: int, n_max: np.ndarray | None = None, n_min: np.ndarray | None = None
+    ) -> np.ndarray:
         """``(K.COUNT, n_ships)`` float64 rows for the step kernel (NaN = no order).
 
         ``engine`` is turned into revolutions with the ships' limits ``n_max``/``n_min`` [rev/s].
@@ -89,7 +91,9 @@ class Controls:
                 raise ValueError("engine orders need the ships' revolution limits")
             e = _vec(self.engine, n_ships, "engine")
             if np.any(np.abs(e[~np.isnan(e)]) > 1.0):
-                raise ValueError("Controls.engine must lie in [-1, 1] (fraction of full ahead/astern)")
+                raise ValueError(
+                    "Controls.engine must lie in [-1, 1] (fraction of full ahead/astern)"
+                )
             tele = np.where(e >= 0, e * n_max, -e * n_min)
             n = np.where(np.isnan(e), n, tele)
         out[K.N] = n

@@ -21,8 +21,8 @@ import numpy as np
 
 from shiplab._kernels import begin_step, end_step
 from shiplab._layout import C, F, K
-from shiplab.controls import Controls
 from shiplab._step_kernel import advance_compiled, step_kernel
+from shiplab.controls import Controls
 from shiplab.models import DynamicsModel, get_model
 from shiplab.scenario.resolve import resolve_ship
 from shiplab.scenario.schema import Scenario
@@ -61,7 +61,9 @@ def make_state(scenarios: Scenario | Sequence[Scenario], world: object = None) -
     return SimState(data=data, t=0.0, step_index=0, params=params)
 
 
-def make_params(scenarios: Sequence[Scenario], world: object = None) -> tuple[ShipParams, np.ndarray]:
+def make_params(
+    scenarios: Sequence[Scenario], world: object = None
+) -> tuple[ShipParams, np.ndarray]:
     """Static parameters of the ships of ``scenarios`` and their initial ``(F.COUNT, n)`` array."""
     dts = {s.simulation.dt_s for s in scenarios}
     if len(dts) != 1:
@@ -163,7 +165,9 @@ def _python_models(params: ShipParams) -> list[tuple[DynamicsModel, np.ndarray]]
     return cached
 
 
-def step(state: SimState, controls: Controls | np.ndarray | None = None, dt: float | None = None) -> SimState:
+def step(
+    state: SimState, controls: Controls | np.ndarray | None = None, dt: float | None = None
+) -> SimState:
     """The state ``dt`` seconds later (default: the scenario's step, 1 s), under ``controls``.
 
     Pure: ``state`` and ``controls`` are not modified and the result depends on nothing else.
@@ -186,10 +190,12 @@ def step(state: SimState, controls: Controls | np.ndarray | None = None, dt: flo
     else:
         packed = np.asarray(controls, dtype=np.float64)
         if packed.shape != (K.COUNT, p.n_ships):
-            raise ValueError(f"packed controls must have shape {(K.COUNT, p.n_ships)}, got {packed.shape}")
+            raise ValueError(
+                f"packed controls must have shape {(K.COUNT, p.n_ships)}, got {packed.shape}"
+            )
     h = p.dt if dt is None else float(dt)
-    if not h > 0.0:
-        raise ValueError(f"dt must be positive, got {h}")
+    if not (h > 0.0 and math.isfinite(h)):
+        raise ValueError(f"dt must be a positive finite number of seconds, got {h}")
     slow = _python_models(p)
     if not slow:
         d = step_kernel(state.data, packed, p.table, p.route, h)

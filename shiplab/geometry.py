@@ -24,7 +24,12 @@ __all__ = ["hull_corners", "hull_polygons", "state_hull_corners"]
 
 
 def hull_corners(
-    x: np.ndarray, y: np.ndarray, psi: np.ndarray, length: np.ndarray, width: np.ndarray, bow: np.ndarray
+    x: np.ndarray,
+    y: np.ndarray,
+    psi: np.ndarray,
+    length: np.ndarray,
+    width: np.ndarray,
+    bow: np.ndarray,
 ) -> np.ndarray:
     """``(n, 4, 2)`` hull corners [m] of ships at ``(x, y)`` with heading ``psi`` [rad].
 
@@ -37,7 +42,9 @@ def hull_corners(
     ahead = bow[..., None] * fwd
     astern = (bow - length)[..., None] * fwd
     half = 0.5 * width[..., None] * stb
-    return np.stack([p + ahead - half, p + ahead + half, p + astern + half, p + astern - half], axis=-2)
+    return np.stack(
+        [p + ahead - half, p + ahead + half, p + astern + half, p + astern - half], axis=-2
+    )
 
 
 def state_hull_corners(state: SimState) -> np.ndarray:

@@ -25,7 +25,9 @@ class OrderSchedule:
     """
 
     def __init__(self, scenarios: Sequence[Scenario], initial: SimState):
-        self._orders: list[tuple[OrderSpec, ...]] = [sp.orders for sc in scenarios for sp in sc.ships]
+        self._orders: list[tuple[OrderSpec, ...]] = [
+            sp.orders for sc in scenarios for sp in sc.ships
+        ]
         self._next = np.zeros(len(self._orders), dtype=np.int64)
         self._psi0 = initial.psi.copy()
         self._active = [i for i, o in enumerate(self._orders) if o]
@@ -52,7 +54,9 @@ class OrderSchedule:
                 self._next[i] += 1
         if not fields:
             return None
-        return Controls.from_degrees(**fields).pack(n, state.params.table[C.N_MAX], state.params.table[C.N_MIN])
+        return Controls.from_degrees(**fields).pack(
+            n, state.params.table[C.N_MAX], state.params.table[C.N_MIN]
+        )
 
     def _fires(self, order: OrderSpec, state: SimState, i: int) -> bool:
         if order.at_s is not None:

@@ -27,7 +27,9 @@ LAND_COLOUR = "#c8b88a"
 WATER_COLOUR = "#dbe9f6"
 
 
-def plot_trajectory(traj: Trajectory, ax: Axes | None = None, outline_every_s: float | None = None) -> Figure:
+def plot_trajectory(
+    traj: Trajectory, ax: Axes | None = None, outline_every_s: float | None = None
+) -> Figure:
     """Tracks of every ship, hull outlines along them, destinations, land and events.
 
     Args:
@@ -52,16 +54,28 @@ def plot_trajectory(traj: Trajectory, ax: Axes | None = None, outline_every_s: f
             ax.fill(pts[:, 1], pts[:, 0], color=LAND_COLOUR, edgecolor="#7a6a40", zorder=1)
     t_total = traj.times[-1] - traj.times[0]
     every = outline_every_s or max(t_total / 10.0, p.dt)
-    marks = np.unique(np.searchsorted(traj.times, np.arange(traj.times[0], traj.times[-1] + 1e-9, every)))
+    marks = np.unique(
+        np.searchsorted(traj.times, np.arange(traj.times[0], traj.times[-1] + 1e-9, every))
+    )
     cmap = matplotlib.colormaps["tab10"]
     dest = p.destination
     for i, ship in enumerate(p.ids):
         colour = cmap(i % 10)
         label = ship if p.n_scenarios == 1 else f"{p.scenario_names[p.scenario[i]]}/{ship}"
-        ax.plot(stack[:, F.Y, i], stack[:, F.X, i], "-", color=colour, lw=1.2, label=label, zorder=3)
+        ax.plot(
+            stack[:, F.Y, i], stack[:, F.X, i], "-", color=colour, lw=1.2, label=label, zorder=3
+        )
         for k in marks:
             c = state_hull_corners(traj[int(k)])[i]
-            ax.fill(c[:, 1], c[:, 0], facecolor=SHIP_COLOUR, edgecolor=colour, lw=0.8, alpha=0.8, zorder=4)
+            ax.fill(
+                c[:, 1],
+                c[:, 0],
+                facecolor=SHIP_COLOUR,
+                edgecolor=colour,
+                lw=0.8,
+                alpha=0.8,
+                zorder=4,
+            )
         if not np.isnan(dest[i, 0]):
             ax.plot(dest[i, 1], dest[i, 0], "x", color=colour, ms=9, mew=2, zorder=5)
     ev = traj.events
@@ -110,9 +124,13 @@ def state_svg(state: SimState, size_px: int = 360) -> str:
     for i, c in enumerate(corners):
         px, py = to_px(c[:, 0], c[:, 1])
         pts = " ".join(f"{a:.1f},{b:.1f}" for a, b in zip(px, py, strict=True))
-        shapes.append(f'<polygon points="{pts}" fill="{SHIP_COLOUR}" stroke="#333" stroke-width="1">'
-                      f"<title>{state.params.ids[i]}</title></polygon>")
-    head = (f'<svg xmlns="http://www.w3.org/2000/svg" width="{size_px}" height="{size_px}" '
-            f'style="background:{WATER_COLOUR}">')
+        shapes.append(
+            f'<polygon points="{pts}" fill="{SHIP_COLOUR}" stroke="#333" stroke-width="1">'
+            f"<title>{state.params.ids[i]}</title></polygon>"
+        )
+    head = (
+        f'<svg xmlns="http://www.w3.org/2000/svg" width="{size_px}" height="{size_px}" '
+        f'style="background:{WATER_COLOUR}">'
+    )
     label = f'<text x="6" y="16" font-size="12">t = {state.t:g} s, {state.n_ships} ships</text>'
     return head + "".join(shapes) + label + "</svg>"

@@ -70,7 +70,9 @@ def _closest(stack: np.ndarray, scenario: np.ndarray) -> tuple[np.ndarray, np.nd
     return dist, bearing, index
 
 
-def records_frame(stack: np.ndarray, times: np.ndarray, steps: np.ndarray, params: ShipParams) -> pd.DataFrame:
+def records_frame(
+    stack: np.ndarray, times: np.ndarray, steps: np.ndarray, params: ShipParams
+) -> pd.DataFrame:
     """The records table of a run from its stacked state arrays ``(n_steps, F.COUNT, n_ships)``."""
     t_len, _, n = stack.shape
     ids = np.array(params.ids, dtype=object)
@@ -105,7 +107,9 @@ def records_frame(stack: np.ndarray, times: np.ndarray, steps: np.ndarray, param
         "speed_order_kn": (stack[:, F.SPEED_ORDER] / KNOT).ravel(),
         "autopilot": (stack[:, F.AUTOPILOT] != 0.0).ravel(),
         "waypoint": stack[:, F.WAYPOINT].astype(np.int64).ravel(),
-        "dist_destination": np.hypot(dest[:, 0] - stack[:, F.X], dest[:, 1] - stack[:, F.Y]).ravel(),
+        "dist_destination": np.hypot(
+            dest[:, 0] - stack[:, F.X], dest[:, 1] - stack[:, F.Y]
+        ).ravel(),
         "dist_closest_ship": dist.ravel(),
         "bearing_closest_ship_deg": np.mod(np.degrees(bearing), 360.0).ravel(),
         "closest_ship": closest_id.ravel(),

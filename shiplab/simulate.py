@@ -6,7 +6,7 @@ from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
-from typing import overload
+from typing import Any, overload
 
 import numpy as np
 import pandas as pd
@@ -125,7 +125,7 @@ class Trajectory:
             arrived = g.loc[g["status"] == "arrived", "t"]
             step_len = np.hypot(np.diff(g["x"].to_numpy()), np.diff(g["y"].to_numpy()))
             dmin = g["dist_closest_ship"]
-            k = dmin.idxmin() if dmin.notna().any() else None
+            k: Any = dmin.idxmin() if dmin.notna().any() else None
             rows.append(
                 {
                     "scenario": scen,

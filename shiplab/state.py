@@ -193,7 +193,12 @@ class SimState:
         return self
 
     def __reduce__(self) -> tuple[Any, ...]:
-        fields = {"data": self.data, "t": self.t, "step_index": self.step_index, "params": self.params}
+        fields = {
+            "data": self.data,
+            "t": self.t,
+            "step_index": self.step_index,
+            "params": self.params,
+        }
         return (_rebuild, (SimState, fields))
 
     def replace(self, **changes: Any) -> SimState:
@@ -203,7 +208,12 @@ class SimState:
         data = np.array(rest.pop("data", self.data), dtype=np.float64, copy=True)
         for k, v in rows.items():
             data[getattr(F, k.upper())] = v
-        fields = {"data": data, "t": self.t, "step_index": self.step_index, "params": self.params}
+        fields: dict[str, Any] = {
+            "data": data,
+            "t": self.t,
+            "step_index": self.step_index,
+            "params": self.params,
+        }
         fields.update(rest)
         return SimState(**fields)
 

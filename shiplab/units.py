@@ -41,4 +41,13 @@ def heading_deg(psi: np.ndarray | float) -> np.ndarray | float:
     return np.mod(np.degrees(psi), 360.0)
 
 
-__all__ = ["CABLE_M", "KNOT", "TONNE", "heading_deg", "knots_to_ms", "ms_to_knots", "rpm_to_rps", "wrap_deg"]
+__all__ = [
+    "CABLE_M",
+    "KNOT",
+    "TONNE",
+    "heading_deg",
+    "knots_to_ms",
+    "ms_to_knots",
+    "rpm_to_rps",
+    "wrap_deg",
+]

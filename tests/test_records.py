@@ -13,18 +13,41 @@ from shiplab.records import load_records
 from shiplab.scenario.schema import OrderSpec, Scenario, ShipSpec, SimulationSpec
 from shiplab.simulate import simulate
 
-REQUIRED = ["t", "ship", "x", "y", "heading_deg", "speed_kn", "rudder_deg", "rpm", "status",
-            "dist_destination", "dist_closest_ship"]
+REQUIRED = [
+    "t",
+    "ship",
+    "x",
+    "y",
+    "heading_deg",
+    "speed_kn",
+    "rudder_deg",
+    "rpm",
+    "status",
+    "dist_destination",
+    "dist_closest_ship",
+]
 
 
 def _two_ships(max_steps: int = 400) -> Scenario:
     return Scenario(
         name="pair",
         ships=(
-            ShipSpec(id="a", preset="lifeboat", position=(0, 0), speed_kn=10, destination=(1000, 0),
-                     autopilot=True),
-            ShipSpec(id="b", preset="lifeboat", position=(0, 300), speed_kn=8, destination=(1000, 300),
-                     autopilot=True),
+            ShipSpec(
+                id="a",
+                preset="lifeboat",
+                position=(0, 0),
+                speed_kn=10,
+                destination=(1000, 0),
+                autopilot=True,
+            ),
+            ShipSpec(
+                id="b",
+                preset="lifeboat",
+                position=(0, 300),
+                speed_kn=8,
+                destination=(1000, 300),
+                autopilot=True,
+            ),
         ),
         simulation=SimulationSpec(max_steps=max_steps),
     )
@@ -94,10 +117,18 @@ def test_collision_is_an_event_and_stops_both_ships():
 def test_scheduled_orders_fire_on_time_and_on_heading_change():
     sc = Scenario(
         name="zz",
-        ships=(ShipSpec(id="a", preset="lifeboat", position=(0, 0), speed_kn=18, orders=(
-            OrderSpec(at_s=5, rudder_deg=20),
-            OrderSpec(when_heading_change_deg=20, rudder_deg=-20),
-        )),),
+        ships=(
+            ShipSpec(
+                id="a",
+                preset="lifeboat",
+                position=(0, 0),
+                speed_kn=18,
+                orders=(
+                    OrderSpec(at_s=5, rudder_deg=20),
+                    OrderSpec(when_heading_change_deg=20, rudder_deg=-20),
+                ),
+            ),
+        ),
     )
     df = simulate(sc, steps=60).to_dataframe()
     order = df["rudder_order_deg"].to_numpy()

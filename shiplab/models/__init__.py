@@ -79,7 +79,9 @@ def get_model(name: str) -> DynamicsModel:
     try:
         return _REGISTRY[name]
     except KeyError:
-        raise KeyError(f"unknown dynamics model {name!r}; registered: {sorted(_REGISTRY)}") from None
+        raise KeyError(
+            f"unknown dynamics model {name!r}; registered: {sorted(_REGISTRY)}"
+        ) from None
 
 
 def names() -> list[str]:

@@ -50,17 +50,14 @@ import numpy as np
 from numba import njit
 
 from shiplab._kernels import heading_control, move_toward, speed_control
-from shiplab.units import KNOT
 from shiplab._layout import (
     COEF0,
     DELTA,
-    STATUS,
     HEADING_INT,
     HEADING_ORDER,
     LENGTH,
     MASS,
     MAX_SUBSTEP,
-    N,
     N_MAX,
     N_MIN,
     N_ORDER,
@@ -71,14 +68,17 @@ from shiplab._layout import (
     RUDDER_RATE,
     SAILING,
     SPEED_ORDER,
-    U,
+    STATUS,
     U_MAX,
     U_MIN,
+    N,
+    R,
+    U,
+    V,
     X,
     Y,
-    R,
-    V,
 )
+from shiplab.units import KNOT
 
 KIND = 0  # compiled-model id in the fused step kernel
 KPT, DP, BD, KRD, ARD, BY = (COEF0 + k for k in range(6))
@@ -111,7 +111,7 @@ def _derivs(
 @njit(cache=True)
 def advance_ship(d: np.ndarray, tb: np.ndarray, i: int, dt: float) -> None:
     """Advance sailing ship ``i`` of the fresh array ``d`` by ``dt`` seconds (in place)."""
-    n_sub = max(1, int(math.ceil(dt / tb[MAX_SUBSTEP, i] - 1e-9)))
+    n_sub = max(1, int(math.ceil(dt / tb[MAX_SUBSTEP, i] - 1e-9)))  # noqa: RUF046
     h = dt / n_sub
     x = d[X, i]
     y = d[Y, i]
@@ -173,10 +173,10 @@ def advance_group(d: np.ndarray, tb: np.ndarray, index: np.ndarray, dt: float) -
 class ThesisModel:
     """The thesis's surge-yaw model (see the module docstring for equations, units and fixes)."""
 
-    name = "thesis"
-    kind = KIND
-    coef_names = COEF_NAMES
-    bow_fraction = 1.0 / 3.0
+    name: str = "thesis"
+    kind: int = KIND
+    coef_names: tuple[str, ...] = COEF_NAMES
+    bow_fraction: float = 1.0 / 3.0
 
     def coefficients(self, ship: Mapping[str, Any]) -> dict[str, float]:
         mass = float(ship["mass_t"]) * 1000.0
@@ -206,7 +206,9 @@ class ThesisModel:
         u_ref = max(common["u_max"], 0.1)
         c_yaw = 6.0 * coef["rudder_coef"] * coef["rudder_area_m2"] / (mass * length)
         b_y = coef["yaw_damping_per_s"]
-        rudder_drag = coef["rudder_coef"] * coef["rudder_area_m2"] * 0.62 / mass  # delta*sin(delta) at 35 deg
+        rudder_drag = (
+            coef["rudder_coef"] * coef["rudder_area_m2"] * 0.62 / mass
+        )  # delta*sin(delta) at 35 deg
         surge_rate = 2.0 * (coef["drag_coef"] + rudder_drag) * max(u_ref, abs(common["u_min"]))
         fastest = max(b_y, surge_rate, 1e-9)
         return {
@@ -216,17 +218,18 @@ class ThesisModel:
             "u_ref": u_ref,
             "k_exp": 2.0,
             "t_exp": 0.0,
-            "n_per_u": math.sqrt(coef["drag_coef"] * mass / (coef["prop_coef"] * coef["prop_diameter_m"] ** 4)),
+            "n_per_u": math.sqrt(
+                coef["drag_coef"] * mass / (coef["prop_coef"] * coef["prop_diameter_m"] ** 4)
+            ),
         }
 
     def steady_revolutions(
         self, coef: Mapping[str, float], common: Mapping[str, float], speed: float
     ) -> float:
-        n_per_u = math.sqrt(coef["drag_coef"] * common["mass"] / (coef["prop_coef"] * coef["prop_diameter_m"] ** 4))
+        n_per_u = math.sqrt(
+            coef["drag_coef"] * common["mass"] / (coef["prop_coef"] * coef["prop_diameter_m"] ** 4)
+        )
         return n_per_u * speed
 
     def advance(self, data: np.ndarray, table: np.ndarray, index: np.ndarray, dt: float) -> None:
         advance_group(data, table, index, dt)
-
-
-

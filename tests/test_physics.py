@@ -1,0 +1,284 @@
+"""The thesis model against hand calculations from its equations (shiplab/models/thesis.py).
+
+Surge:  M u' = K_pt n|n| D^4 - b_d M u|u| - F_r sin(delta)
+Yaw:    I_z r' = F_r L/2 - b_y I_z r,   F_r = K_rd A_rd u|u| delta,   I_z = M L^2 / 12
+
+Coefficients are read from the state (``ShipParams.table``) or the preset at test time, never
+hard-coded, so the tests survive a re-fit of the presets.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+import shiplab
+from shiplab import presets
+from shiplab.models import thesis
+from shiplab.scenario.schema import Scenario, ShipSpec, SimulationSpec
+from shiplab.state import C, F, ShipStatus
+
+PRESETS = ("lifeboat", "oil_tanker")
+REL_TOL_STEADY = 1e-9  # steady speed after > 30 surge time constants
+REL_TOL_MIRROR = 1e-9  # port vs starboard turn
+REL_TOL_BASELINE = 1e-9  # pure-Python baseline vs shiplab.step
+REL_TOL_DT = 0.005  # dt = 1 s vs dt = 0.05 s, 0.5 % of the distance made good
+ROUNDING = 1e-12  # slack for floating-point rounding in rate-limit checks
+TWO_PI = 2.0 * math.pi
+
+BENCH_PATH = Path(__file__).resolve().parents[1] / "benchmarks" / "bench_step.py"
+
+
+def _load_bench():
+    name = "shiplab_bench_step"
+    if name in sys.modules:
+        return sys.modules[name]
+    spec = importlib.util.spec_from_file_location(name, BENCH_PATH)
+    assert spec is not None and spec.loader is not None
+    mod = importlib.util.module_from_spec(spec)
+    sys.modules[name] = mod
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def _length(preset: str) -> float:
+    return float(presets.load(preset).ship["length_m"])
+
+
+def _scenario(name: str, ships: list[ShipSpec], dt: float = 1.0) -> Scenario:
+    return Scenario(name=name, ships=ships, simulation=SimulationSpec(dt_s=dt))
+
+
+def _one(preset: str, dt: float = 1.0, **kw) -> shiplab.SimState:
+    kw.setdefault("position", (0.0, 0.0))
+    return shiplab.make_state(_scenario("t", [ShipSpec(id="a", preset=preset, **kw)], dt))
+
+
+def _wrap_pi(a):
+    return (np.asarray(a) + math.pi) % TWO_PI - math.pi
+
+
+def _close(a, b, rel: float) -> bool:
+    a = np.asarray(a, dtype=float)
+    b = np.asarray(b, dtype=float)
+    return bool(np.all(np.abs(a - b) <= rel * np.maximum(1.0, np.maximum(np.abs(a), np.abs(b)))))
+
+
+# --- steady speed: thrust = drag -------------------------------------------------------------
+TELEGRAPH = (1.0, 0.6, 0.3, -0.2, -0.4)
+
+
+def test_steady_speed_where_thrust_equals_drag():
+    """u_ss = n sqrt(K_pt D^4 / (b_d M)) at several telegraph orders, ahead and astern."""
+    scenarios = []
+    for preset in PRESETS:
+        gap = 4.0 * _length(preset)
+        ships = [
+            ShipSpec(id=f"e{k}", preset=preset, position=(0.0, k * gap))
+            for k in range(len(TELEGRAPH))
+        ]
+        scenarios.append(_scenario(preset, ships, dt=20.0))
+    s = shiplab.make_state(scenarios)
+    tb = s.params.table
+    engine = np.tile(TELEGRAPH, len(PRESETS))
+
+    # hand calculation from the preset (revolutions) and the state's coefficients (the rest)
+    n_exp = np.empty(s.n_ships)
+    for i in range(s.n_ships):
+        ship = presets.load(PRESETS[s.scenario[i]]).ship
+        e = engine[i]
+        n_exp[i] = e * ship["rpm_max"] / 60.0 if e >= 0 else -e * ship["rpm_min"] / 60.0
+    kpt, dp, bd, mass = tb[thesis.KPT], tb[thesis.DP], tb[thesis.BD], tb[C.MASS]
+    u_ss = n_exp * np.sqrt(kpt * dp**4 / (bd * mass))
+    u_ss = np.clip(u_ss, tb[C.U_MIN], tb[C.U_MAX])
+    # surge time constant about u_ss: 1 / (2 b_d |u_ss|); run > 30 of them
+    t_end = 30.0 / np.min(2.0 * bd * np.abs(u_ss))
+    assert t_end < 60_000.0
+
+    s = shiplab.step(s, shiplab.Controls(engine=engine))
+    while s.t < t_end:
+        s = shiplab.step(s, None)
+    assert np.all(s.status == ShipStatus.SAILING)
+    np.testing.assert_allclose(s.n, n_exp, rtol=1e-12)
+    np.testing.assert_allclose(s.u, u_ss, rtol=REL_TOL_STEADY)
+    assert np.all(np.sign(s.u) == np.sign(engine))
+
+
+# --- yaw decay with the rudder amidships -----------------------------------------------------
+@pytest.mark.parametrize("preset", PRESETS)
+def test_yaw_rate_decays_exponentially(preset):
+    speed = 8.0 * 1852.0 / 3600.0
+    r0 = 0.5 * speed / _length(preset)  # a brisk turn: radius of two ship lengths
+    s = _one(preset, speed_kn=8.0).replace(r=r0)
+    tb = s.params.table[:, 0]
+    b_y = tb[thesis.BY]
+    dt = s.params.dt
+    n_sub = max(1, math.ceil(dt / tb[C.MAX_SUBSTEP] - 1e-9))
+    h = dt / n_sub
+    z = -b_y * h
+    rk4_factor = 1 + z + z**2 / 2 + z**3 / 6 + z**4 / 24  # RK4 applied to r' = -b_y r
+    for t_check in (10.0, 30.0):
+        while s.t < t_check - 1e-9:
+            s = shiplab.step(s, None)
+        exact = r0 * math.exp(-b_y * s.t)
+        # RK4 local error ~ z^5/120 per sub-step, relative; over b_y t / |z| sub-steps
+        tol = 2.0 * b_y * s.t * z**4 / 120.0 + 1e-12
+        assert s.delta[0] == 0.0
+        assert abs(s.r[0] - exact) <= tol * abs(exact), (s.r[0], exact, tol)
+        # and exactly the RK4 amplification factor
+        steps = round(s.t / dt) * n_sub
+        assert s.r[0] == pytest.approx(r0 * rk4_factor**steps, rel=1e-10)
+
+
+# --- port/starboard mirror -------------------------------------------------------------------
+@pytest.mark.parametrize("preset", PRESETS)
+def test_port_and_starboard_turns_mirror(preset):
+    starboard = _scenario("stbd", [ShipSpec(id="a", preset=preset, position=(0, 0), speed_kn=9)])
+    port = _scenario("port", [ShipSpec(id="a", preset=preset, position=(0, 0), speed_kn=9)])
+    s = shiplab.make_state([starboard, port])  # two scenarios: they overlap but never collide
+    orders = [(35, 1.0), (-20, 0.5), (10, -0.3), (0, 0.8)]
+    for rudder, engine in orders:
+        s = shiplab.step(
+            s, shiplab.Controls.from_degrees(rudder_deg=[rudder, -rudder], engine=engine)
+        )
+        for _ in range(80):
+            s = shiplab.step(s, None)
+            assert _close(s.x[0], s.x[1], REL_TOL_MIRROR)
+            assert _close(s.y[0], -s.y[1], REL_TOL_MIRROR)
+            assert _close(_wrap_pi(s.psi[0] + s.psi[1]), 0.0, REL_TOL_MIRROR)
+            assert _close(s.r[0], -s.r[1], REL_TOL_MIRROR)
+            assert _close(s.delta[0], -s.delta[1], REL_TOL_MIRROR)
+            assert _close(s.u[0], s.u[1], REL_TOL_MIRROR)
+    assert np.all(s.status == ShipStatus.SAILING)
+    assert abs(s.y[0]) > _length(preset)  # the manoeuvre went somewhere
+
+
+# --- actuator limits (hypothesis) ------------------------------------------------------------
+orders_strategy = st.lists(
+    st.tuples(
+        st.floats(-60.0, 60.0),  # rudder order [deg], also beyond the limit
+        st.floats(-1.0, 1.0),  # telegraph
+        st.integers(1, 6),  # steps held
+    ),
+    min_size=1,
+    max_size=8,
+)
+
+
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(preset=st.sampled_from(PRESETS), orders=orders_strategy, dt=st.sampled_from([0.5, 1.0, 3.0]))
+def test_rudder_and_revolutions_respect_rate_and_limit(preset, orders, dt):
+    ship = presets.load(preset).ship
+    rudder_max = math.radians(ship.get("rudder_max_deg", 35.0))
+    assert ship.get("rudder_max_deg", 35.0) == 35.0
+    rudder_rate = 2.0 * rudder_max / ship["rudder_hard_over_s"]  # hard over to hard over
+    n_max = ship["rpm_max"] / 60.0
+    n_min = ship["rpm_min"] / 60.0
+    n_rate = (n_max - n_min) / ship["engine_reversal_s"]
+    s = _one(preset, dt=dt, speed_kn=6.0)
+    for rudder_deg, engine, hold in orders:
+        s_prev = s
+        s = shiplab.step(s, shiplab.Controls.from_degrees(rudder_deg=rudder_deg, engine=engine))
+        for k in range(hold):
+            if k:
+                s_prev, s = s, shiplab.step(s, None)
+            assert abs(s.delta[0] - s_prev.delta[0]) <= rudder_rate * dt * (1 + ROUNDING) + ROUNDING
+            assert abs(s.delta[0]) <= rudder_max * (1 + ROUNDING)
+            assert abs(s.n[0] - s_prev.n[0]) <= n_rate * dt * (1 + ROUNDING) + ROUNDING
+            assert n_min * (1 + ROUNDING) <= s.n[0] <= n_max * (1 + ROUNDING)
+    # held long enough, the rudder reaches the (clipped) order exactly
+    target = min(max(math.radians(orders[-1][0]), -rudder_max), rudder_max)
+    for _ in range(math.ceil(2 * rudder_max / (rudder_rate * dt)) + 1):
+        s = shiplab.step(s, None)
+    assert s.delta[0] == pytest.approx(target, abs=ROUNDING)
+
+
+@settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(
+    preset=st.sampled_from(PRESETS),
+    orders=st.lists(
+        st.tuples(
+            st.sampled_from(["rudder", "engine", "heading", "speed", "autopilot", "rpm"]),
+            st.floats(-1.0, 1.0),
+        ),
+        min_size=1,
+        max_size=25,
+    ),
+)
+def test_values_stay_finite_for_random_orders(preset, orders):
+    ship = presets.load(preset).ship
+    length = ship["length_m"]
+    s = _one(preset, speed_kn=5.0, destination=(20 * length, 5 * length), autopilot=True)
+    for kind, v in orders:
+        if kind == "rudder":
+            c = shiplab.Controls.from_degrees(rudder_deg=35.0 * v)
+        elif kind == "engine":
+            c = shiplab.Controls(engine=v)
+        elif kind == "heading":
+            c = shiplab.Controls.from_degrees(heading_deg=360.0 * v)
+        elif kind == "speed":
+            c = shiplab.Controls.from_degrees(speed_kn=ship["speed_max_kn"] * v)
+        elif kind == "rpm":
+            c = shiplab.Controls(rpm=2.0 * ship["rpm_max"] * v)  # beyond the limits too
+        else:
+            c = shiplab.Controls(autopilot=float(v > 0))
+        s = shiplab.step(s, c)
+        for _ in range(3):
+            s = shiplab.step(s, None)
+        dyn = s.data[[F.X, F.Y, F.PSI, F.U, F.V, F.R, F.DELTA, F.N, F.HEADING_INT]]
+        assert np.all(np.isfinite(dyn))
+        assert 0.0 <= s.psi[0] < TWO_PI
+        tb = s.params.table[:, 0]
+        assert tb[C.U_MIN] <= s.u[0] <= tb[C.U_MAX]
+
+
+# --- integration accuracy --------------------------------------------------------------------
+def test_lifeboat_one_second_steps_agree_with_fine_steps():
+    """Positions after 120 s of a 35 deg turn: dt = 1 s vs dt = 0.05 s within 0.5 %."""
+    out = {}
+    for dt in (1.0, 0.05):
+        s = _one("lifeboat", dt=dt, speed_kn=10.0)
+        s = shiplab.step(s, shiplab.Controls.from_degrees(rudder_deg=35.0))
+        while s.step_index < round(120.0 / dt):
+            s = shiplab.step(s, None)
+        assert s.t == pytest.approx(120.0, abs=1e-9)
+        out[dt] = s
+    coarse, fine = out[1.0], out[0.05]
+    made_good = math.hypot(fine.x[0], fine.y[0])
+    assert made_good > 2 * _length("lifeboat")
+    err = math.hypot(coarse.x[0] - fine.x[0], coarse.y[0] - fine.y[0])
+    assert err <= REL_TOL_DT * made_good, (err, made_good)
+    assert abs(_wrap_pi(coarse.psi[0] - fine.psi[0])) <= REL_TOL_DT * math.pi
+    assert coarse.u[0] == pytest.approx(fine.u[0], rel=REL_TOL_DT)
+
+
+# --- the benchmark's baseline compares like with like ----------------------------------------
+def test_python_baseline_matches_shiplab_step():
+    bench = _load_bench()
+    ships = [
+        _scenario("a", [ShipSpec(id="a", preset="lifeboat", position=(0, 0), speed_kn=10)]),
+        _scenario("b", [ShipSpec(id="b", preset="oil_tanker", position=(0, 0), speed_kn=12)]),
+    ]
+    s = shiplab.make_state(ships)
+    b_ships, b_params = bench.baseline_from_state(s)
+    plan = [(35.0, 1.0, 60), (-35.0, 0.5, 60), (15.0, -0.5, 80), (0.0, 0.2, 50)]
+    tb = s.params.table
+    for rudder_deg, engine, hold in plan:
+        c = shiplab.Controls.from_degrees(rudder_deg=rudder_deg, engine=engine)
+        packed = c.pack(s.n_ships, tb[C.N_MAX], tb[C.N_MIN])
+        for i in range(s.n_ships):
+            bench.baseline_order(b_ships[i], b_params[i], rudder=packed[0, i], n=packed[1, i])
+        for k in range(hold):
+            s = shiplab.step(s, c if k == 0 else None)
+            bench.baseline_step(b_ships, b_params, s.params.dt)
+            got = np.array([[b[j] for j in range(7)] for b in b_ships]).T
+            want = s.data[[F.X, F.Y, F.PSI, F.U, F.R, F.DELTA, F.N]]
+            assert _close(got, want, REL_TOL_BASELINE), np.abs(got - want).max()
+    assert np.all(s.status == ShipStatus.SAILING)

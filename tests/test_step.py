@@ -1,0 +1,404 @@
+"""shiplab.step: purity, determinism, orders, time, validation, collisions, arrival, guidance."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from shapely.geometry import Polygon
+
+import shiplab
+from shiplab import presets
+from shiplab.scenario.schema import Scenario, ShipSpec, SimulationSpec
+from shiplab.state import C, F, ShipStatus, SimState
+from shiplab.units import KNOT
+
+PRESETS = ("lifeboat", "oil_tanker")
+TWO_PI = 2.0 * math.pi
+HEADING_TOL_DEG = 2.0  # heading set-point reached within a few degrees
+OVERSHOOT_TOL_DEG = 5.0  # autopilot: largest heading error after the first zero crossing
+SPEED_REL_TOL = 1e-6  # speed set-point: steady error (feed-forward + P is exact at steady state)
+
+
+def _length(preset: str) -> float:
+    return float(presets.load(preset).ship["length_m"])
+
+
+def _scenario(name: str, ships: list[ShipSpec], dt: float = 1.0) -> Scenario:
+    return Scenario(name=name, ships=ships, simulation=SimulationSpec(dt_s=dt))
+
+
+def _one(preset: str, dt: float = 1.0, **kw) -> SimState:
+    kw.setdefault("position", (0.0, 0.0))
+    return shiplab.make_state(_scenario("t", [ShipSpec(id="a", preset=preset, **kw)], dt))
+
+
+def _wrap_pi(a):
+    return (np.asarray(a) + math.pi) % TWO_PI - math.pi
+
+
+def _mixed_fleet() -> SimState:
+    """Two scenarios with turning ships, an autopilot with waypoints and a collision course."""
+    a = _scenario(
+        "a",
+        [
+            ShipSpec(id="turn", preset="lifeboat", position=(0, 0), speed_kn=10, rudder_deg=20),
+            ShipSpec(
+                id="route",
+                preset="lifeboat",
+                position=(500, 0),
+                speed_kn=12,
+                waypoints=((800, 100), (900, 400)),
+                destination=(600, 600),
+                autopilot=True,
+            ),
+            ShipSpec(id="tanker", preset="oil_tanker", position=(-3000, 0), speed_kn=8),
+        ],
+    )
+    b = _scenario(
+        "b",
+        [
+            ShipSpec(id="p", preset="lifeboat", position=(0, 0), heading_deg=0, speed_kn=8),
+            ShipSpec(id="q", preset="lifeboat", position=(200, 0), heading_deg=180, speed_kn=8),
+        ],
+    )
+    return shiplab.make_state([a, b])
+
+
+# --- purity and determinism ------------------------------------------------------------------
+def test_step_does_not_modify_its_inputs():
+    s = _mixed_fleet()
+    data_before = s.data.tobytes()
+    table_before = s.params.table.tobytes()
+    rudder = np.radians([10.0, np.nan, -5.0, 20.0, np.nan])
+    engine = np.array([0.5, np.nan, 1.0, -0.5, 0.2])
+    heading = np.array([np.nan, np.nan, np.nan, np.nan, 1.0])
+    c = shiplab.Controls(rudder=rudder, engine=engine, heading=heading)
+    copies = [rudder.copy(), engine.copy(), heading.copy()]
+    s1 = shiplab.step(s, c)
+    assert s.data.tobytes() == data_before
+    assert s.params.table.tobytes() == table_before
+    for a, b in zip([rudder, engine, heading], copies, strict=True):
+        assert a.tobytes() == b.tobytes()
+    assert s1.data is not s.data
+    assert s1.data.tobytes() != data_before
+    packed = c.pack(s.n_ships, s.params.table[C.N_MAX], s.params.table[C.N_MIN])
+    packed_before = packed.tobytes()
+    s2 = shiplab.step(s, packed)
+    assert packed.tobytes() == packed_before
+    assert s.data.tobytes() == data_before
+    assert s2.data.tobytes() == s1.data.tobytes()  # packed and Controls give the same step
+
+
+def _run(n: int) -> SimState:
+    s = _mixed_fleet()
+    for k in range(n):
+        c = None
+        if k % 50 == 0:
+            c = shiplab.Controls.from_degrees(
+                rudder_deg=[(-1) ** (k // 50) * 25.0, np.nan, 10.0, np.nan, np.nan],
+                engine=[0.7, np.nan, 0.5, np.nan, np.nan],
+            )
+        s = shiplab.step(s, c)
+    return s
+
+
+def test_step_is_deterministic():
+    a = _run(500)
+    b = _run(500)
+    assert np.array_equal(a.data, b.data, equal_nan=True)
+    assert a.data.tobytes() == b.data.tobytes()
+    assert np.isnan(a.data[F.HEADING_ORDER]).any()  # NaN rows compared too
+    assert a.t == b.t == 500.0
+    # the run exercised collisions and route progress
+    assert ShipStatus.COLLIDED in a.status.tolist()
+    assert a.waypoint[1] >= 1
+
+
+def test_none_keeps_standing_orders():
+    s = _one("lifeboat", speed_kn=10)
+    c = shiplab.Controls.from_degrees(rudder_deg=15.0, engine=0.6)
+    s1 = shiplab.step(s, c)
+    order_rudder = s1.data[F.RUDDER_ORDER, 0]
+    order_n = s1.data[F.N_ORDER, 0]
+    assert order_rudder == pytest.approx(math.radians(15.0), rel=1e-15)
+    n_max = presets.load("lifeboat").ship["rpm_max"] / 60.0
+    assert order_n == pytest.approx(0.6 * n_max, rel=1e-15)
+    s_none = s1
+    for _ in range(30):
+        s_none = shiplab.step(s_none, None)
+        assert s_none.data[F.RUDDER_ORDER, 0] == order_rudder
+        assert s_none.data[F.N_ORDER, 0] == order_n
+    assert s_none.delta[0] == pytest.approx(math.radians(15.0), abs=1e-12)
+    assert s_none.n[0] == pytest.approx(0.6 * n_max, abs=1e-12)
+    # None, empty Controls and the same orders again are all the same step
+    a = shiplab.step(s1, None)
+    b = shiplab.step(s1, shiplab.Controls())
+    c2 = shiplab.step(s1, c)
+    assert a.data.tobytes() == b.data.tobytes() == c2.data.tobytes()
+
+
+# --- time and dt -----------------------------------------------------------------------------
+def test_time_and_step_index_advance():
+    s = _one("lifeboat", speed_kn=5)
+    for k in range(1, 6):
+        s = shiplab.step(s, None)
+        assert s.t == float(k)
+        assert s.step_index == k
+    s = shiplab.step(s, None, dt=0.25)
+    assert s.t == 5.25 and s.step_index == 6
+
+
+def test_custom_dt():
+    s0 = _one("lifeboat", dt=0.5, speed_kn=10)
+    assert s0.params.dt == 0.5
+    s1 = shiplab.step(s0, None)  # the scenario's default step
+    assert s1.t == 0.5
+    u = 10 * KNOT
+    assert s1.x[0] == pytest.approx(u * 0.5, rel=1e-6)  # steady straight run: x = u t
+    s2 = shiplab.step(s0, None, dt=3.0)
+    assert s2.t == 3.0
+    assert s2.x[0] == pytest.approx(u * 3.0, rel=1e-6)
+    s3 = shiplab.step(s0, None, dt=np.float32(2.0))
+    assert s3.t == 2.0 and isinstance(s3.t, float)
+
+
+@pytest.mark.parametrize("dt", [0.0, -1.0, float("nan"), -float("inf")])
+def test_invalid_dt_raises(dt):
+    s = _one("lifeboat", speed_kn=5)
+    with pytest.raises(ValueError):
+        shiplab.step(s, None, dt=dt)
+
+
+def test_infinite_dt_raises():
+    s = _one("lifeboat", speed_kn=5)
+    with pytest.raises(ValueError):
+        shiplab.step(s, None, dt=float("inf"))
+
+
+def test_wrong_control_shapes_raise():
+    s = _mixed_fleet()  # 5 ships
+    with pytest.raises(ValueError):
+        shiplab.step(s, shiplab.Controls(rudder=[0.1, 0.2, 0.3]))
+    with pytest.raises(ValueError):
+        shiplab.step(s, shiplab.Controls(engine=np.zeros((5, 1))))
+    with pytest.raises(ValueError):
+        shiplab.step(s, np.zeros((5, 3)))
+    with pytest.raises(ValueError):
+        shiplab.step(s, np.zeros((4, 5)))
+    with pytest.raises(ValueError):
+        shiplab.step(s, shiplab.Controls(engine=1.5))  # telegraph beyond full ahead
+
+
+# --- collisions ------------------------------------------------------------------------------
+def test_overlapping_ships_of_different_scenarios_never_collide():
+    ships = [ShipSpec(id="a", preset="lifeboat", position=(0, 0), speed_kn=5)]
+    tanker = [ShipSpec(id="t", preset="oil_tanker", position=(0, 0), speed_kn=5)]
+    s = shiplab.make_state(
+        [_scenario("one", ships), _scenario("two", ships), _scenario("3", tanker)]
+    )
+    for _ in range(20):
+        s = shiplab.step(s, None)
+    assert s.status.tolist() == [ShipStatus.SAILING] * 3
+    assert np.all(s.u > 0)
+
+
+def test_overlapping_ships_of_one_scenario_collide_and_stop():
+    sc_same = _scenario(
+        "same",
+        [
+            ShipSpec(id="a", preset="lifeboat", position=(0, 0), speed_kn=5),
+            ShipSpec(id="b", preset="lifeboat", position=(3, 1), heading_deg=90, speed_kn=5),
+        ],
+    )
+    sc_other = _scenario(
+        "other", [ShipSpec(id="c", preset="lifeboat", position=(0, 0), speed_kn=5)]
+    )
+    s = shiplab.make_state([sc_same, sc_other])
+    s = shiplab.step(s, None)
+    assert s.status.tolist() == [ShipStatus.COLLIDED, ShipStatus.COLLIDED, ShipStatus.SAILING]
+    assert s.u.tolist()[:2] == [0.0, 0.0]
+    assert s.r.tolist()[:2] == [0.0, 0.0]
+    assert s.n.tolist()[:2] == [0.0, 0.0]
+    frozen = s.data[[F.X, F.Y, F.PSI], :2].copy()
+    for _ in range(5):
+        s = shiplab.step(s, shiplab.Controls.from_degrees(rudder_deg=30, engine=1.0))
+    np.testing.assert_array_equal(s.data[[F.X, F.Y, F.PSI], :2], frozen)
+    assert s.status.tolist()[:2] == [ShipStatus.COLLIDED] * 2
+    assert s.u[2] > 0
+
+
+@pytest.mark.parametrize("gap", [0.05, -0.05])
+def test_collision_at_the_hull_edge(gap):
+    """Two lifeboats abreast on parallel courses: apart by their breadth +/- a few cm."""
+    width = float(presets.load("lifeboat").ship["width_m"])
+    ships = [
+        ShipSpec(id="a", preset="lifeboat", position=(0, 0), speed_kn=6),
+        ShipSpec(id="b", preset="lifeboat", position=(0, width + gap), speed_kn=6),
+    ]
+    s = shiplab.make_state(_scenario("t", ships))
+    for _ in range(3):
+        s = shiplab.step(s, None)
+    expected = ShipStatus.SAILING if gap > 0 else ShipStatus.COLLIDED
+    assert s.status.tolist() == [expected, expected]
+
+
+def _hull(s: SimState, i: int) -> Polygon:
+    tb = s.params.table
+    length, width, bow = tb[C.LENGTH, i], tb[C.WIDTH, i], tb[C.BOW, i]
+    c, sn = math.cos(s.psi[i]), math.sin(s.psi[i])
+    fwd = np.array([c, sn])
+    stbd = np.array([-sn, c])
+    p = np.array([s.x[i], s.y[i]])
+    front, back = p + bow * fwd, p - (length - bow) * fwd
+    half = 0.5 * width * stbd
+    return Polygon([front + half, front - half, back - half, back + half])
+
+
+def test_collisions_match_a_brute_force_hull_check():
+    rng = np.random.default_rng(7)
+    scenarios = []
+    for k in range(3):
+        ships = [
+            ShipSpec(
+                id=f"s{j}",
+                preset="lifeboat",
+                position=tuple(rng.uniform(0, 150, 2)),
+                heading_deg=float(rng.uniform(0, 360)),
+                speed_kn=float(rng.uniform(0, 8)),
+            )
+            for j in range(25)
+        ]
+        scenarios.append(_scenario(f"sc{k}", ships))
+    s1 = shiplab.step(shiplab.make_state(scenarios), None)
+    hulls = [_hull(s1, i) for i in range(s1.n_ships)]
+    expected = np.zeros(s1.n_ships, dtype=bool)
+    for i in range(s1.n_ships):
+        for j in range(i + 1, s1.n_ships):
+            if s1.scenario[i] == s1.scenario[j] and hulls[i].intersects(hulls[j]):
+                expected[i] = expected[j] = True
+    assert 0 < expected.sum() < s1.n_ships  # the check is not vacuous
+    np.testing.assert_array_equal(s1.status == ShipStatus.COLLIDED, expected)
+
+
+# --- arrival and routes ----------------------------------------------------------------------
+@pytest.mark.parametrize("preset", PRESETS)
+def test_autopilot_arrives_and_stops(preset):
+    length = _length(preset)
+    dest = (20 * length, 5 * length)
+    s = _one(preset, speed_kn=10, destination=dest, autopilot=True)
+    radius = s.params.table[C.ARRIVAL_RADIUS, 0]
+    assert radius == length  # default arrival radius: one ship length
+    t_max = 3 * math.hypot(*dest) / (10 * KNOT)
+    while s.status[0] == ShipStatus.SAILING and s.t < t_max:
+        s = shiplab.step(s, None)
+    assert s.status[0] == ShipStatus.ARRIVED
+    assert math.hypot(dest[0] - s.x[0], dest[1] - s.y[0]) <= radius
+    assert s.u[0] == 0.0 and s.r[0] == 0.0 and s.n[0] == 0.0
+    assert s.done
+    frozen = s.data.copy()
+    s2 = shiplab.step(s, shiplab.Controls.from_degrees(rudder_deg=20, engine=1.0))
+    np.testing.assert_array_equal(s2.data, frozen)
+
+
+def test_waypoints_are_passed_in_order():
+    length = _length("lifeboat")
+    wps = ((30 * length, 0.0), (30 * length, 30 * length))
+    dest = (0.0, 30 * length)
+    s = _one("lifeboat", speed_kn=10, waypoints=wps, destination=dest, autopilot=True)
+    points = [*wps, dest]
+    radius = s.params.table[C.ARRIVAL_RADIUS, 0]
+    assert s.params.n_route[0] == 3
+    np.testing.assert_array_equal(s.params.route[0], np.array(points))
+    np.testing.assert_array_equal(s.params.destination[0], dest)
+    seen = [0]
+    while s.status[0] == ShipStatus.SAILING and s.t < 2000:
+        k = s.waypoint[0]
+        s = shiplab.step(s, None)
+        if s.waypoint[0] != k:
+            assert s.waypoint[0] == k + 1  # one at a time
+            # passed within the arrival radius of the point it was heading for
+            assert math.hypot(points[k][0] - s.x[0], points[k][1] - s.y[0]) <= radius
+            seen.append(int(s.waypoint[0]))
+    assert seen == [0, 1, 2]
+    assert s.status[0] == ShipStatus.ARRIVED
+    assert math.hypot(dest[0] - s.x[0], dest[1] - s.y[0]) <= radius
+
+
+def test_ship_that_misses_a_route_point_still_arrives():
+    length = _length("lifeboat")
+    wps = ((0.0, 0.0),)
+    dest = (60 * length, 0.0)  # the leg runs north along y = 0
+    s = _one("lifeboat", speed_kn=10, waypoints=wps, destination=dest, autopilot=True)
+    radius = s.params.table[C.ARRIVAL_RADIUS, 0]
+    # on the second leg, just short of its end and 5 arrival radii beside it, heading north
+    s = s.replace(x=dest[0] - length, y=5 * radius, waypoint=1)
+    s = shiplab.step(s, None)
+    assert s.waypoint[0] == 1
+    passed_abeam = False
+    t_max = s.t + 100 * length / (10 * KNOT)  # time to sail 100 lengths
+    while s.status[0] == ShipStatus.SAILING and s.t < t_max:
+        s = shiplab.step(s, None)
+        passed_abeam = passed_abeam or s.x[0] > dest[0]
+    assert passed_abeam  # it did miss the circle on its first pass
+    assert s.status[0] == ShipStatus.ARRIVED, (s.x[0], s.y[0])
+
+
+@pytest.mark.parametrize("preset", PRESETS)
+def test_autopilot_turns_onto_destination_abeam_without_oscillating(preset):
+    length = _length(preset)
+    dest = (0.0, 20 * length)  # abeam to starboard
+    s = _one(preset, speed_kn=10, destination=dest, autopilot=True)
+    errors = []
+    t_max = 4 * 20 * length / (10 * KNOT)
+    while s.status[0] == ShipStatus.SAILING and s.t < t_max:
+        s = shiplab.step(s, None)
+        dx, dy = dest[0] - s.x[0], dest[1] - s.y[0]
+        if math.hypot(dx, dy) > 3 * length:  # near the goal the bearing swings fast
+            errors.append(math.degrees(_wrap_pi(math.atan2(dy, dx) - s.psi[0])))
+    e = np.array(errors)
+    assert e[0] > 45.0  # it starts with the destination on the starboard beam
+    signs = np.sign(e[np.abs(e) > 1e-6])
+    crossings = np.flatnonzero(np.diff(signs) != 0)
+    assert len(crossings) <= 1
+    if len(crossings):
+        overshoot = np.max(np.abs(e[crossings[0] + 1 :]))
+        assert overshoot <= OVERSHOOT_TOL_DEG, overshoot
+    assert s.status[0] == ShipStatus.ARRIVED
+
+
+# --- set-point controllers -------------------------------------------------------------------
+@pytest.mark.parametrize("preset", PRESETS)
+@pytest.mark.parametrize("change_deg", [90.0, -30.0])
+def test_heading_set_point_converges(preset, change_deg):
+    length = _length(preset)
+    u0 = 10 * KNOT
+    s = _one(preset, speed_kn=10, heading_deg=20.0)
+    target = math.radians(20.0 + change_deg)
+    s = shiplab.step(s, shiplab.Controls(heading=target))
+    assert s.data[F.HEADING_ORDER, 0] == pytest.approx(target % TWO_PI)
+    wn = 0.5 * u0 / length  # design bandwidth of the heading controller [rad/s]
+    t_end = 40.0 / wn
+    late = []
+    while s.t < t_end:
+        s = shiplab.step(s, None)
+        if s.t > 0.8 * t_end:
+            late.append(abs(math.degrees(_wrap_pi(s.psi[0] - target))))
+    assert max(late) <= HEADING_TOL_DEG, max(late)
+    assert not s.autopilot[0]
+    assert s.status[0] == ShipStatus.SAILING
+
+
+@pytest.mark.parametrize("preset", PRESETS)
+@pytest.mark.parametrize("target_kn", [6.0, 12.0])
+def test_speed_set_point_converges(preset, target_kn):
+    s = _one(preset, dt=5.0, speed_kn=9)
+    target = target_kn * KNOT
+    s = shiplab.step(s, shiplab.Controls.from_degrees(speed_kn=target_kn))
+    bd = s.params.table[C.COEF0 + 2, 0]  # drag_coef (shiplab.models.thesis.COEF_NAMES[2])
+    t_end = 40.0 / (2.0 * bd * target)  # 40 open-loop surge time constants
+    while s.t < t_end:
+        s = shiplab.step(s, None)
+    assert s.u[0] == pytest.approx(target, rel=SPEED_REL_TOL)
+    assert s.data[F.SPEED_ORDER, 0] == target
