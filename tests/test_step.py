@@ -17,6 +17,7 @@ from shiplab.units import KNOT
 PRESETS = ("lifeboat", "oil_tanker")
 TWO_PI = 2.0 * math.pi
 HEADING_TOL_DEG = 2.0  # heading set-point reached within a few degrees
+HEADING_OVERSHOOT_TOL_DEG = 2.0  # heading set-point: largest overshoot past the new heading
 OVERSHOOT_TOL_DEG = 5.0  # autopilot: largest heading error after the first zero crossing
 SPEED_REL_TOL = 1e-6  # speed set-point: steady error (feed-forward + P is exact at steady state)
 
@@ -381,11 +382,15 @@ def test_heading_set_point_converges(preset, change_deg):
     wn = 0.5 * u0 / length  # design bandwidth of the heading controller [rad/s]
     t_end = 40.0 / wn
     late = []
+    overshoot = 0.0  # deg past the set-point, in the direction of the turn
     while s.t < t_end:
         s = shiplab.step(s, None)
+        err = math.degrees(_wrap_pi(s.psi[0] - target))
+        overshoot = max(overshoot, math.copysign(1.0, change_deg) * err)
         if s.t > 0.8 * t_end:
-            late.append(abs(math.degrees(_wrap_pi(s.psi[0] - target))))
+            late.append(abs(err))
     assert max(late) <= HEADING_TOL_DEG, max(late)
+    assert overshoot <= HEADING_OVERSHOOT_TOL_DEG, overshoot
     assert not s.autopilot[0]
     assert s.status[0] == ShipStatus.SAILING
 
