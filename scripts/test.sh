@@ -1,15 +1,20 @@
 #!/usr/bin/env bash
-# The whole test suite, from a fresh machine with only Python 3.11+:
-# makes .venv (or $SHIPLAB_VENV), installs shiplab with its dev extra, then runs
-# ruff (lint + format check), mypy over the typed package, pytest (tests + doctests) and the
-# notebooks (nbmake, quick mode).
+# The whole test suite, from a fresh machine with only Python 3.11+ (Debian):
+# installs Debian's chromium for the real-browser tests when it is missing (as root, or via sudo),
+# makes .venv (or $SHIPLAB_VENV), installs shiplab with every extra (torch pinned to the CPU build
+# 2.13.0 in the same pip command), then runs ruff (lint + format check), mypy over the typed
+# package, pytest (tests, doctests, browser tests) and the notebooks (nbmake, quick mode).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 VENV="${SHIPLAB_VENV:-.venv}"
 PY="${PYTHON:-python3}"
+if ! command -v chromium >/dev/null 2>&1; then
+  SUDO=""; [ "$(id -u)" = 0 ] || SUDO="sudo"
+  $SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq chromium chromium-driver >/dev/null
+fi
 [ -x "$VENV/bin/python" ] || "$PY" -m venv "$VENV"
 "$VENV/bin/python" -m pip install -q --upgrade pip
-"$VENV/bin/python" -m pip install -q -e ".[dev]"
+"$VENV/bin/python" -m pip install -q -e ".[all,dev]" "torch==2.13.0"
 echo "== ruff"
 "$VENV/bin/ruff" check .
 "$VENV/bin/ruff" format --check .

@@ -1,4 +1,5 @@
-"""Command line: ``shiplab run SCENARIO.yaml`` and ``shiplab demo``.
+"""Command line: ``shiplab run SCENARIO.yaml``, ``shiplab demo`` and the commands of
+:mod:`shiplab.commands` (each module there adds its own sub-command).
 
 Exit codes: 0 done, 2 bad input (unreadable or invalid scenario, bad arguments).
 """
@@ -11,6 +12,7 @@ import warnings
 from collections.abc import Sequence
 from importlib import resources
 from pathlib import Path
+from typing import Any
 
 __all__ = ["main", "run_scenario_file"]
 
@@ -36,7 +38,23 @@ def _parser() -> argparse.ArgumentParser:
     demo.add_argument("--out", type=Path, default=Path("shiplab-out"), help="output folder")
     demo.add_argument("--steps", type=int, default=None, help="step limit")
     demo.add_argument("--quiet", action="store_true", help="no progress bar")
+    for module in _command_modules():
+        module.add_parser(sub)
     return ap
+
+
+def _command_modules() -> list[Any]:
+    """The modules of :mod:`shiplab.commands`; each has ``add_parser(subparsers)`` (which sets
+    ``func`` on its parser: ``func(args) -> int``). They import heavy packages only when run."""
+    import importlib
+    import pkgutil
+
+    import shiplab.commands as pkg
+
+    return [
+        importlib.import_module(f"{pkg.__name__}.{m.name}")
+        for m in sorted(pkgutil.iter_modules(pkg.__path__), key=lambda m: m.name)
+    ]
 
 
 def run_scenario_file(
@@ -90,6 +108,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     warnings.showwarning = show_warning
     warnings.simplefilter("always", ScenarioWarning)
     try:
+        if getattr(args, "func", None) is not None:
+            return int(args.func(args))
         if args.command == "demo":
             with resources.as_file(resources.files("shiplab") / "data" / "demo.yaml") as demo:
                 run_scenario_file(demo, None, args.steps, args.out, progress=not args.quiet)
