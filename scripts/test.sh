@@ -22,6 +22,7 @@ echo "== mypy"
 "$VENV/bin/mypy"
 echo "== pytest"
 export SHIPLAB_QUICK=1 MPLBACKEND=Agg
+export SHIPLAB_ARTEFACTS="${SHIPLAB_ARTEFACTS:-$PWD/test-artefacts}"
 "$VENV/bin/python" -m pytest -q -p no:cacheprovider "$@"
 echo "== notebooks"
 "$VENV/bin/python" -m pytest -q -p no:cacheprovider --nbmake --nbmake-timeout=600 notebooks/

@@ -8,9 +8,10 @@ Frames and units: x north, y east [m]; headings clockwise from north; SI inside,
 knots only in scenario files, records and user interfaces (and then the name says so).
 """
 
-from shiplab import presets
+from shiplab import analysis, presets, sensors, world
 from shiplab.controls import Controls
 from shiplab.engine import make_state, step
+from shiplab.evaluation import evaluate
 from shiplab.records import load_records, save_records
 from shiplab.scenario import MapSpec, Scenario, ScenarioError, ScenarioWarning, ShipSpec
 from shiplab.scenario.builder import ScenarioBuilder
@@ -39,8 +40,10 @@ __all__ = [
     "SimState",
     "Trajectory",
     "__version__",
+    "analysis",
     "dump_scenario",
     "dump_scenarios",
+    "evaluate",
     "load_records",
     "load_scenario",
     "load_scenarios",
@@ -48,6 +51,8 @@ __all__ = [
     "parse_scenarios",
     "presets",
     "save_records",
+    "sensors",
     "simulate",
     "step",
+    "world",
 ]

@@ -16,7 +16,7 @@ from numba import njit
 
 from shiplab._kernels import begin_step, end_step
 from shiplab._layout import MODEL_KIND, SAILING, STATUS
-from shiplab.models import thesis
+from shiplab.models import mmg, nomoto, thesis
 
 __all__ = ["advance_compiled", "step_kernel"]
 
@@ -30,6 +30,10 @@ def advance_compiled(d: np.ndarray, tb: np.ndarray, dt: float) -> None:
         kind = tb[MODEL_KIND, i]
         if kind == thesis.KIND:
             thesis.advance_ship(d, tb, i, dt)
+        elif kind == mmg.KIND:
+            mmg.advance_ship(d, tb, i, dt)
+        elif kind == nomoto.KIND:
+            nomoto.advance_ship(d, tb, i, dt)
 
 
 @njit(cache=True)

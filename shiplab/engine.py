@@ -7,6 +7,9 @@
                 -> forces -> RK4 sub-step] * n_sub        (model kernel, compiled)
     wrap heading -> route progress, arrival -> hull collisions -> freeze stopped ships
                                                    (end_step, compiled)
+    hull-to-land collisions, collisions within the scenario's threshold distance
+                                                   (shiplab.world, compiled; only with land
+                                                    or a threshold)
 
 It never writes its inputs, reads no globals, clock or random state: the same inputs give
 bit-identical outputs.
@@ -46,6 +49,11 @@ def _as_list(scenarios: Scenario | Sequence[Scenario]) -> list[Scenario]:
 
 def make_state(scenarios: Scenario | Sequence[Scenario], world: object = None) -> SimState:
     """The initial state of one scenario, or of many side by side (a batch).
+
+    The land of each scenario (map image, ``land`` obstacles, GeoJSON files) is built once into a
+    :class:`~shiplab.world.World`; ``params.world`` is the batch's
+    :class:`~shiplab.world.environment.Environment` (worlds, collision thresholds, sensors).
+    ``world`` (a ``World``) replaces the land of every scenario.
 
     Ships of different scenarios never see each other: distances, collisions and arrival count
     only within a scenario (``state.scenario``).  All scenarios of a batch share one step length.
@@ -142,13 +150,16 @@ def make_params(
             dcol[F.SPEED_ORDER] = spec.target_speed_kn * KNOT
         dcol[F.AUTOPILOT] = 1.0 if spec.autopilot else 0.0
         model_names.append(model.name)
+    from shiplab.world.environment import make_environment
+
+    env = make_environment(scenarios, table[C.SCENARIO].astype(np.int64), world)
     params = ShipParams(
         ids=tuple(sp.id for _, _, sp in ships),
         scenario_names=tuple(s.name for s in scenarios),
         table=table,
         route=route,
         models=tuple(model_names),
-        world=world,
+        world=env,
         dt=float(dts.pop()),
     )
     return params, data
@@ -206,6 +217,9 @@ def step(
         for model, index in slow:
             model.advance(d, p.table, index, h)
         end_step(d, p.table, p.route)
+    env = p.world
+    if env is not None and getattr(env, "active", False):  # land, threshold (shiplab.world)
+        env.apply(d, p.table)
     return SimState._trusted(d, state.t + h, state.step_index + 1, p)
 
 

@@ -21,8 +21,15 @@ One row per ship per step.  Columns (units in the names where they are not SI):
 ``dist_closest_ship``       distance to the closest other ship of the scenario [m]
 ``bearing_closest_ship_deg`` true bearing to that ship [deg]
 ``closest_ship``            its id ("" when alone)
+``encounter_closest``       COLREG encounter with that ship (:mod:`shiplab.analysis.colreg`)
+``cpa_closest_m``           distance at the closest point of approach to it [m]
+``tcpa_closest_s``          time to that point [s] (negative: past; NaN when alone)
 ``status``                  ``sailing``, ``arrived`` or ``collided``
 ==========================  ========================================================
+
+and the world's and sensors' columns (:mod:`shiplab.sensors.records`): ``dist_land``,
+``closest_land``, ``rel_bearing_closest_ship_deg``, ``ais_n_targets``, ``ais_closest``,
+``ais_closest_m``, ``lidar_min_m``, ``lidar_min_bearing_deg``, ``camera_objects``, ``impact``.
 """
 
 from __future__ import annotations
@@ -115,8 +122,16 @@ def records_frame(
         "closest_ship": closest_id.ravel(),
         "status": np.array(STATUS_NAMES, dtype=object)[stack[:, F.STATUS].astype(np.int64)].ravel(),
     }
+    from shiplab.analysis.encounters import closest_columns
+
+    cols.update(closest_columns(stack, closest))
+    from shiplab.sensors.records import STRING_COLUMNS, sensor_columns
+
+    cols.update(sensor_columns(stack, times, steps, params, cols))
     df = pd.DataFrame(cols)
-    for name in ("scenario", "ship", "closest_ship", "status"):
+    for name in STRING_COLUMNS:
+        df[name] = df[name].astype(str)
+    for name in ("scenario", "ship", "closest_ship", "status", "encounter_closest"):
         df[name] = df[name].astype(str)
     return df
 
@@ -134,9 +149,18 @@ def save_records(df: pd.DataFrame, path: str | Path) -> Path:
     return path
 
 
-_STRING_COLUMNS: Sequence[str] = ("scenario", "ship", "closest_ship", "status")
-_INT_COLUMNS: Sequence[str] = ("step", "waypoint")
-_BOOL_COLUMNS: Sequence[str] = ("autopilot",)
+_STRING_COLUMNS: Sequence[str] = (
+    "scenario",
+    "ship",
+    "closest_ship",
+    "status",
+    "encounter_closest",
+    "closest_land",
+    "ais_closest",
+    "camera_objects",
+)
+_INT_COLUMNS: Sequence[str] = ("step", "waypoint", "ais_n_targets")
+_BOOL_COLUMNS: Sequence[str] = ("autopilot", "impact")
 
 
 def load_records(path: str | Path) -> pd.DataFrame:

@@ -49,6 +49,11 @@ class Trajectory:
     def __iter__(self) -> Iterator[SimState]:
         return iter(self.states)
 
+    def _repr_html_(self) -> str:
+        from shiplab.plots.svg import trajectory_svg
+
+        return trajectory_svg(self)
+
     @property
     def params(self) -> ShipParams:
         """The static ship parameters shared by every state."""
@@ -88,7 +93,11 @@ class Trajectory:
     @cached_property
     def events(self) -> pd.DataFrame:
         """Status changes (arrivals, collisions): ``t``, ``step``, ``scenario``, ``ship``, ``event``,
-        ``x``, ``y``, and for collisions the other ships of the scenario that collided then."""
+        ``x``, ``y``, and for collisions ``with``: what the ship hit, the ship ids and land names
+        within the scenario's collision distance of its hull (``land``: the land names alone)."""
+        from shiplab.sensors.impact import contacts
+
+        touching: dict[int, tuple[tuple[str, ...], ...]] = {}
         st = self.stack[:, F.STATUS]
         rows = []
         p = self.params
@@ -98,9 +107,18 @@ class Trajectory:
             for i in changed:
                 code = int(st[k, i])
                 others = ""
+                land = ""
                 if code == ShipStatus.COLLIDED:
-                    same = np.nonzero((scen == scen[i]) & (st[k] == code) & (st[k - 1] != code))[0]
-                    others = ",".join(p.ids[j] for j in same if j != i)
+                    if k not in touching:
+                        touching[k] = contacts(self.states[k])
+                    hit = touching[k][i]
+                    land = ",".join(h for h in hit if h not in p.ids)
+                    if not hit:  # rounding at the touch: the ships that collided in this step
+                        same = np.nonzero(
+                            (scen == scen[i]) & (st[k] == code) & (st[k - 1] != code)
+                        )[0]
+                        hit = tuple(p.ids[j] for j in same if j != i)
+                    others = ",".join(hit)
                 rows.append(
                     {
                         "t": self.times[k],
@@ -109,11 +127,12 @@ class Trajectory:
                         "ship": p.ids[i],
                         "event": STATUS_NAMES[code],
                         "with": others,
+                        "land": land,
                         "x": self.stack[k, F.X, i],
                         "y": self.stack[k, F.Y, i],
                     }
                 )
-        cols = ["t", "step", "scenario", "ship", "event", "with", "x", "y"]
+        cols = ["t", "step", "scenario", "ship", "event", "with", "land", "x", "y"]
         return pd.DataFrame(rows, columns=cols)
 
     def summary(self) -> pd.DataFrame:
@@ -156,6 +175,7 @@ def simulate(
     *,
     policy: Policy | None = None,
     progress: bool = False,
+    agents: Any = None,
 ) -> Trajectory:
     """Run ``scenario`` headless until every ship has arrived or collided, or ``steps`` steps.
 
@@ -165,6 +185,9 @@ def simulate(
         policy: optional function of the state that returns the orders of each step (e.g. an
             agent loop); ships steer by their autopilots and standing orders otherwise.
         progress: show a progress bar (tqdm).
+        agents: the agent loop (:class:`shiplab.agents.loop.AgentLoop`), or the caller's allowed
+            agents ``{name: factory or agent}`` for the ships' ``agent:`` fields (registered names
+            need nothing); ships with an agent are driven by it, the ``policy`` overrides it.
 
     Examples:
         >>> import shiplab
@@ -178,6 +201,9 @@ def simulate(
     limit = steps if steps is not None else max(s.simulation.max_steps for s in items)
     state = make_state(items)
     schedule = OrderSchedule(items, state)
+    from shiplab.agents.loop import AgentLoop
+
+    loop = agents if isinstance(agents, AgentLoop) else AgentLoop(items, agents)
     states = [state]
     bar = None
     if progress:
@@ -191,6 +217,8 @@ def simulate(
         if isinstance(orders, Controls):
             tb = state.params.table
             orders = orders.pack(state.n_ships, tb[C.N_MAX], tb[C.N_MIN])
+        if not loop.empty:
+            orders = _merge(loop(state), orders)
         if not schedule.empty:
             orders = _merge(schedule(state), orders)
         state = step(state, orders)

@@ -1,7 +1,12 @@
 """The thesis model against hand calculations from its equations (shiplab/models/thesis.py).
 
-Surge:  M u' = K_pt n|n| D^4 - b_d M u|u| - F_r sin(delta)
-Yaw:    I_z r' = F_r L/2 - b_y I_z r,   F_r = K_rd A_rd u|u| delta,   I_z = M L^2 / 12
+Surge:  M (1 + k_x) u' = K_pt tau(n) n|n| D^4 q - b_d M u|u| (c_d astern) - F_r sin(delta)
+                         + c_t M (v - r L/6) r
+Yaw:    I_z r' = F_r L/2 - b_y(u) I_z r,   F_r = K_rd A_rd u|u| delta,   I_z = M L^2 / 12,
+        b_y(u) = b_y (1 - f_u + f_u |u| / u_max)
+Sway:   v' = b_y(u) (-c_v L r - v)
+(the thesis's equations with tau = q = c_d = 1 and k_x = c_t = f_u = c_v = 0; see
+shiplab/models/thesis.py for the extensions).
 
 Coefficients are read from the state (``ShipParams.table``) or the preset at test time, never
 hard-coded, so the tests survive a re-fit of the presets.
@@ -73,10 +78,41 @@ def _close(a, b, rel: float) -> bool:
 
 # --- steady speed: thrust = drag -------------------------------------------------------------
 TELEGRAPH = (1.0, 0.6, 0.3, -0.2, -0.4)
+THESIS_ONLY = {  # the extensions switched off: the thesis's own equations
+    "surge_added_mass": 0.0,
+    "turn_drag": 0.0,
+    "yaw_damping_speed_fraction": 0.0,
+    "astern_thrust_slope": 0.0,
+    "astern_drag_factor": 1.0,
+    "pivot_shift": 0.0,
+}
+
+
+def _hand_steady_speed(preset: str, n: np.ndarray) -> tuple[np.ndarray, float]:
+    """Steady speed [m/s] at revolutions ``n`` [rev/s] from the preset's data and the model's
+    documented equations: thrust K_pt tau(n) n|n| D^4 = drag b_d M u|u| (times c_d astern), with
+    b_d = K_pt n_max^2 D^4 / (M u_max^2) and tau the telegraph table's thrust factors
+    tau_k = b_d M u_k|u_k| c_d / (K_pt n_k|n_k| D^4), linear in n between the orders, constant
+    beyond.  Also returns b_d."""
+    ship = presets.load(preset).ship
+    mp = ship["model_params"]
+    kpt, dp, mass = ship["prop_coef"], ship["prop_diameter_m"], ship["mass_t"] * 1000.0
+    n_max, u_max = ship["rpm_max"] / 60.0, ship["speed_max_kn"] * 1852.0 / 3600.0
+    bd = kpt * n_max**2 * dp**4 / (mass * u_max**2)
+    cd = mp["astern_drag_factor"]
+    k = sorted(int(key.rsplit("_", 1)[1]) for key in mp if key.startswith("telegraph_rpm_"))
+    nodes = sorted((mp[f"telegraph_rpm_{j}"] / 60.0, mp[f"telegraph_speed_kn_{j}"]) for j in k)
+    n_k = np.array([a for a, _ in nodes])
+    u_k = np.array([b for _, b in nodes]) * 1852.0 / 3600.0
+    drag_k = bd * mass * u_k * np.abs(u_k) * np.where(u_k < 0, cd, 1.0)
+    tau_k = drag_k / (kpt * n_k * np.abs(n_k) * dp**4)
+    tau = np.interp(n, n_k, tau_k)
+    u = n * np.sqrt(tau * kpt * dp**4 / (bd * mass * np.where(n < 0, cd, 1.0)))
+    return u, bd
 
 
 def test_steady_speed_where_thrust_equals_drag():
-    """u_ss = n sqrt(K_pt D^4 / (b_d M)) at several telegraph orders, ahead and astern."""
+    """u_ss from thrust = drag with the telegraph table's thrust curve, ahead and astern."""
     scenarios = []
     for preset in PRESETS:
         gap = 4.0 * _length(preset)
@@ -89,17 +125,21 @@ def test_steady_speed_where_thrust_equals_drag():
     tb = s.params.table
     engine = np.tile(TELEGRAPH, len(PRESETS))
 
-    # hand calculation from the preset (revolutions) and the state's coefficients (the rest)
     n_exp = np.empty(s.n_ships)
+    u_ss = np.empty(s.n_ships)
+    rate = np.empty(s.n_ships)
     for i in range(s.n_ships):
-        ship = presets.load(PRESETS[s.scenario[i]]).ship
+        preset = PRESETS[s.scenario[i]]
+        ship = presets.load(preset).ship
         e = engine[i]
         n_exp[i] = e * ship["rpm_max"] / 60.0 if e >= 0 else -e * ship["rpm_min"] / 60.0
-    kpt, dp, bd, mass = tb[thesis.KPT], tb[thesis.DP], tb[thesis.BD], tb[C.MASS]
-    u_ss = n_exp * np.sqrt(kpt * dp**4 / (bd * mass))
+        (u_ss[i],), bd = _hand_steady_speed(preset, np.array([n_exp[i]]))
+        # surge time constant about u_ss: (1 + k_x) / (2 b_d c_d |u_ss|)
+        mp = ship["model_params"]
+        cd = mp["astern_drag_factor"] if u_ss[i] < 0 else 1.0
+        rate[i] = 2.0 * bd * cd * abs(u_ss[i]) / (1.0 + mp["surge_added_mass"])
     u_ss = np.clip(u_ss, tb[C.U_MIN], tb[C.U_MAX])
-    # surge time constant about u_ss: 1 / (2 b_d |u_ss|); run > 30 of them
-    t_end = 30.0 / np.min(2.0 * bd * np.abs(u_ss))
+    t_end = 30.0 / np.min(rate)  # > 30 time constants
     assert t_end < 60_000.0
 
     s = shiplab.step(s, shiplab.Controls(engine=engine))
@@ -111,14 +151,53 @@ def test_steady_speed_where_thrust_equals_drag():
     assert np.all(np.sign(s.u) == np.sign(engine))
 
 
+def test_thesis_steady_speed_without_extensions():
+    """The thesis's own law u_ss = n sqrt(K_pt D^4 / (b_d M)) when the extensions are off."""
+    preset = "oil_tanker"
+    ship = presets.load(preset).ship
+    params = dict(THESIS_ONLY)  # and no telegraph table: a ship given field by field
+    fields = {k: v for k, v in ship.items() if k != "model_params"}
+    ships = [
+        ShipSpec(id=f"e{k}", position=(0.0, 1000.0 * k), model_params=params, **fields)
+        for k in range(len(TELEGRAPH))
+    ]
+    s = shiplab.make_state(_scenario("plain", ships, dt=20.0))
+    tb = s.params.table
+    n_exp = np.array(
+        [e * ship["rpm_max"] / 60.0 if e >= 0 else -e * ship["rpm_min"] / 60.0 for e in TELEGRAPH]
+    )
+    kpt, dp, bd, mass = tb[thesis.KPT], tb[thesis.DP], tb[thesis.BD], tb[C.MASS]
+    assert bd[0] == pytest.approx(
+        kpt[0]
+        * (ship["rpm_max"] / 60) ** 2
+        * dp[0] ** 4
+        / (mass[0] * (ship["speed_max_kn"] * 1852 / 3600) ** 2)
+    )
+    u_ss = np.clip(n_exp * np.sqrt(kpt * dp**4 / (bd * mass)), tb[C.U_MIN], tb[C.U_MAX])
+    t_end = 30.0 / np.min(2.0 * bd * np.abs(u_ss))
+    s = shiplab.step(s, shiplab.Controls(engine=np.array(TELEGRAPH)))
+    while s.t < t_end:
+        s = shiplab.step(s, None)
+    np.testing.assert_allclose(s.u, u_ss, rtol=REL_TOL_STEADY)
+
+
 # --- yaw decay with the rudder amidships -----------------------------------------------------
 @pytest.mark.parametrize("preset", PRESETS)
-def test_yaw_rate_decays_exponentially(preset):
+@pytest.mark.parametrize("variant", ["thesis", "speed_damping"])
+def test_yaw_rate_decays_exponentially(preset, variant):
+    """r' = -b_y(u) r at constant speed: r = r0 exp(-b_eff t), b_eff = b_y (1 - f_u + f_u u/u_max).
+
+    ``thesis``: the extensions off (b_eff = b_y); ``speed_damping``: the preset's f_u with the
+    turn drag off (which keeps the speed constant).
+    """
     speed = 8.0 * 1852.0 / 3600.0
     r0 = 0.5 * speed / _length(preset)  # a brisk turn: radius of two ship lengths
-    s = _one(preset, speed_kn=8.0).replace(r=r0)
+    params = dict(THESIS_ONLY) if variant == "thesis" else {"turn_drag": 0.0}
+    s = _one(preset, speed_kn=8.0, model_params=params).replace(r=r0)
     tb = s.params.table[:, 0]
-    b_y = tb[thesis.BY]
+    fu = tb[thesis.FU]
+    assert (fu == 0.0) == (variant == "thesis")
+    b_y = tb[thesis.BY] * (1.0 - fu + fu * speed / tb[C.U_MAX])
     dt = s.params.dt
     n_sub = max(1, math.ceil(dt / tb[C.MAX_SUBSTEP] - 1e-9))
     h = dt / n_sub
@@ -127,6 +206,7 @@ def test_yaw_rate_decays_exponentially(preset):
     for t_check in (10.0, 30.0):
         while s.t < t_check - 1e-9:
             s = shiplab.step(s, None)
+        assert s.u[0] == pytest.approx(speed, rel=1e-9)  # thrust = drag, no turn drag
         exact = r0 * math.exp(-b_y * s.t)
         # RK4 local error ~ z^5/120 per sub-step, relative; over b_y t / |z| sub-steps
         tol = 2.0 * b_y * s.t * z**4 / 120.0 + 1e-12
@@ -135,6 +215,19 @@ def test_yaw_rate_decays_exponentially(preset):
         # and exactly the RK4 amplification factor
         steps = round(s.t / dt) * n_sub
         assert s.r[0] == pytest.approx(r0 * rk4_factor**steps, rel=1e-10)
+
+
+@pytest.mark.parametrize("preset", PRESETS)
+def test_reference_point_drifts_outward_in_a_steady_turn(preset):
+    """Extension 7: in a steady turn v -> -c_v L r (the pivot lies c_v L ahead of the reference)."""
+    s = _one(preset, speed_kn=presets.load(preset).ship["speed_max_kn"])
+    s = shiplab.step(s, shiplab.Controls.from_degrees(rudder_deg=20.0))
+    t_end = 40.0 / s.params.table[thesis.BY, 0]
+    while s.t < t_end:
+        s = shiplab.step(s, None)
+    tb = s.params.table[:, 0]
+    assert s.r[0] > 0 and s.v[0] < 0  # turning to starboard, drifting to port (outward)
+    assert s.v[0] == pytest.approx(-tb[thesis.CV] * tb[C.LENGTH] * s.r[0], rel=1e-3)
 
 
 # --- port/starboard mirror -------------------------------------------------------------------
@@ -154,6 +247,7 @@ def test_port_and_starboard_turns_mirror(preset):
             assert _close(s.y[0], -s.y[1], REL_TOL_MIRROR)
             assert _close(_wrap_pi(s.psi[0] + s.psi[1]), 0.0, REL_TOL_MIRROR)
             assert _close(s.r[0], -s.r[1], REL_TOL_MIRROR)
+            assert _close(s.v[0], -s.v[1], REL_TOL_MIRROR)
             assert _close(s.delta[0], -s.delta[1], REL_TOL_MIRROR)
             assert _close(s.u[0], s.u[1], REL_TOL_MIRROR)
     assert np.all(s.status == ShipStatus.SAILING)
@@ -278,7 +372,7 @@ def test_python_baseline_matches_shiplab_step():
         for k in range(hold):
             s = shiplab.step(s, c if k == 0 else None)
             bench.baseline_step(b_ships, b_params, s.params.dt)
-            got = np.array([[b[j] for j in range(7)] for b in b_ships]).T
-            want = s.data[[F.X, F.Y, F.PSI, F.U, F.R, F.DELTA, F.N]]
+            got = np.array([[b[j] for j in (*range(7), bench.BV)] for b in b_ships]).T
+            want = s.data[[F.X, F.Y, F.PSI, F.U, F.R, F.DELTA, F.N, F.V]]
             assert _close(got, want, REL_TOL_BASELINE), np.abs(got - want).max()
     assert np.all(s.status == ShipStatus.SAILING)

@@ -1,19 +1,16 @@
-"""The shipped presets: loading, consistency with their pilot cards, and the fitted manoeuvres.
+"""The shipped presets: loading, consistency with their pilot cards, the fitting script.
 
-The fitted figures are measured here with a harness of their own (not the fitting script's);
-test_fit_script_measures_like_the_tests checks that the two agree.
+The calibrated presets' figures against their cards are tested in tests/test_pilot_cards.py.
 """
 
 from __future__ import annotations
 
-import functools
 import importlib.util
 import math
 import sys
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 import pytest
 
 import shiplab
@@ -39,94 +36,8 @@ SHIP_FIELDS = (
     "engine_reversal_s",
     "yaw_damping_per_s",
 )
-FIGURES = ("advance_m", "transfer_m", "tactical_diameter_m", "stop_time_s", "head_reach_m")
-
-# Largest |simulated / card - 1| [%] of each fitted figure.  Measured with
-# `python tools/fit_thesis_presets.py --check` on the shipped coefficients (oil tanker -5.9, +12.7,
-# -10.3, -4.2, +4.2 %; lifeboat -6.5, +12.5, -8.7, +2.7, -3.3 %) plus 0.5 percentage points for
-# floating-point and library-version noise.  The large turning errors are structural (the model
-# has no sway; see the presets' notes), not loose fitting: test_fit_is_at_its_optimum checks that
-# no other coefficients do better.
-TOLERANCE_PCT: dict[str, dict[str, float]] = {
-    "oil_tanker": {
-        "advance_m": 6.4,
-        "transfer_m": 13.3,
-        "tactical_diameter_m": 10.8,
-        "stop_time_s": 4.7,
-        "head_reach_m": 4.7,
-    },
-    "lifeboat": {
-        "advance_m": 7.0,
-        "transfer_m": 13.0,
-        "tactical_diameter_m": 9.3,
-        "stop_time_s": 3.2,
-        "head_reach_m": 3.8,
-    },
-}
-# The oil tanker's 360 deg turn (wheelhouse poster 708.6 s, not fitted) takes 506.5 s (-28.5 %):
-# a known gap of the model (too little speed loss in the turn), pinned at measured + 0.5 points.
-TANKER_360_TIME_GAP_PCT = 29.0
-# The shipped coefficients must be the optimum of the fit: a refit may lower the sum of squared
-# relative errors by at most this fraction (the lifeboat's valley is flat; its fits from other
-# starts differ by < 0.2 % in cost; rounding to 4 digits costs < 0.01 %).
-OPTIMUM_COST_SLACK = 0.005
 CARD_ROUNDING_M = 0.05  # the cards' metre values are their cable values rounded to 0.1 m
 FIT_SCRIPT = Path(__file__).resolve().parents[1] / "tools" / "fit_thesis_presets.py"
-
-
-def _wrap_pi(a: float) -> float:
-    return (a + math.pi) % (2.0 * math.pi) - math.pi
-
-
-def _first_crossing(level: float, rising: np.ndarray, values: np.ndarray) -> float:
-    k = int(np.argmax(rising >= level))
-    assert rising[k] >= level, "the run never reached the level"
-    w = (level - rising[k - 1]) / (rising[k] - rising[k - 1])
-    return float(values[k - 1] + w * (values[k] - values[k - 1]))
-
-
-@functools.cache
-def _manoeuvres(name: str) -> dict[str, float]:
-    """Turning circle (35 deg starboard) and crash stop (full astern) from full ahead, 1 s steps."""
-    speed = presets.load(name).ship["speed_max_kn"]
-    spec: dict[str, Any] = {"preset": name, "position": (0.0, 0.0), "speed_kn": speed}
-    state = shiplab.make_state(
-        [
-            Scenario(name="turn", ships=[ShipSpec(id="turn", **spec)]),
-            Scenario(name="stop", ships=[ShipSpec(id="stop", **spec)]),
-        ]
-    )
-    state = shiplab.step(
-        state, shiplab.Controls(rudder=[math.radians(35.0), np.nan], engine=[np.nan, -1.0])
-    )
-    rows = [(0.0, 0.0, 0.0, 0.0, 0.0, speed * KNOT)]  # t, turned, x, y (turn), x, u (stop)
-    turned, psi = 0.0, 0.0
-    while turned < math.pi or rows[-1][5] > 0.0:
-        turned += _wrap_pi(float(state.psi[0]) - psi)
-        psi = float(state.psi[0])
-        rows.append((state.t, turned, state.x[0], state.y[0], state.x[1], state.u[1]))
-        assert state.t < 10_000, "manoeuvre did not finish"
-        state = shiplab.step(state)
-    t, h, x, y, xs, us = (np.array(c, dtype=float) for c in zip(*rows, strict=True))
-    return {
-        "advance_m": _first_crossing(0.5 * math.pi, h, x),
-        "transfer_m": _first_crossing(0.5 * math.pi, h, y),
-        "tactical_diameter_m": _first_crossing(math.pi, h, y),
-        "stop_time_s": _first_crossing(0.0, -us, t),
-        "head_reach_m": _first_crossing(0.0, -us, xs),
-    }
-
-
-def _card_figures(name: str) -> dict[str, float]:
-    card = presets.load(name).pilot_card
-    tc, stop = card["turning_circle"], card["stopping"]["FAH_to_FAS"]
-    return {
-        "advance_m": tc["advance_m"],
-        "transfer_m": tc["transfer_m"],
-        "tactical_diameter_m": tc["tactical_diameter_m"],
-        "stop_time_s": stop["time_s"],
-        "head_reach_m": stop["head_reach_m"],
-    }
 
 
 def _fit_script() -> Any:
@@ -215,37 +126,23 @@ def test_every_preset_builds_a_state_at_steady_full_ahead(name: str) -> None:
 
 
 @pytest.mark.parametrize("name", SHIPS)
-@pytest.mark.parametrize("figure", FIGURES)
-def test_fitted_preset_reproduces_the_card(name: str, figure: str) -> None:
-    sim, card = _manoeuvres(name)[figure], _card_figures(name)[figure]
-    error_pct = 100.0 * (sim / card - 1.0)
-    assert abs(error_pct) <= TOLERANCE_PCT[name][figure], f"{figure}: {sim:.1f} vs card {card}"
+def test_thrust_curve_is_the_cards_telegraph_table(name: str) -> None:
+    p = presets.load(name)
+    params = p.ship["model_params"]
+    for k, row in enumerate(p.pilot_card["telegraph"]):
+        astern = row["speed_kn"] < 0
+        assert params[f"telegraph_speed_kn_{k}"] == row["speed_kn"], row["order"]
+        assert params[f"telegraph_rpm_{k}"] == (-abs(row["rpm"]) if astern else abs(row["rpm"]))
+    assert f"telegraph_rpm_{len(p.pilot_card['telegraph'])}" not in params
 
 
-@pytest.fixture(scope="module")
-def fit_script() -> Any:
-    return _fit_script()
-
-
-@pytest.mark.parametrize("name", SHIPS)
-def test_fit_script_measures_like_the_tests(name: str, fit_script: Any) -> None:
-    theirs = fit_script.measure(name)
-    for figure, ours in _manoeuvres(name).items():
-        assert theirs[figure] == pytest.approx(ours, rel=1e-9), figure
-
-
-def test_tanker_360_turn_gap_is_as_documented(fit_script: Any) -> None:
-    card = presets.load("oil_tanker").pilot_card["turning_circle"]["final_time_s"]
-    sim = fit_script.measure("oil_tanker")["turn_360_time_s"]
-    assert sim < card  # the model turns too fast (it keeps too much speed)
-    assert abs(100.0 * (sim / card - 1.0)) <= TANKER_360_TIME_GAP_PCT
-
-
-@pytest.mark.parametrize("name", SHIPS)
-def test_fit_is_at_its_optimum(name: str, fit_script: Any) -> None:
-    card = _card_figures(name)
-    errors = np.array([_manoeuvres(name)[k] / card[k] - 1.0 for k in FIGURES])
-    refit = fit_script.fit(name)
-    refit_errors = np.array([refit.simulated[k] / card[k] - 1.0 for k in FIGURES])
-    shipped, best = float(np.sum(errors**2)), float(np.sum(refit_errors**2))
-    assert shipped <= best * (1.0 + OPTIMUM_COST_SLACK), (refit.coefficients, shipped, best)
+def test_fit_script_writes_coefficients_keeping_comments(tmp_path: Path) -> None:
+    tool = _fit_script()
+    src = presets._data_dir() / "lifeboat.yaml"
+    (tmp_path / "lifeboat.yaml").write_text(src.read_text(encoding="utf-8"), encoding="utf-8")
+    tool.write_coefficients("lifeboat", {"rudder_coef": 123.456, "pivot_shift": 0.25}, tmp_path)
+    text = (tmp_path / "lifeboat.yaml").read_text(encoding="utf-8")
+    assert "  rudder_coef: 123.46 " in text and "# K_rd [kg/m^3], fitted" in text
+    assert "    pivot_shift: 0.25 " in text
+    with pytest.raises(ValueError, match="expected one"):
+        tool.write_coefficients("lifeboat", {"no_such_key": 1.0}, tmp_path)

@@ -379,10 +379,10 @@ def test_preset_names_are_not_paths(tmp_path: Path) -> None:
 
 
 def test_unknown_model(tmp_path: Path) -> None:
-    path = one_ship(tmp_path, "preset: lifeboat, model: mmg")
+    path = one_ship(tmp_path, "preset: lifeboat, model: warp_drive")
     with pytest.raises(ScenarioError) as exc:
         load_scenario(path)
-    assert_located(problem(exc, "unknown dynamics model 'mmg'"), path, "model")
+    assert_located(problem(exc, "unknown dynamics model 'warp_drive'"), path, "model")
 
 
 def test_unknown_agent_is_an_error_and_never_imported(tmp_path: Path) -> None:

@@ -1,31 +1,72 @@
-"""Agents: the registry of agent classes a scenario's ``agent:`` field may name.
+"""Agents: one protocol (the stable-baselines3 ``predict`` shape) and a registry of agents by name.
 
 A scenario file names an agent only by its registered name; nothing is imported because a file
 says so.  User classes join by :func:`register` in code, or through an explicit allow-list passed
-to :func:`shiplab.load_scenario` (``allowed_agents=``).  The agent protocol and the built-in
-agents grow in their own modules; this module keeps the names.
+to :func:`shiplab.load_scenario` (``allowed_agents=``) together with the factories given to
+:func:`shiplab.simulate` (``agents=``).  A ship's ``weights:`` file is read by the agent's
+``load`` (:func:`make_agent`).  Many ships can share one agent and its weights: the agent loop
+(:mod:`shiplab.agents.loop`) makes one agent per name and weights file.
+
+Built-in agents: ``keep_course``, ``autopilot``, ``random`` (seeded), ``colreg`` (rule based,
+:class:`ColregAgent`), ``velocity_obstacle`` (:class:`VelocityObstacleAgent`).
 
 Examples:
     >>> from shiplab import agents
-    >>> "keep_course" in agents.names()
+    >>> {"autopilot", "colreg", "keep_course", "random", "velocity_obstacle"} <= set(agents.names())
     True
+    >>> agent = agents.make("colreg", safe_distance_m=500.0)
+    >>> isinstance(agent, agents.Agent), agents.agent_name(agent)
+    (True, 'colreg')
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any
 
-__all__ = ["is_registered", "make", "names", "register"]
+from shiplab.agents.basic import Autopilot, KeepCourse, RandomAgent
+from shiplab.agents.colreg import ColregAgent, ColregMemory
+from shiplab.agents.protocol import Action, Agent, AgentObservation, agent_name, as_action
+from shiplab.agents.velocity_obstacle import VelocityObstacleAgent
+
+__all__ = [
+    "Action",
+    "Agent",
+    "AgentObservation",
+    "Autopilot",
+    "ColregAgent",
+    "ColregMemory",
+    "KeepCourse",
+    "RandomAgent",
+    "VelocityObstacleAgent",
+    "agent_name",
+    "as_action",
+    "is_registered",
+    "make",
+    "make_agent",
+    "names",
+    "register",
+    "unregister",
+]
 
 _REGISTRY: dict[str, Callable[..., Any]] = {}
 
 
 def register(name: str, factory: Callable[..., Any]) -> None:
-    """Register an agent factory (a class or a function returning an agent) as ``name``."""
+    """Register an agent factory (a class or a function returning an agent) as ``name``.
+
+    Raises:
+        ValueError: if the name is taken.
+    """
     if name in _REGISTRY:
         raise ValueError(f"an agent named {name!r} is already registered")
     _REGISTRY[name] = factory
+
+
+def unregister(name: str) -> None:
+    """Remove a registered agent (for tests and notebooks that register their own)."""
+    _REGISTRY.pop(name, None)
 
 
 def names() -> list[str]:
@@ -39,7 +80,7 @@ def is_registered(name: str) -> bool:
 
 
 def make(name: str, **params: Any) -> Any:
-    """A new agent of the registered kind ``name``."""
+    """A new agent of the registered kind ``name``, built with ``params``."""
     try:
         factory = _REGISTRY[name]
     except KeyError:
@@ -47,29 +88,47 @@ def make(name: str, **params: Any) -> Any:
     return factory(**params)
 
 
-class KeepCourse:
-    """Keeps the ship's standing orders (course and engine): the agent that does nothing."""
+def make_agent(
+    name: str,
+    weights: str | Path | None = None,
+    *,
+    factories: dict[str, Any] | None = None,
+    **params: Any,
+) -> Any:
+    """The agent a ship's ``agent:`` and ``weights:`` fields name.
 
-    name = "keep_course"
+    Args:
+        name: registered name, or a key of ``factories``.
+        weights: file of weights, read by the agent's ``load`` (which returns the agent to use).
+        factories: the caller's allowed agents: name -> factory (class or function) or an agent
+            object used as it is.
+        params: parameters of the factory.
 
-    def predict(
-        self,
-        observation: Any,
-        state: Any = None,
-        episode_start: Any = None,
-        deterministic: bool = False,
-    ) -> tuple[Any, Any]:
-        return None, state
-
-    def __str__(self) -> str:
-        return self.name
-
-
-class Autopilot(KeepCourse):
-    """Leaves the ship to its built-in autopilot (route following in the step kernel)."""
-
-    name = "autopilot"
+    Raises:
+        KeyError: for a name neither registered nor in ``factories``.
+        TypeError: when the result has no ``predict``, or weights are given to an agent without
+            ``load``.
+    """
+    given = (factories or {}).get(name)
+    if given is None:
+        agent = make(name, **params)
+    elif isinstance(given, Agent) and not isinstance(given, type):
+        agent = given
+    else:
+        agent = given(**params)
+    if weights is not None:
+        load = getattr(agent, "load", None)
+        if load is None:
+            raise TypeError(f"agent {name!r} has no load(path) method for weights {weights}")
+        loaded = load(str(weights))
+        agent = agent if loaded is None else loaded
+    if not isinstance(agent, Agent):
+        raise TypeError(f"agent {name!r} has no predict(observation, ...) method")
+    return agent
 
 
 register("keep_course", KeepCourse)
 register("autopilot", Autopilot)
+register("random", RandomAgent)
+register("colreg", ColregAgent)
+register("velocity_obstacle", VelocityObstacleAgent)

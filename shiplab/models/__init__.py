@@ -90,9 +90,13 @@ def names() -> list[str]:
 
 
 def _register_builtin() -> None:
+    from shiplab.models.mmg import MMGModel
+    from shiplab.models.nomoto import NomotoModel
     from shiplab.models.thesis import ThesisModel
 
     register_model("thesis", ThesisModel())
+    register_model("mmg", MMGModel())
+    register_model("nomoto", NomotoModel())
 
 
 _register_builtin()

@@ -10,7 +10,8 @@ give equal :class:`~shiplab.scenario.schema.Scenario` objects and the same error
 from __future__ import annotations
 
 import copy
-from collections.abc import Iterable, Sequence
+import os
+from collections.abc import Iterable, Mapping, Sequence
 from typing import Any, Self
 
 from shiplab.scenario.io import _emit, _parse
@@ -98,26 +99,41 @@ class ScenarioBuilder:
         self._land.append(_plain(list(points)))
         return self
 
+    def land_file(self, path: str | os.PathLike[str]) -> Self:
+        """Add the polygons of a GeoJSON file (positions ``[easting, northing]`` [m]) as land."""
+        self._land.append({"file": os.fspath(path)})
+        return self
+
     def map(
         self,
-        image: str | None = None,
+        image: str | os.PathLike[str] | None = None,
         *,
         scale: float | None = None,
         size: Sequence[int] | None = None,
         offset: Sequence[float] | None = None,
+        palette: Mapping[str, Any] | None = None,
     ) -> Self:
         """Set the map (repeated calls update it); without a call the scenario is open water.
 
         Args:
-            image: path of a map image, or None for open water.
+            image: path of a map image (relative to the working folder), or None for open water.
             scale: pixels per metre (default 0.1).
-            size: ``(width, height)`` in pixels (default ``(800, 600)``).
-            offset: ``(x, y)`` of the map's origin [m] (default ``(0, 0)``).
+            size: ``(width, height)`` in pixels (default ``(800, 600)``; an image sets its own).
+            offset: ``(x, y)`` of the map's origin, its south-west corner [m] (default ``(0, 0)``).
+            palette: land and water colours, ``{"land": [[r, g, b], ...], "water": [...],
+                "tolerance": 60}`` (any part; the rest from the default palette).
 
         Returns:
             The builder.
         """
-        given = {"image": image, "scale": scale, "size": size, "offset": offset}
+        image = os.fspath(image) if image is not None else None
+        given = {
+            "image": image,
+            "scale": scale,
+            "size": size,
+            "offset": offset,
+            "palette": dict(palette) if palette is not None else None,
+        }
         self._map = {
             **(self._map or {}),
             **_plain({k: v for k, v in given.items() if v is not None}),
@@ -130,6 +146,8 @@ class ScenarioBuilder:
         dt_s: float | None = None,
         max_steps: int | None = None,
         seed: int | None = None,
+        collision_distance_m: float | None = None,
+        land_range_m: float | None = None,
     ) -> Self:
         """Set the run settings (repeated calls update them).
 
@@ -137,11 +155,20 @@ class ScenarioBuilder:
             dt_s: simulated seconds per step [s] (default 1).
             max_steps: step limit (default 3600).
             seed: seed of every random stream (default 0).
+            collision_distance_m: hulls this close to land or each other collide [m] (default 0:
+                on touch).
+            land_range_m: range of the recorded distance to land [m] (default 2000).
 
         Returns:
             The builder.
         """
-        given = {"dt_s": dt_s, "max_steps": max_steps, "seed": seed}
+        given = {
+            "dt_s": dt_s,
+            "max_steps": max_steps,
+            "seed": seed,
+            "collision_distance_m": collision_distance_m,
+            "land_range_m": land_range_m,
+        }
         self._simulation = {
             **(self._simulation or {}),
             **_plain({k: v for k, v in given.items() if v is not None}),

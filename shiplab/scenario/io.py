@@ -48,7 +48,15 @@ from pydantic import BaseModel, ValidationError
 from shiplab import agents, presets
 from shiplab.scenario.errors import ScenarioError, ScenarioWarning
 from shiplab.scenario.resolve import resolve_ship
-from shiplab.scenario.schema import MapSpec, OrderSpec, Scenario, ShipSpec, SimulationSpec
+from shiplab.scenario.schema import (
+    MapSpec,
+    OrderSpec,
+    PaletteSpec,
+    Scenario,
+    SensorsSpec,
+    ShipSpec,
+    SimulationSpec,
+)
 
 __all__ = [
     "ROOT_KEYS",
@@ -163,6 +171,15 @@ def _model_fields(model: type[BaseModel]) -> tuple[str, ...]:
     return tuple(model.model_fields)
 
 
+def _sensor_keys(loc: Sequence[Any]) -> tuple[str, ...]:
+    """Valid keys at a location under a ship's ``sensors`` (for suggestions)."""
+    if len(loc) >= 3 and loc[1] in SensorsSpec.model_fields:
+        ann = SensorsSpec.model_fields[str(loc[1])].annotation
+        if isinstance(ann, type) and issubclass(ann, BaseModel):
+            return _model_fields(ann)
+    return _model_fields(SensorsSpec)
+
+
 def _stray_bools(raw: Mapping[str, Any], bool_fields: frozenset[str]) -> list[tuple[str, str]]:
     """Fields given ``true``/``false`` where a number is due (pydantic would read them as 1/0)."""
     out = []
@@ -232,9 +249,14 @@ class _Parser:
         source: str,
         allowed_agents: Iterable[str],
         lines: Mapping[Path_, int] | None = None,
+        base_dir: Path | None = None,
     ) -> None:
         self.data = data
         self.source = source
+        self.base_dir = base_dir if base_dir is not None else Path.cwd()
+        self.land_files: tuple[str, ...] = ()
+        self.land_file_items: tuple[int, ...] = ()
+        self.land_polygon_items: tuple[int, ...] = ()
         self.allowed = (
             frozenset([allowed_agents])
             if isinstance(allowed_agents, str)
@@ -278,6 +300,8 @@ class _Parser:
                 parts.append(f"land obstacle #{path[1] + 1}")
                 if len(path) >= 3 and isinstance(path[2], int):
                     parts.append(f"corner #{path[2] + 1}")
+                elif len(path) >= 3:
+                    parts.append(f"field {str(path[2])!r}")
             else:
                 parts.append("land root")
         elif path and path[0] in ("map", "simulation"):
@@ -311,6 +335,10 @@ class _Parser:
             keys = valid
             if len(loc) == 3 and loc[0] == "orders":
                 keys = _model_fields(OrderSpec)
+            elif loc and loc[0] == "sensors":
+                keys = _sensor_keys(loc)
+            elif loc and loc[0] == "palette":
+                keys = _model_fields(PaletteSpec)
             self.problem((*prefix, *loc), _explain(err, field, keys))
 
     # -- the file ---------------------------------------------------------------------------
@@ -334,12 +362,80 @@ class _Parser:
                     f"unknown root key {str(key)!r}" + _suggest(key, ROOT_KEYS),
                 )
         map_spec = self.section("map", MapSpec)
+        if map_spec is not None and map_spec.image is not None:
+            map_spec = self.map_image(map_spec)
         simulation = self.section("simulation", SimulationSpec)
         land = self.land(data.get("land"))
+        if map_spec is not None and land is not None:
+            self.check_world(map_spec, land)
         scenarios = self.scenarios(data, map_spec, land, simulation)
         if map_spec is not None and land is not None and "map" in data:
             self.check_land_extent(map_spec, land)
         return scenarios
+
+    def map_image(self, map_spec: MapSpec) -> MapSpec | None:
+        """The map root with its image path made absolute and its size read from the image."""
+        assert map_spec.image is not None
+        path = Path(os.path.expanduser(map_spec.image))
+        if not path.is_absolute():
+            path = self.base_dir / path
+        path = Path(os.path.normpath(path))
+        try:
+            from PIL import Image, UnidentifiedImageError
+
+            with Image.open(path) as im:
+                size = (int(im.size[0]), int(im.size[1]))
+        except FileNotFoundError:
+            self.problem(("map", "image"), f"map image {str(path)!r} not found")
+            return None
+        except (UnidentifiedImageError, OSError, ValueError) as exc:
+            self.problem(("map", "image"), f"cannot read map image {str(path)!r}: {exc}")
+            return None
+        raw = self.data.get("map") or {}
+        if "size" in raw and tuple(map_spec.size) != size:
+            self.warn(
+                None,
+                ("map", "size"),
+                f"size {list(map_spec.size)} differs from the image's {list(size)} pixels; "
+                "the image's is used",
+            )
+        return map_spec.model_copy(update={"image": str(path), "size": size})
+
+    def check_world(
+        self, map_spec: MapSpec, land: tuple[tuple[tuple[float, float], ...], ...]
+    ) -> None:
+        """Build the land once (it is cached for ``make_state``) so that bad images, palettes,
+        polygons and GeoJSON files are reported now, located."""
+        if map_spec.image is None and not self.land_files:
+            return
+        from shiplab.world.build import LandError, build_world
+
+        try:
+            world = build_world(map_spec, land, self.land_files)
+        except LandError as exc:
+            item = exc.item
+            if item and item[0] == "land_files":
+                item = ("land", self.land_file_items[item[1]], "file")
+            elif item and item[0] == "land":
+                item = ("land", self.land_polygon_items[item[1]])
+            self.problem(item, exc.message)
+            return
+        if world is None or "map" not in self.data:
+            return
+        x0, x1, y0, y1 = map_spec.extent_m
+        for k, f in zip(self.land_file_items, self.land_files, strict=True):
+            stem = Path(f).name
+            for j, name in enumerate(world.names):
+                if not name.startswith(f"{stem} #"):
+                    continue
+                bx0, by0, bx1, by1 = world.polygons[j].bounds
+                if bx0 < x0 or bx1 > x1 or by0 < y0 or by1 > y1:
+                    self.warn(
+                        None,
+                        ("land", k),
+                        f"polygon {name} reaches outside the map "
+                        f"(x {x0:g}..{x1:g} m, y {y0:g}..{y1:g} m)",
+                    )
 
     def section(self, root: str, model: type[BaseModel]) -> Any:
         raw = self.data.get(root)
@@ -364,12 +460,27 @@ class _Parser:
         if not isinstance(raw, list):
             self.problem(("land",), f"expected a list of obstacle polygons, got {_short(raw)}")
             return None
+        from shiplab.world.build import check_polygon
+
         ok = True
         polygons = []
+        files: list[str] = []
+        file_items: list[int] = []
+        polygon_items: list[int] = []
         for k, poly in enumerate(raw):
+            if isinstance(poly, Mapping):
+                path = self.land_file(k, poly)
+                if path is None:
+                    ok = False
+                else:
+                    files.append(path)
+                    file_items.append(k)
+                continue
             if not isinstance(poly, list):
                 self.problem(
-                    ("land", k), f"expected a list of corners [[x, y], ...] [m], got {_short(poly)}"
+                    ("land", k),
+                    "expected a list of corners [[x, y], ...] [m] or {file: path.geojson}, "
+                    f"got {_short(poly)}",
                 )
                 ok = False
                 continue
@@ -392,8 +503,35 @@ class _Parser:
                     f"{_short(poly)}",
                 )
                 ok = False
+            elif len(corners) == len(poly):
+                why = check_polygon(corners)
+                if why is not None:
+                    self.problem(("land", k), why)
+                    ok = False
             polygons.append(tuple(corners))
+            polygon_items.append(k)
+        self.land_files = tuple(files)
+        self.land_file_items = tuple(file_items)
+        self.land_polygon_items = tuple(polygon_items)
         return tuple(polygons) if ok else None
+
+    def land_file(self, k: int, item: Mapping[str, Any]) -> str | None:
+        """The absolute path of a ``{file: path.geojson}`` land item, or None (reported)."""
+        extra = [key for key in item if key != "file"]
+        if extra:
+            self.problem(
+                ("land", k),
+                f"unknown key {str(extra[0])!r} in a land file item; expected {{file: path.geojson}}",
+            )
+            return None
+        value = item.get("file")
+        if not isinstance(value, str) or not value:
+            self.problem(("land", k, "file"), f"expected a file path, got {_short(value)}")
+            return None
+        path = Path(os.path.expanduser(value))
+        if not path.is_absolute():
+            path = self.base_dir / path
+        return os.path.normpath(path)
 
     def check_land_extent(
         self, map_spec: MapSpec, land: tuple[tuple[tuple[float, float], ...], ...]
@@ -435,7 +573,12 @@ class _Parser:
                 continue
             try:
                 out[name] = Scenario(
-                    name=name, ships=ships, map=map_spec, land=land, simulation=simulation
+                    name=name,
+                    ships=ships,
+                    map=map_spec,
+                    land=land,
+                    land_files=self.land_files,
+                    simulation=simulation,
                 )
             except ValidationError as exc:  # e.g. an empty name
                 self.validation(("scenarios", name), exc, _model_fields(Scenario))
@@ -600,8 +743,9 @@ def _parse(
     allowed_agents: Iterable[str],
     lines: Mapping[Path_, int] | None = None,
     duplicates: Iterable[tuple[Path_, int, int]] = (),
+    base_dir: Path | None = None,
 ) -> tuple[dict[str, Scenario], list[tuple[str | None, str]]]:
-    parser = _Parser(data, source, allowed_agents, lines)
+    parser = _Parser(data, source, allowed_agents, lines, base_dir)
     scenarios = parser.run()
     for path, line, first in duplicates:
         parser.problem(
@@ -662,7 +806,8 @@ def _parse_any(
         scenarios, found = _parse(source_or_data, "<data>", allowed_agents)
         return scenarios, found, "<data>"
     data, source, lines, duplicates = _read(source_or_data)
-    scenarios, found = _parse(data, source, allowed_agents, lines, duplicates)
+    base_dir = Path(os.path.abspath(source)).parent
+    scenarios, found = _parse(data, source, allowed_agents, lines, duplicates, base_dir)
     return scenarios, found, source
 
 
@@ -810,7 +955,7 @@ def _file_data(scenarios: Sequence[Scenario]) -> dict[str, Any]:
     out = first.to_dict()
     names = {first.name}
     for sc in scenarios[1:]:
-        for part in ("map", "land", "simulation"):
+        for part in ("map", "land", "land_files", "simulation"):
             if getattr(sc, part) != getattr(first, part):
                 raise ValueError(
                     f"scenarios {first.name!r} and {sc.name!r} have different {part} roots; the "

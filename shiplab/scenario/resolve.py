@@ -44,11 +44,13 @@ def resolve_ship(
                 "preset", f"unknown preset {ship.preset!r}; available: {presets.names()}"
             ) from None
     explicit = ship.model_fields_set | {"id", "position"}
+    preset_params = dict(fields.get("model_params") or {})
     for key, value in given.items():
         if key in explicit or key not in fields:
             fields[key] = value
+    fields["model_params"] = preset_params
     if ship.model_params:
-        merged = dict(fields.get("model_params") or {})
+        merged = dict(preset_params)
         merged.update(ship.model_params)
         fields["model_params"] = merged
     missing = [f for f in MANDATORY_PHYSICS if fields.get(f) is None]

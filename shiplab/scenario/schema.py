@@ -11,14 +11,20 @@ from __future__ import annotations
 
 from typing import Annotated, Any
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
 __all__ = [
     "MANDATORY_PHYSICS",
+    "AisSpec",
+    "CameraSpec",
+    "ImpactSpec",
+    "LidarSpec",
     "MapSpec",
     "OrderSpec",
+    "PaletteSpec",
     "Point",
     "Scenario",
+    "SensorsSpec",
     "ShipSpec",
     "SimulationSpec",
 ]
@@ -79,6 +85,100 @@ class OrderSpec(_Strict):
         return self
 
 
+class _Sensor(_Strict):
+    """A sensor: on or off (thesis 5.2: a boolean flag per sensor in the configuration file)."""
+
+    enabled: bool = True
+
+
+class AisSpec(_Sensor):
+    """AIS: the other ships' position, heading and speed, as their transponders report them.
+
+    Attributes:
+        enabled: whether the ship has it (default on: thesis 5.2's default, every ship knows
+            the position and conditions of all the others).
+        range_m: reception range [m]; none = unlimited.
+        interval_s: report interval [s]; 0 = every step (a report holds until the next one).
+        noise_position_m: standard deviation of the reported position [m] (seeded).
+        noise_heading_deg: standard deviation of the reported heading [deg].
+        noise_speed_kn: standard deviation of the reported speed [kn].
+    """
+
+    range_m: Annotated[float, Field(gt=0)] | None = None
+    interval_s: Annotated[float, Field(ge=0)] = 0.0
+    noise_position_m: Annotated[float, Field(ge=0)] = 0.0
+    noise_heading_deg: Annotated[float, Field(ge=0)] = 0.0
+    noise_speed_kn: Annotated[float, Field(ge=0)] = 0.0
+
+
+class LidarSpec(_Sensor):
+    """Lidar: ``n_beams`` rays all round from the ship's reference point, each reading the
+    distance to the first land or other hull, up to ``range_m``.
+
+    Attributes:
+        enabled: whether the ship has it (default off).
+        n_beams: number of beams, evenly spaced from dead ahead clockwise.
+        range_m: beam length [m].
+        noise_m: standard deviation of each reading [m] (seeded).
+    """
+
+    enabled: bool = False
+    n_beams: Annotated[int, Field(gt=0, le=4096)] = 64
+    range_m: Annotated[float, Field(gt=0)] = 2000.0
+    noise_m: Annotated[float, Field(ge=0)] = 0.0
+
+
+class CameraSpec(_Sensor):
+    """Camera: the ships and land inside a cone ahead of the ship; land hides the ships behind it.
+
+    Attributes:
+        enabled: whether the ship has it (default off).
+        half_angle_deg: half the cone's opening [deg] either side of the heading.
+        range_m: how far the camera sees [m].
+    """
+
+    enabled: bool = False
+    half_angle_deg: Annotated[float, Field(gt=0, le=180)] = 30.0
+    range_m: Annotated[float, Field(gt=0)] = 3000.0
+
+
+class ImpactSpec(_Sensor):
+    """Impact sensor (thesis 4.3: a collision with land or another hull). Default on."""
+
+
+def _flag(value: Any) -> Any:
+    """``true``/``false`` in a file stand for the sensor with its defaults, switched on/off; a
+    mapping of settings without ``enabled`` switches the sensor on."""
+    if isinstance(value, bool):
+        return {"enabled": value}
+    if isinstance(value, dict) and "enabled" not in value:
+        return {"enabled": True, **value}
+    return value
+
+
+class SensorsSpec(_Strict):
+    """The sensors of a ship (``sensors:`` in a ship entry); each may be written as ``true`` or
+    ``false`` (its defaults, on or off) or as a mapping of its settings (which switches it on
+    unless it says ``enabled: false``).
+
+    Attributes:
+        ais: :class:`AisSpec` (on by default).
+        lidar: :class:`LidarSpec` (off by default).
+        camera: :class:`CameraSpec` (off by default).
+        impact: :class:`ImpactSpec` (on by default).
+    """
+
+    ais: AisSpec = Field(default_factory=AisSpec)
+    lidar: LidarSpec = Field(default_factory=LidarSpec)
+    camera: CameraSpec = Field(default_factory=CameraSpec)
+    impact: ImpactSpec = Field(default_factory=ImpactSpec)
+
+    @field_validator("ais", "lidar", "camera", "impact", mode="before")
+    @classmethod
+    def _bool_flag(cls, value: Any) -> Any:
+        return _flag(value)
+
+
 class ShipSpec(_Strict):
     """One ship of a scenario, as written in the file (before its preset is applied).
 
@@ -112,6 +212,7 @@ class ShipSpec(_Strict):
         yaw_damping_per_s: yaw resistance coefficient b_y [1/s]; default ``u_max / (2 L)``.
         model_params: further coefficients of the chosen model, by name.
         orders: scheduled orders (see :class:`OrderSpec`), e.g. the rudder of a turning circle.
+        sensors: the ship's sensors and their settings (see :class:`SensorsSpec`).
     """
 
     id: str = Field(min_length=1)
@@ -148,6 +249,7 @@ class ShipSpec(_Strict):
     yaw_damping_per_s: Positive | None = None
     model_params: dict[str, float] = Field(default_factory=dict)
     orders: tuple[OrderSpec, ...] = ()
+    sensors: SensorsSpec = Field(default_factory=SensorsSpec)
 
     @model_validator(mode="after")
     def _autopilot_needs_destination(self) -> ShipSpec:
@@ -156,20 +258,48 @@ class ShipSpec(_Strict):
         return self
 
 
+RGB = tuple[
+    Annotated[int, Field(ge=0, le=255)],
+    Annotated[int, Field(ge=0, le=255)],
+    Annotated[int, Field(ge=0, le=255)],
+]
+
+
+class PaletteSpec(_Strict):
+    """Which map colours are land and which water (``map: {palette: ...}``); omitted fields keep
+    the default palette's (:data:`shiplab.world.DEFAULT_PALETTE`).
+
+    Attributes:
+        land: land colours ``[[r, g, b], ...]`` (0..255).
+        water: water colours ``[[r, g, b], ...]`` (0..255).
+        tolerance: largest RGB distance from a pixel to its nearest listed colour (0..255 units).
+    """
+
+    land: tuple[RGB, ...] | None = Field(default=None, min_length=1)
+    water: tuple[RGB, ...] | None = Field(default=None, min_length=1)
+    tolerance: Annotated[float, Field(ge=0)] | None = None
+
+
 class MapSpec(_Strict):
     """The map root (thesis 4.5.1): ``size`` in pixels, metres = pixels / ``scale``.
 
+    Row 0 of the image is its north edge and column 0 its west edge; ``offset`` is the map's
+    south-west corner (see :mod:`shiplab.world.raster`).
+
     Attributes:
-        image: path of a map image (relative to the scenario file), or none for open water.
+        image: path of a map image (relative to the scenario file; stored absolute once loaded),
+            or none for open water.
         scale: pixels per metre of the image (thesis default 0.1: 800 px span 8000 m).
         size: ``[width, height]`` in pixels (taken from the image when one is given).
-        offset: ``[x, y]`` of the map's origin [m].
+        offset: ``[x, y]`` of the map's origin (south-west corner) [m].
+        palette: land and water colours of the image; default :data:`shiplab.world.DEFAULT_PALETTE`.
     """
 
     image: str | None = None
     scale: Positive = 0.1
     size: tuple[Annotated[int, Field(gt=0)], Annotated[int, Field(gt=0)]] = (800, 600)
     offset: Point = (0.0, 0.0)
+    palette: PaletteSpec | None = None
 
     @property
     def extent_m(self) -> tuple[float, float, float, float]:
@@ -187,11 +317,16 @@ class SimulationSpec(_Strict):
         dt_s: simulated seconds per step (thesis: 1 s).
         max_steps: step limit of ``simulate`` (default 3600).
         seed: seed of every random stream of the run.
+        collision_distance_m: a ship collides when its hull comes this close to land or another
+            hull [m] (thesis 4.7.1: a threshold, or 0 = on touch).
+        land_range_m: range of the recorded distance to land ``dist_land`` [m] (NaN beyond).
     """
 
     dt_s: Positive = 1.0
     max_steps: Annotated[int, Field(gt=0)] = 3600
     seed: int = 0
+    collision_distance_m: Annotated[float, Field(ge=0)] = 0.0
+    land_range_m: Positive = 2000.0
 
 
 class Scenario(_Strict):
@@ -202,6 +337,8 @@ class Scenario(_Strict):
         ships: the ships, in file order.
         map: the map root.
         land: obstacle polygons, each ``[[x, y], ...]`` with at least three corners [m].
+        land_files: GeoJSON files of land polygons (``land: [{file: coast.geojson}]``; paths
+            relative to the scenario file, stored absolute once loaded).
         simulation: run settings.
     """
 
@@ -209,6 +346,7 @@ class Scenario(_Strict):
     ships: tuple[ShipSpec, ...] = Field(min_length=1)
     map: MapSpec = Field(default_factory=MapSpec)
     land: tuple[tuple[Point, ...], ...] = ()
+    land_files: tuple[str, ...] = ()
     simulation: SimulationSpec = Field(default_factory=SimulationSpec)
 
     @model_validator(mode="after")
@@ -239,8 +377,10 @@ class Scenario(_Strict):
         m = self.map.model_dump(exclude_defaults=True, mode="json")
         if m:
             out["map"] = m
-        if self.land:
-            out["land"] = [[list(p) for p in poly] for poly in self.land]
+        if self.land or self.land_files:
+            out["land"] = [[list(p) for p in poly] for poly in self.land] + [
+                {"file": f} for f in self.land_files
+            ]
         sim = self.simulation.model_dump(exclude_defaults=True, mode="json")
         if sim:
             out["simulation"] = sim

@@ -1,6 +1,7 @@
 # Lifeboat of the thesis (Hupponen 2020): pilot card in appendix A.2, model values in table 5.1.
-# The free coefficients (prop_coef, rudder_coef, yaw_damping_per_s) are fitted by
-# tools/fit_thesis_presets.py (--write updates them); `notes` gives every source.
+# The free coefficients (prop_coef, rudder_coef, yaw_damping_per_s and the model_params of the
+# thesis model's extensions) are calibrated to the card by tools/fit_thesis_presets.py
+# (shiplab.calibration; --write updates them); `notes` gives every source.
 name: lifeboat
 description: 16 m lifeboat, 36 t, two high-speed diesels (thesis appendix A.2, table 5.1)
 ship:
@@ -11,14 +12,38 @@ ship:
   speed_min_kn: -8.8            # card: full astern; table 5.1 row 11 (-4.52 m/s)
   rudder_max_deg: 35            # card: maximum angle
   rudder_area_m2: 0.4           # table 5.1 row 3, all rudders together (not on the card)
-  rudder_coef: 429.5            # K_rd [kg/m^3], fitted (table 5.1 row 5: 0.35, units unstated)
+  rudder_coef: 471.53           # K_rd [kg/m^3], fitted (table 5.1 row 5: 0.35, units unstated)
   rudder_hard_over_s: 9.8       # card: hard over to hard over, 2 pumps; table 5.1 row 4
-  prop_coef: 206.1              # K_pt [kg/m^3], fitted (table 5.1 row 9: 0.85, units unstated)
+  prop_coef: 164.12             # K_pt [kg/m^3], fitted (table 5.1 row 9: 0.85, units unstated)
   prop_diameter_m: 0.95         # table 5.1 row 6 (not on the card)
   rpm_max: 1049.7               # card: full ahead; table 5.1 row 7
   rpm_min: -1050                # card: full astern; table 5.1 row 8
   engine_reversal_s: 4.1        # card: emergency FAH to FAS
-  yaw_damping_per_s: 0.3559     # b_y [1/s], fitted (not in the thesis)
+  yaw_damping_per_s: 0.41556    # b_y [1/s], fitted (not in the thesis)
+  model_params:                 # extensions of the thesis model (shiplab/models/thesis.py)
+    surge_added_mass: 0.05        # k_x, fixed (see notes)
+    turn_drag: 2.2287             # c_t, fitted
+    yaw_damping_speed_fraction: 0.39087 # f_u, fitted
+    astern_thrust_slope: 0        # c_a, fitted
+    astern_drag_factor: 6.274     # c_d, fitted
+    pivot_shift: 0.27392          # c_v, fitted
+    # thrust curve: the card's telegraph table (signed rpm: negative = astern thrust)
+    telegraph_rpm_0: 1049.7
+    telegraph_speed_kn_0: 18   # Full Ahead
+    telegraph_rpm_1: 882.4
+    telegraph_speed_kn_1: 13.2   # Half Ahead
+    telegraph_rpm_2: 724
+    telegraph_speed_kn_2: 10.1   # Slow Ahead
+    telegraph_rpm_3: 563.5
+    telegraph_speed_kn_3: 7.6   # Dead Slow Ahead
+    telegraph_rpm_4: -563.5
+    telegraph_speed_kn_4: -4.8   # Dead Slow Astern
+    telegraph_rpm_5: -724
+    telegraph_speed_kn_5: -6.1   # Slow Astern
+    telegraph_rpm_6: -882.5
+    telegraph_speed_kn_6: -7.4   # Half Astern
+    telegraph_rpm_7: -1050
+    telegraph_speed_kn_7: -8.8   # Full Astern
 pilot_card:
   source: thesis appendix A.2, pilot card "Life boat 2" of 22.10.2010 (full load), deep water
   cable_m: 185.2
@@ -80,25 +105,28 @@ notes: |
   rpm instead of rev/s 760 kN), so the SI coefficients were refitted.  The card gives no 360 deg
   time or final speed for this boat.
 
-  Fit (tools/fit_thesis_presets.py).  prop_coef, rudder_coef and yaw_damping_per_s minimise the
-  relative errors of advance, transfer, tactical diameter, stopping time and head reach
-  (scipy least_squares over their logarithms, 1 s steps, figures interpolated between steps,
-  position = the model's pivot point L/3 behind the bow); drag_coef is left to the model, so full
-  ahead holds 18 kn.  K_pt / rho = 0.20 is a usual open-water thrust coefficient (51 kN at full
-  ahead, close to 0.6 x 798 kW / 9.26 m/s), and 1 / b_y = 2.8 s is a Nomoto T' = 1.6.  The
-  minimum is a shallow valley along rudder_coef / yaw_damping_per_s: fits from other starts end
-  within about 2 % of these two values, their figures within 0.4 points of the errors below.
-  Achieved (simulated vs card): advance 79.7 vs 85.2 m (-6.5 %), transfer 43.8 vs 38.9 m
-  (+12.5 %), tactical diameter 81.1 vs 88.9 m (-8.7 %), stop 7.44 vs 7.25 s (+2.7 %), head reach
-  39.4 vs 40.7 m (-3.3 %).  The boat loses little speed in the turn (17.2 kn after 360 deg, in
-  31 s).
+  Calibration (tools/fit_thesis_presets.py, shiplab.calibration.calibrate).  The card's
+  telegraph table is the model's thrust curve (extension 1 of shiplab/models/thesis.py), so
+  every order's steady speed is the card's: the boat's speed falls faster than its rpm (13.2 /
+  10.1 / 7.6 kn at half / slow / dead slow ahead, where thrust proportional to rpm^2 would give
+  15.1 / 12.4 / 9.7 kn), and its astern speeds are held by astern thrust, not by the speed_min_kn
+  clip.  Least squares (scipy, bounded) then fits prop_coef, rudder_coef, yaw_damping_per_s and
+  the extensions yaw_damping_speed_fraction, turn_drag, astern_thrust_slope, astern_drag_factor
+  and pivot_shift to the turning circle (advance, transfer, tactical diameter of the midship
+  point, 35 deg starboard from 18 kn) and the crash stop (time and head reach), with weak priors
+  where the figures leave a flat valley (Nomoto T' = 1.4 for b_y; c_t = 2, f_u = 0.5, c_a = 0,
+  c_d = 1, c_v = 0).  surge_added_mass is fixed at 0.05 (a light, fine planing-type hull).
+  Values: K_pt / rho = 0.16 (48 kN at full ahead), 1 / b_y = 2.4 s, f_u = 0.39 of the yaw
+  damping proportional to speed, c_t = 2.23 (about 1 + m_y / M with m_y ~ M), c_d = 6.3 (a blunt
+  transom going astern), c_a = 0 (on its bound), c_v = 0.27 (the pivot point in a hard turn lies
+  0.06 L from the bow).
+  Achieved (simulated vs card): advance 85.19 vs 85.2 m (-0.01 %), transfer 38.91 vs 38.9 m
+  (+0.02 %), tactical diameter 88.88 vs 88.9 m (-0.02 %), stop 7.29 vs 7.25 s (+0.5 %), head
+  reach 40.44 vs 40.7 m (-0.6 %); every telegraph speed within 1e-6 %.  The boat loses speed in
+  the turn (13.9 kn after 360 deg, in 41 s; the card gives no 360 deg figures).
 
-  What the model cannot reach (see also the oil tanker's notes).  (1) Turning: without sway the
-  tactical diameter can exceed twice the transfer only through the speed lost in the turn; the
-  card's ratio is 2.29, the fit reaches 1.85.  Refitting with the track of the midship point
-  (--reference midship) gives advance, transfer and tactical diameter errors of -4.3 / +7.5 /
-  -6.1 %.  (2) Crash stop: head reach / (start speed x stopping time) is 0.57 whatever K_pt (card
-  0.61), so time and reach cannot both match.  (3) Astern: thrust is symmetric, so full astern
-  rpm would give 18 kn astern; the card's -8.8 kn is held only by the speed_min_kn clip.  Ahead,
-  steady speed is proportional to rpm, which gives 15.1 / 12.4 / 9.7 kn at the card's half /
-  slow / dead slow ahead rpm (card 13.2 / 10.1 / 7.6 kn).
+  Before the extensions (the thesis's equations alone, pivot-point track) the best fit missed by
+  -6.5 / +12.5 / -8.7 % (advance / transfer / tactical diameter) and +2.7 / -3.3 % (stop time /
+  head reach): without drift the tactical diameter cannot exceed about twice the transfer (card
+  ratio 2.29), with a single surge time scale time and reach cannot both match, and thrust
+  symmetric in rpm gives 18 kn astern.

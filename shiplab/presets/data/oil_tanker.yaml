@@ -1,6 +1,7 @@
 # Crude oil tanker of the thesis (Hupponen 2020): pilot card and wheelhouse poster in appendix A.1,
-# model values in table 5.1.  The free coefficients (prop_coef, rudder_coef, yaw_damping_per_s)
-# are fitted by tools/fit_thesis_presets.py (--write updates them); `notes` gives every source.
+# model values in table 5.1.  The free coefficients (prop_coef, rudder_coef, yaw_damping_per_s
+# and the model_params of the thesis model's extensions) are calibrated to the card by
+# tools/fit_thesis_presets.py (shiplab.calibration; --write updates them); `notes` gives sources.
 name: oil_tanker
 description: 235 m crude oil tanker, 64 830 t, slow-speed diesel (thesis appendix A.1, table 5.1)
 ship:
@@ -11,14 +12,40 @@ ship:
   speed_min_kn: -6.2            # card: -80 % telegraph (full astern); table 5.1 row 11 (-3.19 m/s)
   rudder_max_deg: 35            # card: maximum angle
   rudder_area_m2: 17.5          # table 5.1 row 3 (not on the card)
-  rudder_coef: 1504             # K_rd [kg/m^3], fitted (table 5.1 row 5: 1.1, units unstated)
+  rudder_coef: 1688.1           # K_rd [kg/m^3], fitted (table 5.1 row 5: 1.1, units unstated)
   rudder_hard_over_s: 11.8      # card: hard over to hard over, 2 pumps (table 5.1 row 4: 360 s)
-  prop_coef: 228.7              # K_pt [kg/m^3], fitted (table 5.1 row 9: 0.882, units unstated)
+  prop_coef: 351.98             # K_pt [kg/m^3], fitted (table 5.1 row 9: 0.882, units unstated)
   prop_diameter_m: 7.0          # table 5.1 row 6 (not on the card)
   rpm_max: 103.7                # card: 100 % telegraph; table 5.1 row 7
   rpm_min: -88.2                # card: -80 % telegraph (full astern); table 5.1 row 8
   engine_reversal_s: 37.2       # card: emergency FAH to FAS
-  yaw_damping_per_s: 0.02413    # b_y [1/s], fitted (not in the thesis)
+  yaw_damping_per_s: 0.029517   # b_y [1/s], fitted (not in the thesis)
+  model_params:                 # extensions of the thesis model (shiplab/models/thesis.py)
+    surge_added_mass: 0.1        # k_x, fixed (see notes)
+    turn_drag: 3.9974             # c_t, fitted
+    yaw_damping_speed_fraction: 0.56367 # f_u, fitted
+    astern_thrust_slope: 0.1529   # c_a, fitted
+    astern_drag_factor: 2.644     # c_d, fitted
+    pivot_shift: 0.16465          # c_v, fitted
+    # thrust curve: the card's telegraph table (signed rpm: negative = astern thrust)
+    telegraph_rpm_0: 103.7
+    telegraph_speed_kn_0: 15.6   # 100 %
+    telegraph_rpm_1: 86
+    telegraph_speed_kn_1: 13.2   # 80 %
+    telegraph_rpm_2: 72
+    telegraph_speed_kn_2: 11   # 60 %
+    telegraph_rpm_3: 60
+    telegraph_speed_kn_3: 9.3   # 40 %
+    telegraph_rpm_4: 40
+    telegraph_speed_kn_4: 3.1   # 20 %
+    telegraph_rpm_5: -40
+    telegraph_speed_kn_5: -1.7   # -20 %
+    telegraph_rpm_6: -61
+    telegraph_speed_kn_6: -4.3   # -40 %
+    telegraph_rpm_7: -72
+    telegraph_speed_kn_7: -5.1   # -60 %
+    telegraph_rpm_8: -88.2
+    telegraph_speed_kn_8: -6.2   # -80 %
 pilot_card:
   source: thesis appendix A.1, pilot card of 08.04.2011 (load condition 0), deep water
   cable_m: 185.2
@@ -87,31 +114,35 @@ notes: |
   ahead (with rpm instead of rev/s, 23 MN), and K_rd = 1.1 kg/m^3 a rudder force of about 0.8 kN
   for a 65 000 t ship.  The SI coefficients were therefore refitted.
 
-  Fit (tools/fit_thesis_presets.py).  prop_coef, rudder_coef and yaw_damping_per_s minimise the
-  relative errors of advance, transfer, tactical diameter, stopping time and head reach
-  (scipy least_squares over their logarithms, 1 s steps, figures interpolated between steps,
-  position = the model's pivot point L/3 behind the bow); drag_coef is left to the model, so full
-  ahead holds 15.6 kn.  The fitted values are physically plausible: K_pt / rho = 0.22 is a usual
-  open-water thrust coefficient K_T (1.64 MN at full ahead), K_rd = 1504 kg/m^3 is 0.5 rho times a
-  normal-force slope of 2.9 per radian, and 1 / b_y = 41 s is a Nomoto T' = 1.4.
-  Achieved (simulated vs card): advance 794.6 vs 844.5 m (-5.9 %), transfer 565.9 vs 501.9 m
-  (+12.7 %), tactical diameter 1088.6 vs 1213.1 m (-10.3 %), stop 340.6 vs 355.6 s (-4.2 %), head
-  reach 1242.7 vs 1192.7 m (+4.2 %).  Checks, not fitted: 360 deg in 506.5 s vs 708.6 s (-28.5 %)
-  at 13.4 kn vs 9-10 kn.
+  Calibration (tools/fit_thesis_presets.py, shiplab.calibration.calibrate).  The card's
+  telegraph table is the model's thrust curve (extension 1 of shiplab/models/thesis.py): the
+  controllable-pitch propeller runs 103.7 to 60 rpm at pitch 0.73, then 40 rpm at pitch 0.37
+  (3.1 kn), and astern at pitch -0.4 / -0.56; the thrust factor of each order (the pitch's share
+  of the thrust) holds its steady speed exactly, where thrust proportional to rpm^2 gave 12.9 /
+  10.8 / 9.0 kn at 80 / 60 / 40 % and astern speeds held only by the speed_min_kn clip.  Least
+  squares (scipy, bounded) then fits prop_coef, rudder_coef, yaw_damping_per_s and the
+  extensions yaw_damping_speed_fraction, turn_drag, astern_thrust_slope, astern_drag_factor and
+  pivot_shift to the turning circle (advance, transfer, tactical diameter of the midship point,
+  35 deg starboard from 15.6 kn), the crash stop (time, head reach) and, at a quarter weight, the
+  wheelhouse poster's 360 deg time and speed, with weak priors where the figures leave a flat
+  valley (Nomoto T' = 1.4 for b_y, the earlier thesis-only fit, which also keeps the autopilot's
+  Nomoto tuning; c_t = 2, f_u = 0.5, c_a = 0, c_d = 1, c_v = 0).  surge_added_mass is fixed at
+  0.1 (KVLCC2's m_x' / m' = 0.022 / 0.218, Yasukawa & Yoshimura 2015).  Values: K_pt / rho = 0.34
+  (2.5 MN at full ahead), K_rd = 1688 kg/m^3 (0.5 rho x a normal-force slope of 3.3 per radian),
+  1 / b_y = 34 s at full speed with f_u = 0.56 of it proportional to speed, c_t = 4.0 (the
+  centripetal term 1 + m_y / M ~ 2 plus the hull's drift drag), c_a = 0.15, c_d = 2.6 (astern
+  resistance of the full stern), c_v = 0.16 (the pivot point in a hard turn lies 0.17 L from the
+  bow).
+  Achieved (simulated vs card): advance 845.8 vs 844.5 m (+0.16 %), transfer 501.5 vs 501.9 m
+  (-0.08 %), tactical diameter 1205.6 vs 1213.1 m (-0.62 %), stop 355.7 vs 355.6 s (+0.03 %),
+  head reach 1192.6 vs 1192.7 m (-0.01 %); every telegraph speed within 1e-5 %.  Checks (poster,
+  quarter weight): 360 deg in 769.6 s vs 708.6 s (+8.6 %) at 9.96 kn vs 9 kn (+10.6 %; the
+  poster's speed may read 10 kn).
 
-  What the model cannot reach.  (1) Turning: the model has no sway, so the tracked point has no
-  drift angle and the tactical diameter can only exceed twice the transfer through the speed lost
-  in the turn (the steady radius b_y M L / (6 K_rd A u delta) grows as the ship slows).  The card's
-  ratio is 2.42; the fit reaches 1.92.  More rudder drag would raise the ratio and the 360 deg time
-  but needs a larger b_y to keep the circle, which cuts the advance: fitting the poster's 360 deg
-  time and speed as well gives advance -27 %, transfer +11 %, tactical diameter -2 %, 360 deg time
-  +4 %, speed 10.3 kn, stop -3 %, head reach +6 %.  Refitting with the track of the midship point
-  (L/6 behind the pivot point; the IMO definitions use it; --reference midship) gives advance,
-  transfer and tactical diameter errors of -3.3 / +7.4 / -6.1 %.  (2) Crash stop: with drag_coef
-  tied to K_pt the surge equation has a single time scale, and head reach / (start speed x stopping
-  time) is 0.455 whatever K_pt (card 0.418), so time and reach cannot both match (-4.2 / +4.2 %).
-  (3) Astern: thrust is symmetric, so full astern rpm would give 13.3 kn astern; the card's -6.2 kn
-  is held only by the speed_min_kn clip.  Ahead, steady speed is proportional to rpm: 12.9 / 10.8 /
-  9.0 kn at the card's 80 / 60 / 40 % rpm (card 13.2 / 11.0 / 9.3 kn).  The thesis itself
-  reports 850 m advance, 500 m transfer, 1180 m tactical diameter, 708 s for the circle, and a
-  stop of 377 s at 1193 m.
+  Before the extensions (the thesis's equations alone, pivot-point track) the best fit missed by
+  -5.9 / +12.7 / -10.3 % (advance / transfer / tactical diameter) and -4.2 / +4.2 % (stop time /
+  head reach), and the 360 deg turn took 506.5 s at 13.4 kn: without drift the tactical diameter
+  cannot exceed about twice the transfer (card ratio 2.42), too little speed is lost in the turn,
+  and with one surge time scale head reach / (speed x time) is 0.455 whatever K_pt (card 0.418).
+  The thesis itself reports 850 m advance, 500 m transfer, 1180 m tactical diameter, 708 s for
+  the circle, and a stop of 377 s at 1193 m.

@@ -1,0 +1,258 @@
+"""Benchmark of the world: building it, land distances and collisions per step, the lidar.
+
+Prints, in one run:
+
+* world building (map image -> polygons -> World with its index) for 800 x 600 and
+  8000 x 6000 pixel archipelago maps, split into the raster part
+  (:func:`shiplab.world.raster.load_map_image`) and the World part (union, segments, grid,
+  hierarchy);
+* per-step cost of the exact land checks for 1, 10, 100 and 1 000 ships near a coastline of
+  10 000 vertices (ships 0 to 500 m off a wavy coast, random headings, lifeboats and tankers):
+  the collision test (touch or within 10 m), the distance to land up to 500 m, and both, against
+  shapely's STRtree queries ship by ship (the same exact numbers);
+* a 64-beam lidar for 10 ships;
+* ``shiplab.step`` for 100 ships in open water and along that coast.
+
+Targets (issue 4): the full check for 1 000 ships under 2 ms per step; the 8000 x 6000 map under
+2 s.
+
+Usage::
+
+    python benchmarks/bench_world.py            # full run
+    python benchmarks/bench_world.py --quick    # short timings, small map only
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+import tempfile
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+import shapely
+
+import shiplab
+from shiplab.geometry import hull_corners
+from shiplab.scenario.schema import MapSpec, Scenario, ShipSpec
+from shiplab.sensors import lidar
+from shiplab.state import C, F
+from shiplab.world import _land
+from shiplab.world.build import build_world
+from shiplab.world.world import World
+
+COAST_VERTICES = 10_000
+OFFSHORE_M = 500.0
+THRESHOLD_M = 10.0
+SIZES = (1, 10, 100, 1000)
+TARGET_FULL_1000_MS = 2.0
+TARGET_MAP_S = 2.0
+
+
+def best_time(fn: Callable[[], object], min_time: float, repeats: int = 3) -> float:
+    """Best seconds per call of ``fn`` over ``repeats`` runs of at least ``min_time`` s."""
+    fn()
+    best = math.inf
+    for _ in range(repeats):
+        n = 0
+        t0 = time.perf_counter()
+        while True:
+            fn()
+            n += 1
+            el = time.perf_counter() - t0
+            if el >= min_time:
+                break
+        best = min(best, el / n)
+    return best
+
+
+def coast(n_vertices: int = COAST_VERTICES) -> shapely.Polygon:
+    """Land south of a wavy coastline along y (x north): 20 km of coast, ``n_vertices`` corners."""
+    y = np.linspace(0.0, 20_000.0, n_vertices - 2)
+    x = 300.0 * np.sin(y / 900.0) + 80.0 * np.sin(y / 97.0) + 15.0 * np.sin(y / 11.0)
+    ring = np.column_stack([x, y])
+    ring = np.vstack([ring, [[-3000.0, 20_000.0], [-3000.0, 0.0]]])
+    return shapely.Polygon(ring)
+
+
+def ships_near(poly: shapely.Polygon, n: int, rng: np.random.Generator) -> np.ndarray:
+    """``(F.COUNT, n)`` states of ships 0..OFFSHORE_M off the coast (never on land)."""
+    y = rng.uniform(500.0, 19_500.0, n)
+    x_coast = 300.0 * np.sin(y / 900.0) + 80.0 * np.sin(y / 97.0) + 15.0 * np.sin(y / 11.0)
+    d = np.zeros((F.COUNT, n))
+    d[F.X] = x_coast + rng.uniform(130.0, 130.0 + OFFSHORE_M, n)
+    d[F.Y] = y
+    d[F.PSI] = rng.uniform(0.0, 2.0 * np.pi, n)
+    return d
+
+
+def table_for(n: int, rng: np.random.Generator) -> np.ndarray:
+    tb = np.zeros((C.COUNT, n))
+    length = rng.choice([16.0, 235.0], n)
+    tb[C.LENGTH] = length
+    tb[C.WIDTH] = length / 6.0
+    tb[C.BOW] = length / 3.0
+    return tb
+
+
+def bench_maps(sizes: list[tuple[int, int]], min_time: float) -> None:
+    from PIL import Image
+
+    from shiplab.world.raster import load_map_image, make_archipelago_image
+
+    t0 = time.perf_counter()
+    World.from_polygons([[(0, 0), (0, 10), (10, 10)]])  # loads the compiled kernels once
+    print(
+        f"\nloading the compiled world kernels (once per process): {time.perf_counter() - t0:.3f} s"
+    )
+    print("world building from a map image (archipelago, default palette, 1 px = 1 m)")
+    print(f"{'pixels':>12} | {'raster s':>9} {'World s':>8} {'total s':>8} | polygons segments")
+    with tempfile.TemporaryDirectory() as tmp:
+        for w, h in sizes:
+            path = Path(tmp) / f"map_{w}x{h}.png"
+            Image.fromarray(make_archipelago_image(w, h, seed=1)).save(path)
+            spec = MapSpec(image=str(path), scale=1.0, size=(w, h))
+            t0 = time.perf_counter()
+            polys = load_map_image(path, 1.0)
+            t1 = time.perf_counter()
+            world = World.from_polygons(polys, [f"map land #{k + 1}" for k in range(len(polys))])
+            t2 = time.perf_counter()
+            total = t2 - t0
+            print(
+                f"{w:>5} x {h:<5} | {t1 - t0:>9.3f} {t2 - t1:>8.3f} {total:>8.3f} | "
+                f"{len(polys):>8} {len(world.segs):>9}"
+            )
+            if w * h >= 8000 * 6000:
+                ok = total < TARGET_MAP_S
+                print(
+                    f"target 8000 x 6000 map < {TARGET_MAP_S:g} s: {total:.2f} s -> {'MET' if ok else 'MISSED'}"
+                )
+            del spec
+    _ = min_time
+
+
+def bench_checks(min_time: float) -> None:
+    rng = np.random.default_rng(0)
+    poly = coast()
+    t0 = time.perf_counter()
+    world = World.from_polygons([poly], ["coast"])
+    t_build = time.perf_counter() - t0
+    print(
+        f"\nland checks near a coastline of {len(shapely.get_coordinates(poly)) - 1} vertices "
+        f"(World built in {t_build * 1e3:.0f} ms; {len(world.segs)} segments); ships 130..630 m "
+        f"off the coast line, threshold {THRESHOLD_M:g} m, range {OFFSHORE_M:g} m"
+    )
+    print(
+        f"{'ships':>6} | {'collision':>10} {'distance':>10} {'full':>10} {'per ship':>9} | "
+        f"{'shapely full':>12} {'per ship':>9} | speed-up"
+    )
+    grid = world._grid_args()
+    results = {}
+    for n in SIZES:
+        d0 = ships_near(poly, n, rng)
+        tb = table_for(n, rng)
+        index = np.arange(n, dtype=np.int64)
+        thr = np.full(n, THRESHOLD_M)
+        limit = np.full(n, OFFSHORE_M)
+
+        def collide(
+            d0: np.ndarray = d0,
+            tb: np.ndarray = tb,
+            index: np.ndarray = index,
+            thr: np.ndarray = thr,
+        ) -> None:
+            d = d0.copy()
+            _land.land_collisions(d, tb, index, thr, *grid)
+
+        def corners(d0: np.ndarray = d0, tb: np.ndarray = tb) -> np.ndarray:
+            return hull_corners(d0[F.X], d0[F.Y], d0[F.PSI], tb[C.LENGTH], tb[C.WIDTH], tb[C.BOW])
+
+        def distance(limit: np.ndarray = limit) -> None:
+            _land.hull_land_distance(np.ascontiguousarray(corners()), limit, *grid)
+
+        def full() -> None:
+            collide()
+            distance()
+
+        polys_ref = shapely.polygons(corners())
+
+        def shapely_full() -> None:
+            hulls = shapely.polygons(corners())
+            for hp in hulls:  # ship by ship, as the thesis's simulator queried its rtree
+                world.tree.query_nearest(hp, max_distance=OFFSHORE_M, return_distance=True)
+
+        got = world.hull_distance(corners(), OFFSHORE_M)
+        ref = shapely.distance(polys_ref, poly)
+        ref = np.where(ref <= OFFSHORE_M, ref, np.nan)
+        ok = np.array_equal(np.isnan(got), np.isnan(ref)) and np.nanmax(np.abs(got - ref)) < 1e-6
+        if not ok:
+            raise RuntimeError("compiled distances differ from shapely's")
+        tc = best_time(collide, min_time)
+        td = best_time(distance, min_time)
+        tf = best_time(full, min_time)
+        ts = best_time(shapely_full, min_time, repeats=1 if n >= 1000 else 3)
+        results[n] = tf
+        print(
+            f"{n:>6} | {tc * 1e3:>8.3f}ms {td * 1e3:>8.3f}ms {tf * 1e3:>8.3f}ms {tf / n * 1e6:>7.2f}us"
+            f" | {ts * 1e3:>10.3f}ms {ts / n * 1e6:>7.2f}us | {ts / tf:>6.1f}x"
+        )
+    v = results[1000] * 1e3
+    print(
+        f"target full check for 1000 ships < {TARGET_FULL_1000_MS:g} ms/step: {v:.3f} ms -> "
+        f"{'MET' if v < TARGET_FULL_1000_MS else 'MISSED'}"
+    )
+
+    # 64-beam lidar for 10 ships along the coast, and whole steps
+    n = 10
+    d0 = ships_near(poly, n, rng)
+    ships = [
+        ShipSpec(
+            id=f"s{k}", preset="lifeboat", position=(float(d0[F.X, k]), float(d0[F.Y, k])),
+            heading_deg=float(np.degrees(d0[F.PSI, k])), speed_kn=5.0,
+            sensors={"lidar": {"n_beams": 64, "range_m": 1000.0}},  # type: ignore[arg-type]
+        )
+        for k in range(n)
+    ]  # fmt: skip
+    sc = Scenario(name="lidar", ships=ships)
+    state = shiplab.make_state(sc, world=world)
+    t_l = best_time(lambda: lidar(state), min_time)
+    print(f"\n64-beam lidar (1000 m) for 10 ships along the coast: {t_l * 1e3:.3f} ms per reading")
+
+    for label, w in (("open water", None), ("along the coast", world)):
+        d0 = ships_near(poly, 100, rng)
+        ships = [
+            ShipSpec(
+                id=f"s{k}", preset="lifeboat", position=(float(d0[F.X, k]), float(d0[F.Y, k])),
+                heading_deg=float(np.degrees(d0[F.PSI, k])), speed_kn=5.0,
+            )
+            for k in range(100)
+        ]  # fmt: skip
+        st = shiplab.make_state(Scenario(name="fleet", ships=ships), world=w)
+        holder = [st]
+
+        def advance(holder: list = holder) -> None:
+            holder[0] = shiplab.step(holder[0])
+
+        t_s = best_time(advance, min_time)
+        print(f"shiplab.step, 100 lifeboats, {label}: {t_s * 1e6:.1f} us per step")
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--quick", action="store_true", help="short timings and the small map only")
+    args = ap.parse_args(argv)
+    min_time = 0.05 if args.quick else 0.3
+    print(f"shiplab {shiplab.__version__}, numpy {np.__version__}, shapely {shapely.__version__}, "
+          f"python {sys.version.split()[0]}")  # fmt: skip
+    sizes = [(800, 600)] if args.quick else [(800, 600), (8000, 6000)]
+    bench_maps(sizes, min_time)
+    bench_checks(min_time)
+    _ = build_world
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,112 @@
+"""The simplest agents: keep course and speed, follow the autopilot, act at random (seeded)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from shiplab._layout import C, F
+from shiplab.agents.protocol import Action, AgentObservation
+
+__all__ = ["Autopilot", "KeepCourse", "RandomAgent"]
+
+
+class _Scripted:
+    """Shared parts of the scripted agents: a readable name and a no-op ``load``."""
+
+    name = "scripted"
+    observes = "state"
+
+    def load(self, path: str | Path) -> Any:
+        """Scripted agents have no weights; a weights file is accepted and ignored."""
+        return self
+
+    def __str__(self) -> str:
+        return self.name
+
+
+class KeepCourse(_Scripted):
+    """Keeps the heading and speed the ship had when it was first observed (autopilot off).
+
+    Its memory is the held ``(heading [rad], speed [m/s])``.
+    """
+
+    name = "keep_course"
+
+    def predict(
+        self,
+        observation: AgentObservation,
+        state: Any = None,
+        episode_start: Any = None,
+        deterministic: bool = False,
+    ) -> tuple[Action | None, Any]:
+        if state is not None and not (episode_start is not None and np.any(episode_start)):
+            return None, state
+        s, i = observation.state, observation.index
+        held = (float(s.data[F.PSI, i]), float(s.data[F.U, i]))
+        return Action(heading=held[0], speed=held[1]), held
+
+
+class Autopilot(_Scripted):
+    """Leaves the ship to its route autopilot (switching it on at the first call)."""
+
+    name = "autopilot"
+
+    def predict(
+        self,
+        observation: AgentObservation,
+        state: Any = None,
+        episode_start: Any = None,
+        deterministic: bool = False,
+    ) -> tuple[Action | None, Any]:
+        s, i = observation.state, observation.index
+        if s.params.table[C.N_ROUTE, i] > 0 and s.data[F.AUTOPILOT, i] == 0.0:
+            return Action(autopilot=True), state
+        return None, state
+
+
+@dataclass(frozen=True, kw_only=True)
+class RandomAgent(_Scripted):
+    """Random rudder and telegraph orders, held for ``hold_s`` seconds; seeded and stateless.
+
+    The generator of each decision is ``default_rng((seed, step_index, ship index))``, so a run
+    is reproduced exactly from its seed and any state can be re-stepped.
+
+    Attributes:
+        seed: the seed.
+        hold_s: seconds between decisions.
+        engine_min: lowest telegraph drawn (in [-1, 1]).
+    """
+
+    name: str = "random"
+    observes: str = "state"
+    seed: int = 0
+    hold_s: float = 30.0
+    engine_min: float = 0.2
+
+    def load(self, path: str | Path) -> RandomAgent:
+        """A copy seeded by the integer written in the file."""
+        return replace(self, seed=int(Path(path).read_text().strip()))
+
+    def predict(
+        self,
+        observation: AgentObservation,
+        state: Any = None,
+        episode_start: Any = None,
+        deterministic: bool = False,
+    ) -> tuple[Action | None, Any]:
+        s, i = observation.state, observation.index
+        every = max(1, round(self.hold_s / s.params.dt))
+        if s.step_index % every:
+            return None, state
+        rng = np.random.default_rng((self.seed, s.step_index, i))
+        rudder_max = float(s.params.table[C.RUDDER_MAX, i])
+        rudder = float(rng.uniform(-rudder_max, rudder_max))
+        engine = float(rng.uniform(self.engine_min, 1.0))
+        return Action(rudder=rudder, engine=engine), state
+
+    def __str__(self) -> str:
+        return self.name

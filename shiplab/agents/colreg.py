@@ -1,0 +1,315 @@
+"""A rule-based COLREG agent: acts on the encounter type, uses CPA/TCPA to decide when to act and
+when to resume its route.
+
+Each step the agent predicts its own track if it steered for its route point (the closed loop of
+the heading controller, :mod:`shiplab.agents._geometry`) against the other ships' straight tracks.
+A ship whose predicted distance falls below ``margin * safe distance`` within the horizon is a
+threat; its encounter type is fixed when it first becomes one (Rule 13(d): later bearing changes do
+not change the situation) from the relative bearings (:func:`shiplab.analysis.classify`):
+
+- head-on (Rule 14), crossing give-way (Rule 15) and overtaking (Rule 13): keep out of the way at
+  once, by the smallest alteration to starboard (5 deg steps) whose predicted passing distance
+  clears the margin; in a crossing the alteration must not take the ship across the other's bow;
+- crossing stand-on and overtaken (Rule 17): keep course and speed, until the time to the closest
+  point falls below the stand-on limit while the other has not kept clear; then alter to starboard
+  (never to port for a ship on the port side, Rule 17(c));
+- when the only threats are an overtaking or an overtaken ship, alterations to port are
+  considered too (Rule 13 allows either side), at an extra cost of ``port_penalty_deg``;
+- no rule situation (a risk of collision nonetheless): alter to starboard if the other is forward of
+  the beam, else stand on.
+
+Among the alterations that clear, the cheapest is taken: its size plus ``clear_weight_deg`` per
+``L / u`` until the route would be clear again (so that a stand-on ship does not run alongside
+the other for ever).  An alteration is held while it stays clear; the agent hands back to the route autopilot once the
+route itself is clear with a larger margin (``resume_margin``).  Times scale with ``L / u`` (own
+length over own speed) and the safe distance with the longer ship's length, so the same
+parameters serve a 16 m lifeboat and a 235 m tanker.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import asdict, dataclass, field, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from shiplab._layout import C, F
+from shiplab.agents._geometry import Scene, predict_tracks, route_heading, track_distances
+from shiplab.agents.protocol import Action, AgentObservation
+from shiplab.analysis.colreg import (
+    ColregSectors,
+    Encounter,
+    classify,
+    relative_bearing,
+    wrap_pi,
+)
+from shiplab.analysis.cpa import cpa_tcpa
+from shiplab.state import ShipStatus
+
+__all__ = ["ColregAgent", "ColregMemory"]
+
+_NONE = int(Encounter.NONE)
+_HEAD_ON = int(Encounter.HEAD_ON)
+_CROSS_GIVE = int(Encounter.CROSSING_GIVE_WAY)
+_OVERTAKING = int(Encounter.OVERTAKING)
+_OVERTAKEN = int(Encounter.OVERTAKEN)
+_STRAIGHT = math.radians(10.0)  # on the route: heading within this of the route heading
+_N_TIMES = 97  # samples of the predicted tracks over the horizon
+
+
+@dataclass(frozen=True)
+class ColregMemory:
+    """The agent's memory for one ship, returned as ``state`` by :meth:`ColregAgent.predict`.
+
+    Attributes:
+        roles: ``((ship index, Encounter code), ...)`` the encounters in progress.
+        heading: the held avoidance heading [rad], or None while on the route.
+        course: the course kept by a ship without a route [rad].
+    """
+
+    roles: tuple[tuple[int, int], ...] = ()
+    heading: float | None = None
+    course: float | None = None
+
+
+@dataclass(frozen=True, kw_only=True)
+class ColregAgent:
+    """Rule-based collision avoidance under COLREG Rules 13 to 17.
+
+    Attributes:
+        safe_distance_m: passing distance to keep [m] (between reference points); None: ``safe_lengths``
+            times the longer ship's length.
+        safe_lengths: the default safe distance in ship lengths.
+        margin: plan alterations for ``margin * safe distance`` (covers prediction errors).
+        resume_margin: resume the route when it clears ``resume_margin * safe distance``.
+        horizon_lengths: look-ahead horizon in units of ``L / u`` [s].
+        stand_on_lengths: a stand-on ship acts when the TCPA falls below this many ``L / u``.
+        max_alteration_deg: largest alteration to starboard considered [deg].
+        step_deg: alteration step [deg].
+        decide_lengths: time between decisions in units of ``L / u`` (at least one step).
+        clear_weight_deg: cost of each ``L / u`` until the route is clear again, in degrees of
+            alteration.
+        port_penalty_deg: extra cost of an alteration to port [deg] (only overtaking and
+            overtaken ships consider one).
+        sectors: COLREG sector limits of the classification.
+    """
+
+    name: str = "colreg"
+    observes: str = "state"
+    safe_distance_m: float | None = None
+    safe_lengths: float = 2.0
+    margin: float = 1.5
+    resume_margin: float = 1.7
+    horizon_lengths: float = 25.0
+    stand_on_lengths: float = 12.0
+    max_alteration_deg: float = 150.0
+    step_deg: float = 5.0
+    decide_lengths: float = 0.1
+    clear_weight_deg: float = 3.0
+    port_penalty_deg: float = 15.0
+    sectors: ColregSectors = field(default_factory=ColregSectors)
+
+    # --- thesis 4.6.2: weights from a file, a readable name -----------------------------------
+    def load(self, path: str | Path) -> ColregAgent:
+        """A copy with the parameters of a JSON file (its keys are this class's fields)."""
+        data = json.loads(Path(path).read_text())
+        if "sectors" in data:
+            data["sectors"] = ColregSectors(**data["sectors"])
+        return replace(self, **data)
+
+    def save(self, path: str | Path) -> Path:
+        """Write the parameters as JSON (read back by :meth:`load`)."""
+        path = Path(path)
+        data = asdict(self)
+        data.pop("observes")
+        path.write_text(json.dumps(data, indent=2))
+        return path
+
+    def __str__(self) -> str:
+        return self.name
+
+    # --- the decision ---------------------------------------------------------------------------
+    def safe_distance(self, sc: Scene) -> np.ndarray:
+        """``(n_t,)`` the distance to keep from each other ship [m]."""
+        if self.safe_distance_m is not None:
+            return np.full(sc.others.size, float(self.safe_distance_m))
+        return self.safe_lengths * np.maximum(sc.length, sc.t_length)
+
+    def predict(
+        self,
+        observation: AgentObservation,
+        state: ColregMemory | None = None,
+        episode_start: Any = None,
+        deterministic: bool = False,
+    ) -> tuple[Action | None, ColregMemory]:
+        """The orders for the observed ship and the updated memory."""
+        start = _is_start(episode_start) or not isinstance(state, ColregMemory)
+        mem = ColregMemory() if start or state is None else state
+        s = observation.state
+        i = observation.index
+        d = s.data
+        if d[F.STATUS, i] != ShipStatus.SAILING:
+            return None, mem
+        tb = s.params.table
+        l_over_u = float(tb[C.LENGTH, i]) / max(float(d[F.U, i]), 0.1)
+        every = max(1, round(self.decide_lengths * l_over_u / s.params.dt))
+        if not start and s.step_index % every:
+            return None, mem  # between decisions the standing orders hold
+        goal = route_heading(s, i)
+        if goal is None:
+            course = mem.course if mem.course is not None else float(d[F.PSI, i])
+            mem = replace(mem, course=course)
+            goal = course
+        sc = Scene(s, i)
+        if sc.others.size == 0:
+            mem = replace(mem, roles=(), heading=None)
+            return self._resume(s, i, mem), mem
+        horizon = min(max(self.horizon_lengths * l_over_u, 60.0), 3600.0)
+        safe = self.safe_distance(sc)
+        held = mem.heading is not None
+        need = (self.resume_margin if held else self.margin) * safe
+        rel_p = sc.t_pos - sc.pos
+        dcpa, tcpa = cpa_tcpa(rel_p, sc.t_vel - sc.vel)
+        dist = np.hypot(rel_p[:, 0], rel_p[:, 1])
+        roles = dict(mem.roles)
+        # fast path: on the route, nobody near or closing within the horizon
+        quiet = (dcpa > 2.0 * need) | (tcpa < 0.0) | (tcpa > horizon)
+        if not held and not roles and abs(float(wrap_pi(sc.psi - goal))) < _STRAIGHT:
+            if bool(np.all(quiet & (dist > 2.0 * need))):
+                return self._resume(s, i, mem), mem
+        times = np.linspace(0.0, horizon, _N_TIMES)
+        # predicted passing distances if the ship steered for its route (or held course)
+        route_d = track_distances(sc, predict_tracks(sc, np.array([goal]), times), times)[0]
+        threat = route_d.min(axis=1) < need
+        for k, j in enumerate(sc.others.tolist()):  # forget encounters that are over
+            if j in roles and not threat[k] and tcpa[k] <= 0.0:
+                del roles[j]
+        if not threat.any():
+            mem = replace(mem, roles=tuple(sorted(roles.items())), heading=None)
+            return self._resume(s, i, mem), mem
+        new = [k for k, j in enumerate(sc.others.tolist()) if threat[k] and j not in roles]
+        if new:
+            beta = relative_bearing(rel_p, sc.psi)
+            kinds = classify(beta, relative_bearing(-rel_p, sc.t_psi), self.sectors)
+            abaft = math.radians(self.sectors.abaft_beam_deg)
+            for k in new:
+                kind = int(kinds[k])
+                if kind == _NONE:  # risk of collision without a rule situation (Rules 2, 8)
+                    kind = _CROSS_GIVE if abs(beta[k]) < abaft else _OVERTAKEN
+                roles[int(sc.others[k])] = kind
+        mem = replace(mem, roles=tuple(sorted(roles.items())))
+        role = np.array([roles.get(j, _NONE) for j in sc.others.tolist()])
+        give_way = threat & ((role == _HEAD_ON) | (role == _CROSS_GIVE) | (role == _OVERTAKING))
+        stand_on = threat & ~give_way
+        t_stand = self.stand_on_lengths * l_over_u
+        must_act = bool(give_way.any()) or bool(np.any(stand_on & (tcpa < t_stand)))
+        if not must_act and not held:
+            return self._resume(s, i, mem), mem  # Rule 17(a)(i): keep course and speed
+        heading = self._alteration(sc, goal, mem.heading, times, safe, give_way, role, threat)
+        mem = replace(mem, heading=heading)
+        return self._steer(s, i, heading), mem
+
+    def _alteration(
+        self,
+        sc: Scene,
+        goal: float,
+        held: float | None,
+        times: np.ndarray,
+        safe: np.ndarray,
+        give_way: np.ndarray,
+        role: np.ndarray,
+        threat: np.ndarray,
+    ) -> float:
+        """The heading to steer [rad]: the held one while it stays clear, else the cheapest
+        alteration to starboard of the route heading that clears every ship by the margin.
+
+        The cost of an alteration is its size [deg] plus ``clear_weight_deg`` per ``L / u`` of
+        the predicted time until the ship could turn back to its route and pass clear (so that
+        a stand-on ship does not run alongside the other for ever)."""
+        n_alt = int(self.max_alteration_deg // self.step_deg)
+        delta = self.step_deg * np.arange(1, n_alt + 1)
+        r_threat = role[threat]
+        if r_threat.size and np.all((r_threat == _OVERTAKEN) | (r_threat == _OVERTAKING)):
+            # Rule 13 lets an overtaking ship pass either side, and Rule 17(c) binds crossings
+            # only: an overtaken ship may also turn away to port from one on its starboard quarter
+            delta = np.concatenate([delta, -self.step_deg * np.arange(1, n_alt // 2 + 1)])
+        cand = goal + np.radians(delta)
+        if held is not None:
+            cand = np.concatenate([[held], cand])
+            delta = np.concatenate([[0.0], delta])
+        tracks = predict_tracks(sc, cand, times)
+        dist = track_distances(sc, tracks, times)  # (m, n_t, n_times)
+        ok = np.all(dist.min(axis=2) >= self.margin * safe, axis=1)
+        crossing = give_way & (role == _CROSS_GIVE)
+        if crossing.any():
+            ok &= ~_crosses_ahead(sc, tracks, times, crossing)
+        if held is not None and ok[0]:
+            return float(held)
+        if ok.any():
+            clear = _clear_time(sc, tracks, times, goal, self.margin * safe)
+            cost = np.abs(delta) + self.clear_weight_deg * clear * sc.u / sc.length
+            cost = cost + self.port_penalty_deg * (delta < 0.0)
+            cost = np.where(ok, cost, np.inf)
+            return float(cand[int(np.argmin(cost))] % (2 * math.pi))
+        score = (dist.min(axis=2) / safe).min(axis=1)
+        return float(cand[int(np.argmax(score))] % (2 * math.pi))
+
+    @staticmethod
+    def _resume(s: Any, i: int, mem: ColregMemory) -> Action | None:
+        """Back on the route: switch the autopilot on (or hold course without a route)."""
+        if mem.course is not None:
+            return ColregAgent._steer(s, i, mem.course)
+        if s.data[F.AUTOPILOT, i] == 0.0:
+            return Action(autopilot=True)
+        return None
+
+    @staticmethod
+    def _steer(s: Any, i: int, heading: float) -> Action | None:
+        """A heading order, unless it is the standing one."""
+        order = s.data[F.HEADING_ORDER, i]
+        if s.data[F.AUTOPILOT, i] == 0.0 and not math.isnan(order):
+            if abs(float(wrap_pi(order - heading))) < 1e-9:
+                return None
+        return Action(heading=heading)
+
+
+def _is_start(episode_start: Any) -> bool:
+    return bool(np.any(episode_start)) if episode_start is not None else False
+
+
+def _crosses_ahead(
+    sc: Scene, tracks: np.ndarray, times: np.ndarray, which: np.ndarray
+) -> np.ndarray:
+    """``(n_cand,)`` whether a predicted track crosses the bow of any ship flagged in ``which``."""
+    out = np.zeros(tracks.shape[0], dtype=bool)
+    for k in np.nonzero(which)[0]:
+        h = np.array([math.cos(sc.t_psi[k]), math.sin(sc.t_psi[k])])
+        n = np.array([-h[1], h[0]])  # to the target's starboard
+        rel = tracks - (sc.t_pos[k] + sc.t_vel[k] * times[:, None])  # (m, n_times, 2)
+        along = rel @ h
+        cross = rel @ n
+        side0 = np.sign(cross[:, :1])
+        flipped = np.sign(cross) != side0
+        out |= np.any(flipped & (along > 0.0), axis=1)
+    return out
+
+
+def _clear_time(
+    sc: Scene, tracks: np.ndarray, times: np.ndarray, goal: float, need: np.ndarray
+) -> np.ndarray:
+    """``(n_cand,)`` the first predicted time [s] at which a ship on each track could steer the
+    route heading ``goal`` again and pass every other ship by ``need`` [m] (straight lines)."""
+    k = np.arange(0, times.size, 8)
+    tau = times[k]
+    pos = tracks[:, k, :]  # (m, K, 2)
+    v_r = sc.u * np.array([math.cos(goal), math.sin(goal)])
+    t_pos = sc.t_pos[None, None, :, :] + sc.t_vel[None, None, :, :] * tau[None, :, None, None]
+    rel = t_pos - pos[:, :, None, :]  # (m, K, n_t, 2)
+    dcpa, tcpa = cpa_tcpa(rel, sc.t_vel[None, None, :, :] - v_r)
+    now = np.hypot(rel[..., 0], rel[..., 1])
+    clear = np.all(((dcpa >= need) | (tcpa <= 0.0)) & (now >= need), axis=2)  # (m, K)
+    first = np.where(clear.any(axis=1), np.argmax(clear, axis=1), k.size - 1)
+    return np.asarray(tau[first])

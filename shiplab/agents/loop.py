@@ -1,0 +1,151 @@
+"""The agent loop of a run: ships whose ``agent:`` names an agent are driven by it.
+
+One agent object per (name, weights file) drives all its ships; each ship has its own memory
+(the ``state`` of ``predict``).  Built-in agents (``observes = "state"``) receive an
+:class:`~shiplab.agents.protocol.AgentObservation`; other agents (a trained SB3 model) receive
+their own ``agent.observe(state, index)`` where they have one, else the vector of
+``shiplab.envs.observation.observe(state, index)``, and their numeric actions become orders
+through ``agent.to_controls(action, state, index)`` (packed ``(K.COUNT,)``) where they have it,
+else ``shiplab.envs.observation.decode_action(action, state, index)`` (imported only then).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import numpy as np
+
+from shiplab._layout import C, K
+from shiplab.agents import make_agent
+from shiplab.agents.protocol import Action, AgentObservation, as_action
+from shiplab.scenario.schema import Scenario
+from shiplab.state import ShipStatus, SimState
+
+__all__ = ["AgentLoop"]
+
+
+class AgentLoop:
+    """Calls the agents of a run each step and packs their orders (a ``policy`` of ``simulate``).
+
+    Args:
+        scenarios: the scenarios of the run, in state order.
+        agents: the caller's allowed agents: name -> factory or agent object (see
+            :func:`shiplab.agents.make_agent`); they may also replace a registered name.
+        overrides: ``{ship id: agent}`` for ships of every scenario, or ``{(scenario name, ship
+            id): agent}`` for one ship, applied over the files' ``agent:`` fields (an agent is a
+            name or an agent object), e.g. for evaluation.
+        sensors: optional function ``(state, index) -> readings`` for the observations.
+    """
+
+    def __init__(
+        self,
+        scenarios: Sequence[Scenario],
+        agents: Mapping[str, Any] | None = None,
+        overrides: Mapping[Any, Any] | None = None,
+        sensors: Any = None,
+    ):
+        self._agents: list[Any] = []
+        self._ships: list[np.ndarray] = []
+        self._memory: dict[int, Any] = {}
+        self._started: set[int] = set()
+        self._sensors = sensors
+        shared: dict[tuple[Any, str | None], int] = {}
+        members: dict[int, list[int]] = {}
+        index = 0
+        for sc in scenarios:
+            for spec in sc.ships:
+                over = overrides or {}
+                name: Any = over.get((sc.name, spec.id), over.get(spec.id, spec.agent))
+                if name:
+                    weights = spec.weights
+                    key = (name if isinstance(name, str) else id(name), weights)
+                    if key not in shared:
+                        if isinstance(name, str):
+                            agent = make_agent(name, weights, factories=dict(agents or {}))
+                        else:
+                            agent = name
+                        shared[key] = len(self._agents)
+                        self._agents.append(agent)
+                    members.setdefault(shared[key], []).append(index)
+                index += 1
+        self._ships = [np.array(members[k], dtype=np.int64) for k in range(len(self._agents))]
+
+    @property
+    def empty(self) -> bool:
+        """Whether no ship of the run has an agent."""
+        return not self._agents
+
+    @property
+    def agents(self) -> tuple[Any, ...]:
+        """The agent objects, one per (name, weights)."""
+        return tuple(self._agents)
+
+    def ships_of(self, k: int) -> np.ndarray:
+        """Ship indices driven by agent ``k``."""
+        return self._ships[k]
+
+    def __call__(self, state: SimState) -> np.ndarray | None:
+        """The packed orders ``(K.COUNT, n_ships)`` of this step (NaN: no order), or None."""
+        n = state.n_ships
+        out = np.full((K.COUNT, n), np.nan)
+        any_order = False
+        status = state.status
+        for agent, ships in zip(self._agents, self._ships, strict=True):
+            by_state = getattr(agent, "observes", None) == "state"
+            for i in ships:
+                i = int(i)
+                if status[i] != ShipStatus.SAILING:
+                    continue
+                start = i not in self._started
+                self._started.add(i)
+                if by_state:
+                    sensors = self._sensors(state, i) if self._sensors is not None else None
+                    obs: Any = AgentObservation(state=state, index=i, sensors=sensors)
+                elif callable(getattr(agent, "observe", None)):
+                    obs = agent.observe(state, i)  # e.g. a trained model with its env settings
+                else:
+                    from shiplab.envs.observation import observe
+
+                    obs = observe(state, i)
+                raw, memory = agent.predict(
+                    obs,
+                    state=self._memory.get(i),
+                    episode_start=np.array([start]),
+                    deterministic=True,
+                )
+                self._memory[i] = memory
+                if by_state or raw is None or isinstance(raw, Action | Mapping):
+                    action = as_action(raw)
+                elif callable(getattr(agent, "to_controls", None)):
+                    col = np.asarray(agent.to_controls(raw, state, i), dtype=np.float64)
+                    given = ~np.isnan(col)
+                    if given.any():
+                        out[given, i] = col[given]
+                        any_order = True
+                    continue
+                else:
+                    from shiplab.envs.observation import decode_action
+
+                    action = as_action(decode_action(raw, state, i))
+                if action is None or action.empty:
+                    continue
+                any_order = True
+                _pack(out, i, action, state)
+        return out if any_order else None
+
+
+def _pack(out: np.ndarray, i: int, a: Action, state: SimState) -> None:
+    """Write one ship's action into the packed orders (the rows of :class:`shiplab.Controls`)."""
+    tb = state.params.table
+    if a.rudder is not None:
+        out[K.RUDDER, i] = a.rudder
+    if a.engine is not None:
+        e = min(max(float(a.engine), -1.0), 1.0)
+        out[K.N, i] = e * tb[C.N_MAX, i] if e >= 0 else -e * tb[C.N_MIN, i]
+    if a.heading is not None:
+        out[K.HEADING, i] = a.heading
+    if a.speed is not None:
+        out[K.SPEED, i] = a.speed
+    if a.autopilot is not None:
+        out[K.AUTOPILOT, i] = 1.0 if a.autopilot else 0.0

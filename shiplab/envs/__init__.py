@@ -1,0 +1,72 @@
+"""Learning environments: Gymnasium (one ship), a batched vector env, PettingZoo (many ships).
+
+``import shiplab.envs`` registers the Gymnasium ids ``shiplab/<Family>-v0``, one per scenario
+family of the thesis's encounters (``HeadOn``, ``CrossingLeft``, ``CrossingRight``,
+``Crossing``, ``Overtaking``, ``Encounters``), and ``shiplab/Scenario-v0`` for any scenario file
+(``gym.make("shiplab/Scenario-v0", scenario="my.yaml")``).  Keyword arguments of ``gym.make``
+replace :class:`EnvConfig` fields (e.g. ``action="continuous"``).
+
+* :class:`ShipEnv` -- the Gymnasium environment (:mod:`.single`);
+* :class:`ShipVecEnv` -- many scenarios stepped as one batch, a stable-baselines3 ``VecEnv``
+  (:mod:`.vector`; imports stable-baselines3 when first used);
+* :func:`make_parallel_env` -- the PettingZoo ``ParallelEnv`` (:mod:`.parallel`);
+* :func:`observe` -- the observation of one ship of any state (:mod:`.observation`).
+
+Examples:
+    >>> import gymnasium as gym
+    >>> import shiplab.envs
+    >>> env = gym.make("shiplab/Crossing-v0")
+    >>> env.observation_space.shape
+    (40,)
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from shiplab.envs.config import REWARD_TERMS, EnvConfig, RandomizeSpec, RewardWeights
+from shiplab.envs.observation import obs_size, observation_names, observe
+from shiplab.envs.registration import ENV_IDS, register_envs
+from shiplab.envs.single import ShipEnv
+from shiplab.envs.sources import FAMILIES, as_scenarios, family
+from shiplab.envs.spaces import action_space, observation_space, to_controls
+
+__all__ = [
+    "ENV_IDS",
+    "FAMILIES",
+    "REWARD_TERMS",
+    "EnvConfig",
+    "RandomizeSpec",
+    "RewardWeights",
+    "ShipEnv",
+    "ShipParallelEnv",
+    "ShipVecEnv",
+    "action_space",
+    "as_scenarios",
+    "family",
+    "make_parallel_env",
+    "make_vec_env",
+    "obs_size",
+    "observation_names",
+    "observation_space",
+    "observe",
+    "to_controls",
+]
+
+register_envs()
+
+from shiplab.training.agent import register_sb3_agent  # noqa: E402 (light: no SB3 import)
+
+register_sb3_agent()
+
+
+def __getattr__(name: str) -> Any:
+    if name in ("ShipVecEnv", "make_vec_env"):
+        from shiplab.envs import vector
+
+        return getattr(vector, name)
+    if name in ("ShipParallelEnv", "make_parallel_env"):
+        from shiplab.envs import parallel
+
+        return getattr(parallel, name)
+    raise AttributeError(f"module 'shiplab.envs' has no attribute {name!r}")

@@ -1,0 +1,137 @@
+"""PettingZoo ``ParallelEnv``: several ships of one scenario learn at once; the rest are scripted.
+
+Each agent is a ship (named by its id) with the observation, actions and reward terms of
+:class:`~shiplab.envs.ShipEnv`.  An agent leaves ``agents`` when it arrives, collides or the step
+limit is reached; a wrecked ship stays where it is (others can still hit it), an arrived one is
+out of the picture.
+
+Examples:
+    >>> from shiplab.envs import make_parallel_env
+    >>> env = make_parallel_env("scenarios/head_on.yaml")
+    >>> obs, infos = env.reset(seed=0)
+    >>> sorted(obs)
+    ['own', 'target']
+    >>> obs, rewards, terms, truncs, infos = env.step({a: 7 for a in env.agents})
+    >>> sorted(infos["own"]["reward_terms"])[:3]
+    ['arrival', 'collision', 'colreg']
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+from gymnasium.utils.seeding import np_random
+from pettingzoo import ParallelEnv
+
+from shiplab.envs.config import REWARD_TERMS, EnvConfig
+from shiplab.envs.core import BatchSim, OtherPolicy, learner_indices
+from shiplab.envs.single import make_config
+from shiplab.envs.sources import ScenarioSource, as_scenarios
+from shiplab.envs.spaces import action_space, observation_space
+from shiplab.state import SimState
+
+__all__ = ["ShipParallelEnv", "make_parallel_env"]
+
+
+class ShipParallelEnv(ParallelEnv):
+    """Ships of one scenario as PettingZoo agents.
+
+    Args:
+        scenario: a scenario or a file holding one (the first is used) or ``"family:NAME"``.
+        ships: ids of the learning ships (default: every ship that has a destination).
+        config: environment settings (or a dict); keyword ``overrides`` replace fields.
+        policy: orders of the other ships, ``policy(state) -> packed controls or None``.
+    """
+
+    metadata = {"name": "shiplab_parallel_v0", "render_modes": [], "is_parallelizable": True}  # noqa: RUF012
+
+    def __init__(
+        self,
+        scenario: ScenarioSource,
+        ships: Sequence[str] | None = None,
+        config: EnvConfig | dict[str, Any] | None = None,
+        policy: OtherPolicy | None = None,
+        **overrides: Any,
+    ) -> None:
+        self.config = make_config(config, overrides)
+        self.scenario = as_scenarios(scenario)[0]
+        if ships is None:
+            ships = [s.id for s in self.scenario.ships if s.destination is not None]
+        idx = learner_indices(self.scenario, ships)
+        self.sim = BatchSim([self.scenario], 1, self.config, [idx], policy)
+        self.possible_agents: list[str] = [self.scenario.ships[k].id for k in idx]
+        self.agents: list[str] = []
+        self._index = {a: k for k, a in enumerate(self.possible_agents)}
+        self._obs_space = observation_space(self.config)
+        self._act_space = action_space(self.config)
+        self._rng = np_random(None)[0]
+        self.render_mode = None
+
+    def observation_space(self, agent: str) -> Any:
+        return self._obs_space
+
+    def action_space(self, agent: str) -> Any:
+        return self._act_space
+
+    @property
+    def state_(self) -> SimState:
+        """The simulation state."""
+        if self.sim.state is None:
+            raise RuntimeError("call reset() first")
+        return self.sim.state
+
+    def reset(
+        self, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[dict[str, np.ndarray], dict[str, dict[str, Any]]]:
+        if seed is not None:
+            self._rng = np_random(seed)[0]
+        self.sim.reset_slots([0], [self._rng])
+        self.agents = list(self.possible_agents)
+        obs = self.sim.observe()
+        return (
+            {a: obs[self._index[a]] for a in self.agents},
+            {a: {} for a in self.agents},
+        )
+
+    def step(self, actions: dict[str, Any]) -> tuple[dict[str, Any], ...]:
+        live = [a for a in self.agents if a in actions]
+        active = np.array([self._index[a] for a in live], dtype=np.int64)
+        if self.config.action == "discrete":
+            acts = np.array([int(actions[a]) for a in live], dtype=np.int64)
+        else:
+            acts = np.array([np.asarray(actions[a], dtype=np.float64) for a in live]).reshape(-1, 2)
+        r = self.sim.step(acts, active)
+        obs: dict[str, np.ndarray] = {}
+        rewards: dict[str, float] = {}
+        terms: dict[str, bool] = {}
+        truncs: dict[str, bool] = {}
+        infos: dict[str, dict[str, Any]] = {}
+        for a in self.agents:
+            k = self._index[a]
+            flag = int(r.flags[k])
+            obs[a] = r.obs[k].copy()
+            rewards[a] = float(r.reward[k])
+            terms[a] = flag != 0
+            truncs[a] = bool(r.truncated[k]) and flag == 0
+            infos[a] = {
+                "reward_terms": dict(zip(REWARD_TERMS, r.terms[k].tolist(), strict=True)),
+                "arrived": flag == 1,
+                "collided": flag == 2,
+            }
+        self.agents = [a for a in self.agents if not (terms[a] or truncs[a])]
+        return obs, rewards, terms, truncs, infos
+
+    def close(self) -> None:
+        pass
+
+
+def make_parallel_env(
+    scenario: ScenarioSource,
+    ships: Sequence[str] | None = None,
+    config: EnvConfig | dict[str, Any] | None = None,
+    **overrides: Any,
+) -> ShipParallelEnv:
+    """The PettingZoo ``ParallelEnv`` of ``scenario`` (see :class:`ShipParallelEnv`)."""
+    return ShipParallelEnv(scenario, ships, config, **overrides)

@@ -1,0 +1,164 @@
+"""Many environments in ONE batched state: a stable-baselines3 ``VecEnv``.
+
+``ShipVecEnv(scenario, n_envs)`` keeps ``n_envs`` scenario slots side by side in one
+:class:`~shiplab.SimState` (see :class:`~shiplab.envs.core.BatchSim`); ``step`` is one compiled
+decode, one ``shiplab.step`` and one compiled observation-and-reward call for the whole batch,
+not one Python object per environment.  Finished slots reset at once (SB3's auto-reset): their
+last observation is in ``infos[i]["terminal_observation"]`` and ``infos[i]["TimeLimit.truncated"]``
+says whether the step limit ended it.  Slot ``i`` is seeded with ``seed + i``, exactly as
+``ShipEnv().reset(seed=seed + i)``, so the batch reproduces N single environments step for step.
+
+Examples:
+    >>> import numpy as np
+    >>> from shiplab.envs import ShipVecEnv
+    >>> venv = ShipVecEnv("family:Crossing", n_envs=4)
+    >>> _ = venv.seed(0)
+    >>> obs = venv.reset()
+    >>> obs, rewards, dones, infos = venv.step(np.full(4, 7))
+    >>> obs.shape, rewards.shape, sorted(infos[0]["reward_terms"])[:2]
+    ((4, 40), (4,), ['arrival', 'collision'])
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+from gymnasium.utils.seeding import np_random
+from stable_baselines3.common.vec_env.base_vec_env import (
+    VecEnv,
+    VecEnvIndices,
+    VecEnvStepReturn,
+)
+
+from shiplab.envs.config import REWARD_TERMS, EnvConfig
+from shiplab.envs.core import BatchSim, OtherPolicy, learner_indices
+from shiplab.envs.rewards import RewardTerms
+from shiplab.envs.single import make_config
+from shiplab.envs.sources import ScenarioSource, as_scenarios
+from shiplab.envs.spaces import action_space, observation_space
+
+__all__ = ["ShipVecEnv", "make_vec_env"]
+
+
+class ShipVecEnv(VecEnv):
+    """``n_envs`` environments of :class:`~shiplab.envs.ShipEnv` stepped as one batch.
+
+    Args:
+        scenario: a scenario, a file, ``"family:NAME"`` or a sequence of these; each slot draws
+            one at every reset.
+        n_envs: number of environments.
+        config: environment settings (or a dict); keyword ``overrides`` replace fields.
+        ship: id of the learning ship (default: ``train: true``, else the first ship).
+        policy: orders of the other ships, ``policy(state) -> packed controls or None``.
+        info_terms: put the reward terms in each step's infos (``info["reward_terms"]``); the
+            array of all of them is ``last_terms`` either way.
+    """
+
+    def __init__(
+        self,
+        scenario: ScenarioSource = "family:Encounters",
+        n_envs: int = 8,
+        config: EnvConfig | dict[str, Any] | None = None,
+        ship: str | None = None,
+        policy: OtherPolicy | None = None,
+        info_terms: bool = True,
+        **overrides: Any,
+    ) -> None:
+        self.config = make_config(config, overrides)
+        self.scenarios = as_scenarios(scenario)
+        ships: Sequence[str] | None = None if ship is None else [ship]
+        learners = [learner_indices(sc, ships) for sc in self.scenarios]
+        self.sim = BatchSim(self.scenarios, n_envs, self.config, learners, policy)
+        self.render_mode = None
+        self.info_terms = info_terms
+        self._rngs = [np_random(None)[0] for _ in range(n_envs)]
+        self._actions: np.ndarray | None = None
+        self.last_terms = np.zeros((n_envs, len(REWARD_TERMS)))
+        super().__init__(n_envs, observation_space(self.config), action_space(self.config))
+        self._discrete = self.config.action == "discrete"
+
+    # --- VecEnv API --------------------------------------------------------------------------
+    def reset(self) -> np.ndarray:
+        for i, seed in enumerate(self._seeds):
+            if seed is not None:
+                self._rngs[i] = np_random(seed)[0]
+        self._reset_seeds()
+        self._reset_options()
+        self.sim.reset_slots(range(self.num_envs), self._rngs)
+        names = [self.scenarios[int(c)].name for c in self.sim.candidate]
+        self.reset_infos = [{"scenario": n} for n in names]
+        return self.sim.observe()
+
+    def step_async(self, actions: np.ndarray) -> None:
+        if self._discrete:
+            self._actions = np.asarray(actions, dtype=np.int64).reshape(self.num_envs)
+        else:
+            self._actions = np.asarray(actions, dtype=np.float64).reshape(self.num_envs, 2)
+
+    def step_wait(self) -> VecEnvStepReturn:
+        if self._actions is None:
+            raise RuntimeError("step_async must be called before step_wait")
+        r = self.sim.step(self._actions)
+        self._actions = None
+        obs = r.obs.copy()
+        rewards = r.reward.astype(np.float32)
+        terminated = r.flags != 0
+        dones = terminated | r.truncated
+        self.last_terms[:] = r.terms
+        if self.info_terms:
+            terms = r.terms.copy()
+            infos: list[dict[str, Any]] = [
+                {"reward_terms": RewardTerms(terms, i)} for i in range(self.num_envs)
+            ]
+        else:
+            infos = [{} for _ in range(self.num_envs)]
+        if dones.any():
+            idx = np.flatnonzero(dones)
+            for i in idx:
+                info = infos[i]
+                info["terminal_observation"] = obs[i].copy()
+                info["TimeLimit.truncated"] = bool(r.truncated[i] and not terminated[i])
+                info["arrived"] = bool(r.flags[i] == 1)
+                info["collided"] = bool(r.flags[i] == 2)
+                info["scenario"] = self.scenarios[int(self.sim.candidate[i])].name
+            self.sim.reset_slots(idx.tolist(), [self._rngs[i] for i in idx])
+            obs[idx] = self.sim.observe(idx)
+        return obs, rewards, dones, infos
+
+    def close(self) -> None:
+        pass
+
+    def _indices(self, indices: VecEnvIndices) -> list[int]:
+        if indices is None:
+            return list(range(self.num_envs))
+        if isinstance(indices, int):
+            return [indices]
+        return list(indices)
+
+    def get_attr(self, attr_name: str, indices: VecEnvIndices = None) -> list[Any]:
+        value = getattr(self, attr_name)
+        return [value for _ in self._indices(indices)]
+
+    def set_attr(self, attr_name: str, value: Any, indices: VecEnvIndices = None) -> None:
+        setattr(self, attr_name, value)
+
+    def env_method(
+        self, method_name: str, *method_args: Any, indices: VecEnvIndices = None, **kwargs: Any
+    ) -> list[Any]:
+        method = getattr(self, method_name)
+        return [method(*method_args, **kwargs) for _ in self._indices(indices)]
+
+    def env_is_wrapped(self, wrapper_class: type, indices: VecEnvIndices = None) -> list[bool]:
+        return [False for _ in self._indices(indices)]
+
+    def get_images(self) -> Sequence[np.ndarray | None]:
+        return [None for _ in range(self.num_envs)]
+
+
+def make_vec_env(
+    scenario: ScenarioSource = "family:Encounters", n_envs: int = 8, **kwargs: Any
+) -> ShipVecEnv:
+    """A :class:`ShipVecEnv` (keyword arguments as its constructor's)."""
+    return ShipVecEnv(scenario, n_envs, **kwargs)

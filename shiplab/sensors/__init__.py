@@ -1,0 +1,26 @@
+"""What the ships sense (thesis 2.2 and 5.2): AIS, lidar, camera cone, impact, pair geometry.
+
+Every reading is a pure function of a :class:`~shiplab.state.SimState` (and, for noise, a seeded
+``numpy`` generator derived from the state unless one is passed), vectorised over ships where the
+geometry allows.  Each ship's sensors are switched on or off and set in its scenario entry
+(``sensors:``, see :class:`~shiplab.scenario.schema.SensorsSpec`).
+"""
+
+from shiplab.sensors.ais import AisReading, ais
+from shiplab.sensors.camera import CameraObject, camera
+from shiplab.sensors.impact import contacts, impact
+from shiplab.sensors.lidar import LidarReading, lidar
+from shiplab.sensors.pairs import PairGeometry, pair_geometry
+
+__all__ = [
+    "AisReading",
+    "CameraObject",
+    "LidarReading",
+    "PairGeometry",
+    "ais",
+    "camera",
+    "contacts",
+    "impact",
+    "lidar",
+    "pair_geometry",
+]

@@ -1,0 +1,151 @@
+"""Record columns of the world and the sensors, computed from a run's stacked states.
+
+==============================  ====================================================================
+``dist_land``                   exact distance from the hull to the nearest land [m], up to the
+                                scenario's ``land_range_m`` (NaN beyond, or without land)
+``closest_land``                name of that land piece ("" when none in range)
+``rel_bearing_closest_ship_deg`` bearing of the closest ship relative to the bow [deg], [0, 360)
+``ais_n_targets``               number of ships received by AIS (0 when AIS is off)
+``ais_closest``, ``ais_closest_m`` nearest AIS target and its reported distance [m] (last report)
+``lidar_min_m``                 shortest lidar beam reading [m] (NaN: nothing seen or no lidar)
+``lidar_min_bearing_deg``       its beam's bearing relative to the bow [deg], clockwise
+``camera_objects``              what the camera sees, nearest first, comma-separated ids/names
+``impact``                      the impact sensor has fired (the ship collided)
+==============================  ====================================================================
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from shiplab._layout import C, F
+from shiplab.geometry import hull_corners
+from shiplab.state import ShipParams, ShipStatus, SimState
+from shiplab.world.environment import Environment
+
+__all__ = ["STRING_COLUMNS", "sensor_columns"]
+
+STRING_COLUMNS: tuple[str, ...] = ("closest_land", "ais_closest", "camera_objects")
+INT_COLUMNS: tuple[str, ...] = ("ais_n_targets",)
+BOOL_COLUMNS: tuple[str, ...] = ("impact",)
+
+
+def _env(params: ShipParams) -> Environment:
+    env = params.world
+    if isinstance(env, Environment):
+        return env
+    from shiplab.world.world import World
+
+    return Environment.single(env if isinstance(env, World) else None, params.n_ships)
+
+
+def _land(stack: np.ndarray, params: ShipParams, env: Environment) -> tuple[np.ndarray, np.ndarray]:
+    t_len, _, n = stack.shape
+    dist = np.full((t_len, n), np.nan)
+    name = np.full((t_len, n), "", dtype=object)
+    tb = params.table
+    corners = hull_corners(
+        stack[:, F.X], stack[:, F.Y], stack[:, F.PSI], tb[C.LENGTH], tb[C.WIDTH], tb[C.BOW]
+    )  # (t, n, 4, 2)
+    for w, index in env.groups:
+        q = corners[:, index].reshape(-1, 4, 2)
+        limit = np.tile(env.land_range[env.scenario[index]], t_len)
+        d, owner = w.hull_nearest(q, limit)
+        dist[:, index] = d.reshape(t_len, -1)
+        names = np.array([*w.names, ""], dtype=object)
+        name[:, index] = names[owner].reshape(t_len, -1)
+    return dist, name
+
+
+def _ais(
+    stack: np.ndarray, times: np.ndarray, steps: np.ndarray, params: ShipParams, env: Environment
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    from shiplab.sensors.ais import ais
+
+    t_len, _, n = stack.shape
+    count = np.zeros((t_len, n), dtype=np.int64)
+    closest = np.full((t_len, n), "", dtype=object)
+    dist = np.full((t_len, n), np.nan)
+    specs = env.sensors
+    if not any(s.ais.enabled for s in specs) or n < 2:
+        return count, closest, dist
+    ids = np.array([*params.ids, ""], dtype=object)
+    last_c = np.zeros(n, dtype=np.int64)
+    last_j = np.full(n, n, dtype=np.int64)
+    last_d = np.full(n, np.nan)
+    for k in range(t_len):
+        state = SimState(data=stack[k], t=float(times[k]), step_index=int(steps[k]), params=params)
+        r = ais(state)
+        fresh = r.fresh
+        masked = np.where(r.visible, r.distance, np.inf)
+        j = np.argmin(masked, axis=1)
+        has = np.isfinite(masked[np.arange(n), j])
+        last_c = np.where(fresh, r.visible.sum(axis=1), last_c)
+        last_j = np.where(fresh, np.where(has, j, n), last_j)
+        last_d = np.where(fresh, np.where(has, masked[np.arange(n), j], np.nan), last_d)
+        count[k] = last_c
+        closest[k] = ids[last_j]
+        dist[k] = last_d
+    return count, closest, dist
+
+
+def sensor_columns(
+    stack: np.ndarray,
+    times: np.ndarray,
+    steps: np.ndarray,
+    params: ShipParams,
+    cols: dict[str, np.ndarray],
+) -> dict[str, np.ndarray]:
+    """The world and sensor columns (flattened step-major like the other record columns).
+
+    Args:
+        stack: ``(n_steps, F.COUNT, n_ships)`` the run's states.
+        times: ``(n_steps,)`` [s]; ``steps``: ``(n_steps,)`` step indices.
+        params: the run's static parameters (``params.world`` holds the environment).
+        cols: the columns computed so far (``heading_deg``, ``bearing_closest_ship_deg`` are used).
+    """
+    from shiplab.sensors.camera import camera
+    from shiplab.sensors.lidar import lidar
+
+    env = _env(params)
+    t_len, _, n = stack.shape
+    dist, land_name = _land(stack, params, env)
+    out: dict[str, np.ndarray] = {"dist_land": dist.ravel(), "closest_land": land_name.ravel()}
+    if "bearing_closest_ship_deg" in cols and "heading_deg" in cols:
+        out["rel_bearing_closest_ship_deg"] = np.mod(
+            cols["bearing_closest_ship_deg"] - cols["heading_deg"], 360.0
+        )
+    count, ais_id, ais_d = _ais(stack, times, steps, params, env)
+    out["ais_n_targets"] = count.ravel()
+    out["ais_closest"] = ais_id.ravel()
+    out["ais_closest_m"] = ais_d.ravel()
+    specs = env.sensors
+    lid_min = np.full((t_len, n), np.nan)
+    lid_bearing = np.full((t_len, n), np.nan)
+    cam = np.full((t_len, n), "", dtype=object)
+    want_lidar = any(s.lidar.enabled for s in specs)
+    want_camera = any(s.camera.enabled for s in specs)
+    if want_lidar or want_camera:
+        for k in range(t_len):
+            state = SimState(
+                data=stack[k], t=float(times[k]), step_index=int(steps[k]), params=params
+            )
+            if want_lidar:
+                r = lidar(state)
+                m = r.min_distance
+                lid_min[k] = m
+                ok = np.isfinite(m)
+                if ok.any():
+                    b = np.nanargmin(
+                        np.where(np.isfinite(r.distance[ok]), r.distance[ok], np.inf), axis=1
+                    )
+                    lid_bearing[k, ok] = np.degrees(r.bearing[ok, b])
+            if want_camera:
+                seen = camera(state)
+                cam[k] = [",".join(o.name for o in objs) for objs in seen]
+    out["lidar_min_m"] = lid_min.ravel()
+    out["lidar_min_bearing_deg"] = lid_bearing.ravel()
+    out["camera_objects"] = cam.ravel()
+    on = np.array([s.impact.enabled for s in specs], dtype=bool)
+    out["impact"] = ((stack[:, F.STATUS] == ShipStatus.COLLIDED) & on[None, :]).ravel()
+    return out

@@ -1,0 +1,233 @@
+"""Training with stable-baselines3 in one call: :func:`train` (and ``shiplab train`` in a shell).
+
+Several scenarios train at once, one drawn at random for each episode of each environment
+(thesis 4.6.1), in a batched :class:`~shiplab.envs.ShipVecEnv`.  A progress bar, periodic
+evaluation on every scenario and checkpoints come with it; the saved ``model.zip`` loads back
+through a ship's ``agent: sb3`` / ``weights:`` fields (:class:`~shiplab.training.agent.SB3Agent`,
+registered as ``sb3`` on import of this package or of :mod:`shiplab.envs`).
+
+Examples:
+    >>> import shiplab.training
+    >>> sorted(shiplab.training.ALGOS)
+    ['ddpg', 'dqn', 'ppo', 'sac']
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import shiplab.envs  # noqa: F401  (registers the Gymnasium ids and the sb3 agent first)
+from shiplab.envs.config import EnvConfig, RandomizeSpec
+from shiplab.envs.sources import ScenarioSource, as_scenarios
+from shiplab.training.agent import (
+    ALGOS,
+    SB3Agent,
+    algo_class,
+    register_sb3_agent,
+    shipped_agent,
+    shipped_agent_path,
+    sidecar_path,
+)
+
+__all__ = [
+    "ALGOS",
+    "DEFAULT_HYPERPARAMS",
+    "TRAIN_CONFIG",
+    "SB3Agent",
+    "TrainResult",
+    "register_sb3_agent",
+    "shipped_agent",
+    "shipped_agent_path",
+    "train",
+]
+
+#: Environment settings for training on the thesis's encounters: a decision every 10 s, heading
+#: changes only (the engine order stands), start states perturbed (300 m, 10 deg, 1 kn) so that
+#: the policy does not learn one track by heart.
+TRAIN_CONFIG = EnvConfig(
+    dt_s=10.0,
+    speed_changes_kn=(0.0,),
+    randomize=RandomizeSpec(position_m=300.0, heading_deg=10.0, speed_kn=1.0),
+)
+
+#: Hyper-parameters per algorithm (stable-baselines3 keyword arguments).
+DEFAULT_HYPERPARAMS: dict[str, dict[str, Any]] = {
+    "ppo": {
+        "n_steps": 256,
+        "batch_size": 512,
+        "n_epochs": 5,
+        "gamma": 0.99,
+        "gae_lambda": 0.95,
+        "learning_rate": 3e-4,
+        "ent_coef": 0.01,
+        "policy_kwargs": {"net_arch": [64, 64]},
+    },
+    "dqn": {
+        "buffer_size": 100_000,
+        "learning_starts": 1_000,
+        "batch_size": 128,
+        "gamma": 0.99,
+        "learning_rate": 5e-4,
+        "train_freq": 4,
+        "target_update_interval": 1_000,
+        "exploration_fraction": 0.3,
+        "exploration_final_eps": 0.02,
+        "policy_kwargs": {"net_arch": [64, 64]},
+    },
+    "sac": {"learning_starts": 1_000, "batch_size": 256, "policy_kwargs": {"net_arch": [64, 64]}},
+    "ddpg": {"learning_starts": 1_000, "batch_size": 256, "policy_kwargs": {"net_arch": [64, 64]}},
+}
+
+
+@dataclass(frozen=True)
+class TrainResult:
+    """What :func:`train` made.
+
+    Attributes:
+        model: the trained stable-baselines3 model.
+        path: the saved weights ``model.zip`` (``None`` without ``out``).
+        config: the environment settings it trained with (also in ``model.shiplab.json``).
+        evaluation: the last evaluation on every scenario (one row per scenario).
+        seconds: wall-clock training time [s].
+        steps_done: environment steps actually trained (fewer than asked after a time limit).
+    """
+
+    model: Any
+    path: Path | None
+    config: EnvConfig
+    evaluation: Any
+    seconds: float
+    steps_done: int
+
+    def agent(self) -> SB3Agent:
+        """The trained model as an ``sb3`` agent."""
+        a = SB3Agent(algo=self.model.__class__.__name__.lower())
+        a.model = self.model
+        a.config = self.config
+        a.weights = self.path
+        return a
+
+
+def train(
+    scenarios: ScenarioSource,
+    algo: str = "ppo",
+    steps: int = 100_000,
+    out: str | os.PathLike[str] | None = None,
+    *,
+    n_envs: int = 16,
+    config: EnvConfig | None = None,
+    seed: int = 0,
+    eval_freq: int | None = None,
+    checkpoint_freq: int | None = None,
+    progress: bool = True,
+    hyperparams: dict[str, Any] | None = None,
+    threads: int | None = 1,
+    time_limit_s: float | None = None,
+    verbose: int = 0,
+) -> TrainResult:
+    """Train an agent on ``scenarios`` with stable-baselines3 and save it to ``out``.
+
+    Args:
+        scenarios: scenarios, files or ``"family:NAME"`` (see :func:`shiplab.envs.as_scenarios`);
+            each episode draws one at random.
+        algo: ``dqn`` or ``ppo`` (discrete heading/speed actions), ``sac`` or ``ddpg``
+            (continuous rudder/engine).
+        steps: environment steps to train for (all environments together).
+        out: folder for ``model.zip``, ``model.shiplab.json`` (algorithm and settings),
+            ``best_model.zip``, ``evaluations.csv`` and ``checkpoints/``; ``None`` saves nothing.
+        n_envs: environments stepped together in one batch.
+        config: environment settings (default :data:`TRAIN_CONFIG`; the action kind follows
+            the algorithm).
+        seed: seed of the environments and of the algorithm.
+        eval_freq: evaluate every this many steps (default: ten times per run).
+        checkpoint_freq: save a checkpoint every this many steps (default: five per run).
+        progress: show a progress bar.
+        hyperparams: stable-baselines3 keyword arguments replacing the defaults.
+        threads: torch CPU threads (``None`` leaves torch's default).
+        time_limit_s: stop training after this wall-clock time [s] (the model is saved).
+        verbose: stable-baselines3 verbosity.
+
+    Returns:
+        A :class:`TrainResult` (the model, where it was saved, its last evaluation).
+    """
+    import torch
+    from stable_baselines3.common.callbacks import CallbackList
+    from stable_baselines3.common.vec_env import VecMonitor
+
+    from shiplab.envs.vector import ShipVecEnv
+    from shiplab.training.callbacks import (
+        CheckpointCallback,
+        EvalEncountersCallback,
+        TimeLimit,
+        TqdmProgress,
+        rollout_table,
+    )
+
+    key = algo.lower()
+    cls = algo_class(key)
+    if steps <= 0:
+        raise ValueError(f"steps must be positive, got {steps}")
+    if threads is not None:
+        torch.set_num_threads(int(threads))
+    cfg = (config or TRAIN_CONFIG).with_(action=ALGOS[key])
+    scs = as_scenarios(scenarios)
+    folder = None if out is None else Path(out)
+    if folder is not None:
+        folder.mkdir(parents=True, exist_ok=True)
+    venv = ShipVecEnv(scs, n_envs=n_envs, config=cfg, info_terms=False)
+    venv.seed(seed)
+    env = VecMonitor(venv)
+    params = dict(DEFAULT_HYPERPARAMS[key])
+    if key == "ppo":
+        params["batch_size"] = min(params["batch_size"], params["n_steps"] * n_envs)
+    if key in ("dqn", "sac", "ddpg"):
+        params["learning_starts"] = min(params["learning_starts"], max(steps // 10, 1))
+    params.update(hyperparams or {})
+    model = cls("MlpPolicy", env, seed=seed, device="cpu", verbose=verbose, **params)
+    evaluator = EvalEncountersCallback(scs, cfg, eval_freq or max(steps // 10, 1), folder)
+    callbacks: list[Any] = [TqdmProgress(disable=not progress), evaluator]
+    if time_limit_s is not None:
+        callbacks.append(TimeLimit(time_limit_s))
+    if folder is not None:
+        callbacks.append(
+            CheckpointCallback(
+                max((checkpoint_freq or max(steps // 5, 1)) // n_envs, 1),
+                str(folder / "checkpoints"),
+                name_prefix=key,
+            )
+        )
+    t0 = time.perf_counter()
+    model.learn(total_timesteps=steps, callback=CallbackList(callbacks))
+    seconds = time.perf_counter() - t0
+    table = rollout_table(model, scs, cfg)
+    path = None
+    if folder is not None:
+        path = folder / "model.zip"
+        model.save(path)
+        meta = {
+            "algo": key,
+            "config": cfg.to_dict(),
+            "scenarios": [s.name for s in scs],
+            "steps": steps,
+            "steps_done": int(model.num_timesteps),
+            "seed": seed,
+            "seconds": seconds,
+        }
+        sidecar_path(path).write_text(json.dumps(meta, indent=2))
+        best = folder / "best_model.zip"
+        if best.exists():
+            sidecar_path(best).write_text(json.dumps(meta, indent=2))
+        table.to_csv(folder / "evaluation.csv", index=False)
+    return TrainResult(
+        model=model,
+        path=path,
+        config=cfg,
+        evaluation=table,
+        seconds=seconds,
+        steps_done=int(model.num_timesteps),
+    )

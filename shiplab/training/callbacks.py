@@ -1,0 +1,175 @@
+"""Training callbacks: a tqdm progress bar, periodic evaluation on the encounters, checkpoints.
+
+All are stable-baselines3 ``BaseCallback`` subclasses (SB3 is imported with this module).
+Checkpoints use SB3's own ``CheckpointCallback``.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+from stable_baselines3.common.callbacks import BaseCallback, CheckpointCallback
+
+from shiplab.envs.config import EnvConfig
+from shiplab.scenario.schema import Scenario
+
+__all__ = [
+    "CheckpointCallback",
+    "EvalEncountersCallback",
+    "TimeLimit",
+    "TqdmProgress",
+    "rollout_table",
+]
+
+
+class TimeLimit(BaseCallback):
+    """Stops training after ``seconds`` of wall-clock time."""
+
+    def __init__(self, seconds: float) -> None:
+        super().__init__()
+        self.seconds = float(seconds)
+        self._t0 = 0.0
+
+    def _on_training_start(self) -> None:
+        import time
+
+        self._t0 = time.perf_counter()
+
+    def _on_step(self) -> bool:
+        import time
+
+        return time.perf_counter() - self._t0 < self.seconds
+
+
+class TqdmProgress(BaseCallback):
+    """A tqdm progress bar over the training's environment steps."""
+
+    def __init__(self, disable: bool = False) -> None:
+        super().__init__()
+        self.disable = disable
+        self.bar: Any = None
+
+    def _on_training_start(self) -> None:
+        from tqdm.auto import tqdm
+
+        total = self.locals["total_timesteps"] - self.model.num_timesteps
+        self.bar = tqdm(total=total, unit="step", disable=self.disable, smoothing=0.1)
+
+    def _on_step(self) -> bool:
+        self.bar.update(self.training_env.num_envs)
+        return True
+
+    def _on_training_end(self) -> None:
+        self.bar.close()
+
+
+def rollout_table(
+    model: Any,
+    scenarios: list[Scenario],
+    config: EnvConfig,
+    episodes: int = 1,
+    seed: int = 0,
+    deterministic: bool = True,
+) -> pd.DataFrame:
+    """Run ``model`` on each scenario (no start perturbation) and tabulate each episode.
+
+    Returns:
+        One row per scenario and episode: ``scenario``, ``episode``, ``success`` (arrived
+        without collision), ``collided``, ``steps``, ``time_s``, ``min_distance_m`` (to the
+        nearest other ship, between reference points), ``return``.
+    """
+    from shiplab.envs.single import ShipEnv
+
+    rows = []
+    cfg = config.with_(randomize=type(config.randomize)())
+    for sc in scenarios:
+        env = ShipEnv(sc, cfg)
+        for ep in range(episodes):
+            obs, _ = env.reset(seed=seed + ep)
+            total = 0.0
+            d_min = math.inf
+            done = False
+            n = 0
+            info: dict[str, Any] = {}
+            while not done:
+                action, _ = model.predict(obs, deterministic=deterministic)
+                obs, reward, terminated, truncated, info = env.step(action)
+                total += reward
+                n += 1
+                d_min = min(d_min, _nearest(env))
+                done = terminated or truncated
+            rows.append(
+                {
+                    "scenario": sc.name,
+                    "episode": ep,
+                    "success": bool(info.get("arrived")) and not info.get("collided"),
+                    "collided": bool(info.get("collided")),
+                    "steps": n,
+                    "time_s": n * env.sim.dt,
+                    "min_distance_m": d_min,
+                    "return": total,
+                }
+            )
+    return pd.DataFrame(rows)
+
+
+def _nearest(env: Any) -> float:
+    """Distance [m] from the learning ship to the nearest other real ship of its scenario."""
+    st = env.sim.state
+    i = int(env.sim.lcol[0])
+    n = env.sim._tmpl[int(env.sim.candidate[0])][3].n_ships
+    others = [j for j in range(n) if j != i]
+    if not others:
+        return math.inf
+    return float(np.min(np.hypot(st.x[others] - st.x[i], st.y[others] - st.y[i])))
+
+
+class EvalEncountersCallback(BaseCallback):
+    """Every ``eval_freq`` environment steps, run the model on every scenario deterministically,
+    log success rate and mean return, write ``evaluations.csv`` and keep ``best_model.zip``
+    (most successes, then highest mean return)."""
+
+    def __init__(
+        self,
+        scenarios: list[Scenario],
+        config: EnvConfig,
+        eval_freq: int,
+        out: Path | None,
+        verbose: int = 0,
+    ) -> None:
+        super().__init__(verbose)
+        self.scenarios = scenarios
+        self.config = config
+        self.eval_freq = max(int(eval_freq), 1)
+        self.out = out
+        self.history: list[dict[str, Any]] = []
+        self.best: tuple[float, float] = (-1.0, -math.inf)
+        self._next = self.eval_freq
+
+    def _on_step(self) -> bool:
+        if self.num_timesteps >= self._next:
+            self._next += self.eval_freq
+            self.evaluate()
+        return True
+
+    def evaluate(self) -> pd.DataFrame:
+        table = rollout_table(self.model, self.scenarios, self.config)
+        success = float(table["success"].mean())
+        mean_return = float(table["return"].mean())
+        row = {"timesteps": self.num_timesteps, "success": success, "return": mean_return}
+        row |= {f"success_{r.scenario}": bool(r.success) for r in table.itertuples()}
+        self.history.append(row)
+        self.logger.record("eval/success", success)
+        self.logger.record("eval/mean_return", mean_return)
+        if self.out is not None:
+            pd.DataFrame(self.history).to_csv(self.out / "evaluations.csv", index=False)
+            if (success, mean_return) > self.best:
+                self.best = (success, mean_return)
+                self.model.save(self.out / "best_model.zip")
+        if self.verbose:
+            print(f"eval @ {self.num_timesteps}: success {success:.2f}, return {mean_return:.2f}")
+        return table

@@ -1,0 +1,78 @@
+"""Static export: a replay as one self-contained HTML file (viser's client and the recorded scene
+messages), which plays in a browser without Python, for sharing a run."""
+
+from __future__ import annotations
+
+import contextlib
+import io
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from shiplab.viewer.scene import SceneView
+
+__all__ = ["export_html"]
+
+
+def export_html(
+    source: Any,
+    path: str | Path,
+    *,
+    scenario: Any = None,
+    duration_s: float = 30.0,
+    max_frames: int = 300,
+    dark_mode: bool = False,
+) -> Path:
+    """Write a replay of ``source`` to ``path`` as a standalone HTML file.
+
+    Args:
+        source: what :func:`shiplab.viewer.serve` takes; a scenario is simulated to its end first
+            (its ``simulation.max_steps``).
+        path: the ``.html`` file to write.
+        scenario: as for :func:`~shiplab.viewer.serve`.
+        duration_s: wall-clock length of the recorded playback [s].
+        max_frames: record at most this many frames, evenly spread over the run.
+        dark_mode: viser's dark colour scheme.
+
+    Returns:
+        The path written.
+
+    Examples:
+        >>> import tempfile, shiplab, shiplab.viewer
+        >>> sc = shiplab.ScenarioBuilder("e").ship("a", preset="lifeboat", position=(0, 0),
+        ...      speed_kn=8).build()
+        >>> traj = shiplab.simulate(sc, steps=20)
+        >>> out = shiplab.viewer.export_html(traj, tempfile.mkdtemp() + "/run.html", max_frames=5)
+        >>> "__VISER_EMBED_DATA__" in out.read_text()
+        True
+    """
+    import viser
+
+    from shiplab.viewer.server import free_port, resolve_source
+
+    fleet, timeline, live, title = resolve_source(source, scenario)
+    if live is not None:
+        while live.step():
+            pass
+    n = len(timeline)
+    frames = np.unique(np.linspace(0, n - 1, min(max_frames, n)).round().astype(np.int64))
+    with contextlib.redirect_stdout(io.StringIO()):
+        server = viser.ViserServer(host="127.0.0.1", port=free_port(), label=title, verbose=False)
+    try:
+        view = SceneView(server, fleet, timeline)
+        view.show(0)
+        rec = server.get_scene_serializer()
+        sleep = duration_s / max(len(frames), 1)
+        for k in frames:
+            with server.atomic():
+                view.show(int(k))
+            rec.insert_sleep(sleep)
+        html = rec.as_html(dark_mode=dark_mode)
+    finally:
+        with contextlib.redirect_stdout(io.StringIO()):
+            server.stop()
+    out = Path(path)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(html, encoding="utf-8")
+    return out

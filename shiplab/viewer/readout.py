@@ -1,0 +1,105 @@
+"""The information readout of one ship at one frame: what the viewer's ship panel shows.
+
+The same quantities as the notebook player: speed, heading, position, the orders steering the ship
+(its agent's or the autopilot's action), distance to destination, closest ship and closest land,
+rudder, revolutions and status. Units at this edge: knots, degrees, rpm, metres.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+import shapely
+
+from shiplab._layout import F
+from shiplab.records import STATUS_NAMES
+from shiplab.units import KNOT
+from shiplab.viewer.timeline import Fleet
+
+__all__ = ["land_geometry", "readout_markdown", "ship_readout"]
+
+
+def land_geometry(fleet: Fleet) -> Any:
+    """All land polygons of ``fleet`` as one shapely geometry (x north, y east), or None."""
+    polys = list(fleet.land)
+    return shapely.make_valid(shapely.union_all(polys)) if polys else None
+
+
+def ship_readout(
+    fleet: Fleet, frame: np.ndarray, t: float, i: int, land: Any = None
+) -> dict[str, Any]:
+    """Readout of ship ``i`` in ``frame`` (``(F.COUNT, n_ships)``) at time ``t`` [s].
+
+    Args:
+        fleet: the static fleet.
+        frame: the state array of the shown frame.
+        t: its time [s].
+        i: the ship's index.
+        land: the land geometry (:func:`land_geometry`), or None.
+
+    Returns:
+        A dict of named values (keys carry their units), NaN where a value does not apply.
+    """
+    x, y = frame[F.X], frame[F.Y]
+    same = np.nonzero((fleet.scenario == fleet.scenario[i]) & (np.arange(fleet.n_ships) != i))[0]
+    closest, d_ship = "", math.nan
+    if same.size:
+        d = np.hypot(x[same] - x[i], y[same] - y[i])
+        j = int(np.argmin(d))
+        closest, d_ship = fleet.ids[same[j]], float(d[j])
+    route = fleet.routes[i]
+    d_dest = float(np.hypot(*(route[-1] - (x[i], y[i])))) if len(route) else math.nan
+    d_land = (
+        float(shapely.distance(land, shapely.Point(x[i], y[i]))) if land is not None else math.nan
+    )
+    return {
+        "ship": fleet.labels[i],
+        "t_s": float(t),
+        "status": STATUS_NAMES[int(frame[F.STATUS, i])],
+        "x_m": float(x[i]),
+        "y_m": float(y[i]),
+        "heading_deg": math.degrees(frame[F.PSI, i]) % 360.0,
+        "sog_kn": float(np.hypot(frame[F.U, i], frame[F.V, i]) / KNOT),
+        "rudder_deg": math.degrees(frame[F.DELTA, i]),
+        "rpm": float(frame[F.N, i] * 60.0),
+        "rudder_order_deg": math.degrees(frame[F.RUDDER_ORDER, i]),
+        "rpm_order": float(frame[F.N_ORDER, i] * 60.0),
+        "heading_order_deg": math.degrees(frame[F.HEADING_ORDER, i]) % 360.0,
+        "speed_order_kn": float(frame[F.SPEED_ORDER, i] / KNOT),
+        "autopilot": bool(frame[F.AUTOPILOT, i] != 0.0),
+        "waypoint": int(frame[F.WAYPOINT, i]),
+        "dist_destination_m": d_dest,
+        "closest_ship": closest,
+        "dist_closest_ship_m": d_ship,
+        "dist_land_m": d_land,
+    }
+
+
+def _f(v: float, fmt: str) -> str:
+    return "-" if not math.isfinite(v) else format(v, fmt)
+
+
+def readout_markdown(r: dict[str, Any]) -> str:
+    """The readout as a small markdown table for the GUI panel."""
+    rows = [
+        ("status", r["status"]),
+        ("time", f"{r['t_s']:.0f} s"),
+        ("position", f"x {r['x_m']:.0f} m N, y {r['y_m']:.0f} m E"),
+        ("speed", f"{r['sog_kn']:.1f} kn"),
+        ("heading", f"{r['heading_deg']:.1f}°"),
+        ("rudder", f"{r['rudder_deg']:+.1f}° (order {r['rudder_order_deg']:+.1f}°)"),
+        ("rpm", f"{r['rpm']:.0f} (order {r['rpm_order']:.0f})"),
+        (
+            "action",
+            ("autopilot" if r["autopilot"] else "manual")
+            + f", heading set {_f(r['heading_order_deg'], '.0f')}°"
+            + f", speed set {_f(r['speed_order_kn'], '.1f')} kn",
+        ),
+        ("destination", f"{_f(r['dist_destination_m'], '.0f')} m (waypoint {r['waypoint']})"),
+        ("closest ship", f"{r['closest_ship'] or '-'} {_f(r['dist_closest_ship_m'], '.0f')} m"),
+        ("closest land", f"{_f(r['dist_land_m'], '.0f')} m"),
+    ]
+    body = "\n".join(f"| {k} | {v} |" for k, v in rows)
+    return f"**{r['ship']}**\n\n| | |\n|---|---|\n{body}"

@@ -1,0 +1,292 @@
+"""The viewer's scene graph: one viser node per kind of thing, and the per-frame update.
+
+Nodes (names in the viser scene tree):
+
+==================  ===========================================================================
+``/water``          a grid of 100 m squares (1 km sections) on a water-coloured plane
+``/land``           every land polygon and obstacle, extruded, in one mesh (when there is land)
+``/routes``         line segments from each ship's start through its waypoints to its destination
+``/waypoints``      the route points before the destinations (a point cloud)
+``/destinations``   the destinations (a point cloud)
+``/ships``          every ship as one instance of the hull prism: one batched mesh, its instances
+                    posed, sized (length, width, height) and coloured by status
+``/wakes``          each ship's track over the last ``wake_s`` seconds, as line segments
+``/labels/<k>``     one label per ship with its id (up to ``label_limit`` ships)
+==================  ===========================================================================
+
+All positions go through :mod:`shiplab.viewer.frames` (viewer ``X`` east, ``Y`` north, ``Z`` up).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from shiplab._layout import F
+from shiplab.state import ShipStatus
+from shiplab.viewer.frames import VIEWER_UP, heading_wxyz, to_viewer_xyz
+from shiplab.viewer.meshes import extrude_polygons, hull_centres, hull_prism
+from shiplab.viewer.timeline import Fleet, Timeline
+
+__all__ = [
+    "GRID_CELL_M",
+    "STATUS_RGB",
+    "WATER_RGB",
+    "SceneView",
+    "hull_height",
+    "scene_extent",
+]
+
+GRID_CELL_M = 100.0
+"""Side of a water grid square [m] (as in the thesis's evaluation figures)."""
+WATER_RGB = (219, 233, 246)
+"""Water colour (``shiplab.plot.WATER_COLOUR``)."""
+LAND_RGB = (200, 184, 138)
+"""Land colour (``shiplab.plot.LAND_COLOUR``)."""
+STATUS_RGB = {
+    ShipStatus.SAILING: (250, 128, 114),  # salmon, the thesis's ship colour
+    ShipStatus.ARRIVED: (46, 160, 67),
+    ShipStatus.COLLIDED: (200, 20, 20),
+}
+"""Ship colour by :class:`~shiplab.state.ShipStatus`."""
+WAKE_RGB = (90, 120, 170)
+ROUTE_RGB = (90, 100, 120)
+LAND_HEIGHT_M = 10.0
+
+
+def hull_height(length: np.ndarray) -> np.ndarray:
+    """``(n,)`` drawn hull height [m]: a tenth of the length, between 1 m and 20 m."""
+    return np.clip(0.1 * np.asarray(length, dtype=np.float64), 1.0, 20.0)
+
+
+def scene_extent(
+    fleet: Fleet, timeline: Timeline, margin: float = 0.15
+) -> tuple[float, float, float, float]:
+    """``(x_min, x_max, y_min, y_max)`` [m] (x north, y east) around every recorded position,
+    route point and land corner, widened by ``margin`` of the span (at least 300 m each way)."""
+    st = timeline.window(0, len(timeline))
+    pts = [np.stack([st[:, F.X].ravel(), st[:, F.Y].ravel()], axis=1)]
+    pts += [r for r in fleet.routes if len(r)]
+    pts += [np.asarray(p.exterior.coords) for p in fleet.land]
+    allp = np.vstack(pts)
+    lo, hi = allp.min(axis=0), allp.max(axis=0)
+    pad = np.maximum(margin * (hi - lo), 300.0)
+    return (lo[0] - pad[0], hi[0] + pad[0], lo[1] - pad[1], hi[1] + pad[1])
+
+
+class SceneView:
+    """The scene nodes of a fleet on a viser server, and their update to a frame.
+
+    Args:
+        server: a ``viser.ViserServer``.
+        fleet: the static fleet.
+        timeline: the frames to show.
+        extent: ``(x_min, x_max, y_min, y_max)`` [m] to cover with water (default: around the
+            timeline; live mode passes a wider one).
+        wake_s: length of the wakes [s].
+        label_limit: label at most this many ships.
+    """
+
+    def __init__(
+        self,
+        server: Any,
+        fleet: Fleet,
+        timeline: Timeline,
+        *,
+        extent: tuple[float, float, float, float] | None = None,
+        wake_s: float = 300.0,
+        label_limit: int = 200,
+    ):
+        self.server = server
+        self.fleet = fleet
+        self.timeline = timeline
+        self.wake_s = float(wake_s)
+        self.label_limit = int(label_limit)
+        self.extent = extent or scene_extent(fleet, timeline)
+        self.nodes: dict[str, Any] = {}
+        self.labels: list[Any] = []
+        self.index = -1
+        self._height = hull_height(fleet.length)
+        self._build()
+
+    # --- static part -----------------------------------------------------------------------
+    def _build(self) -> None:
+        scene = self.server.scene
+        scene.set_up_direction("+z")
+        scene.configure_environment_map(hdri=None)  # flat colours; software WebGL stays quick
+        fl = self.fleet
+        x0, x1, y0, y1 = self.extent
+        # water: centred on a whole kilometre, sized in whole 2 km, so lines fall on 100 m
+        cx = 1000.0 * round(0.5 * (y0 + y1) / 1000.0)  # viewer X = east
+        cy = 1000.0 * round(0.5 * (x0 + x1) / 1000.0)  # viewer Y = north
+        # three times the extent, so wide windows and a zoom out still show water
+        w = 6000.0 * math.ceil((max(abs(y0 - cx), abs(y1 - cx)) + 1.0) / 1000.0)
+        h = 6000.0 * math.ceil((max(abs(x0 - cy), abs(x1 - cy)) + 1.0) / 1000.0)
+        self.water_size = (w, h)
+        self.water_centre = (cx, cy)
+        self.nodes["water"] = scene.add_grid(
+            "/water",
+            width=w,
+            height=h,
+            plane="xy",
+            cell_size=GRID_CELL_M,
+            section_size=10 * GRID_CELL_M,
+            cell_color=(170, 196, 222),
+            section_color=(120, 150, 190),
+            cell_thickness=1.0,
+            section_thickness=1.5,
+            plane_color=WATER_RGB,
+            plane_opacity=1.0,
+            fade_distance=1e7,
+            shadow_opacity=0.0,
+            position=(cx, cy, -0.2),
+        )
+        if fl.land:
+            v, f = extrude_polygons(fl.land, LAND_HEIGHT_M)
+            self.nodes["land"] = scene.add_mesh_simple(
+                "/land", vertices=v, faces=f, color=LAND_RGB, side="double", flat_shading=True
+            )
+        first = self.timeline.frame(0)
+        with_route = [i for i, r in enumerate(fl.routes) if len(r)]
+        if with_route:
+            segs = []
+            for i in with_route:
+                path = np.vstack([[first[F.X, i], first[F.Y, i]], fl.routes[i]])
+                p = to_viewer_xyz(path[:, 0], path[:, 1], 0.3)
+                segs.append(np.stack([p[:-1], p[1:]], axis=1))
+            self.nodes["routes"] = scene.add_line_segments(
+                "/routes",
+                points=np.vstack(segs).astype(np.float32),
+                colors=ROUTE_RGB,
+                thickness=1.5,
+                thickness_units="screen",
+            )
+            size = float(np.median(fl.length[with_route]))
+            dest = np.array([fl.routes[i][-1] for i in with_route])
+            self.nodes["destinations"] = scene.add_point_cloud(
+                "/destinations",
+                points=to_viewer_xyz(dest[:, 0], dest[:, 1], 0.5).astype(np.float32),
+                colors=(30, 60, 160),
+                point_size=max(size, 10.0),
+                point_shape="circle",
+            )
+            wps = [fl.routes[i][:-1] for i in with_route if len(fl.routes[i]) > 1]
+            if wps:
+                wp = np.vstack(wps)
+                self.nodes["waypoints"] = scene.add_point_cloud(
+                    "/waypoints",
+                    points=to_viewer_xyz(wp[:, 0], wp[:, 1], 0.5).astype(np.float32),
+                    colors=(110, 130, 200),
+                    point_size=max(0.5 * size, 5.0),
+                    point_shape="diamond",
+                )
+        pos, wxyz, scale, rgb = self.poses(first)
+        verts, faces = hull_prism()
+        self.nodes["ships"] = scene.add_batched_meshes_simple(
+            "/ships",
+            vertices=verts,
+            faces=faces,
+            batched_wxyzs=wxyz,
+            batched_positions=pos,
+            batched_scales=scale,
+            batched_colors=rgb,
+            lod="off",
+            flat_shading=True,
+            cast_shadow=False,
+            receive_shadow=False,
+        )
+        self.nodes["wakes"] = scene.add_line_segments(
+            "/wakes",
+            points=np.zeros((1, 2, 3), np.float32),
+            colors=WAKE_RGB,
+            thickness=2.0,
+            thickness_units="screen",
+            visible=False,
+        )
+        n_lab = min(fl.n_ships, self.label_limit)
+        for i in range(n_lab):
+            self.labels.append(
+                scene.add_label(
+                    f"/labels/{i}",
+                    fl.labels[i],
+                    position=self._label_position(pos[i], i),
+                    anchor="bottom-center",
+                )
+            )
+        self.set_camera()
+
+    def set_camera(self) -> None:
+        """A top-down camera over the scene's extent, north up (also what "Reset View" gives)."""
+        x0, x1, y0, y1 = self.extent
+        cx, cy = 0.5 * (y0 + y1), 0.5 * (x0 + x1)
+        fov = math.radians(40.0)
+        span = max(x1 - x0, (y1 - y0) * 0.75)  # a 4:3 window
+        z = 0.5 * span / math.tan(0.5 * fov)
+        cam = self.server.initial_camera
+        cam.fov = fov
+        cam.near = max(z / 1000.0, 0.5)
+        cam.far = 20.0 * z
+        cam.position = (cx, cy, z)
+        cam.look_at = (cx, cy, 0.0)
+        cam.up = VIEWER_UP
+
+    # --- per frame -------------------------------------------------------------------------
+    def poses(self, frame: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Instance data of ``/ships`` for a ``(F.COUNT, n_ships)`` frame.
+
+        Returns:
+            positions ``(n, 3)`` [m] (hull midpoints on the water), wxyzs ``(n, 4)``, scales
+            ``(n, 3)`` (length, width, height [m]) and colours ``(n, 3)`` uint8 by status.
+        """
+        fl = self.fleet
+        c = hull_centres(frame[F.X], frame[F.Y], frame[F.PSI], fl.length, fl.width, fl.bow)
+        pos = np.column_stack([c, np.zeros(fl.n_ships)]).astype(np.float32)
+        wxyz = heading_wxyz(frame[F.PSI]).astype(np.float32)
+        scale = np.column_stack([fl.length, fl.width, self._height]).astype(np.float32)
+        table = np.array([STATUS_RGB[s] for s in ShipStatus], dtype=np.uint8)
+        rgb = table[np.clip(frame[F.STATUS].astype(np.int64), 0, len(table) - 1)]
+        return pos, wxyz, scale, rgb
+
+    def wake_segments(self, k: int) -> np.ndarray:
+        """``(m, 2, 3)`` float32 wake segments of every ship over the ``wake_s`` before frame
+        ``k`` (at most 60 points per ship)."""
+        t = self.timeline.time(k)
+        k0 = self.timeline.index_at(t - self.wake_s)
+        if k <= k0:
+            return np.zeros((0, 2, 3), np.float32)
+        idx = np.unique(np.linspace(k0, k, min(60, k - k0 + 1)).round().astype(np.int64))
+        st = self.timeline.window(k0, k + 1)[idx - k0]
+        p = to_viewer_xyz(st[:, F.X], st[:, F.Y], 0.2)  # (m, n, 3)
+        seg = np.stack([p[:-1], p[1:]], axis=2)  # (m-1, n, 2, 3)
+        return seg.reshape(-1, 2, 3).astype(np.float32)
+
+    def show(self, k: int) -> None:
+        """Pose everything for frame ``k`` (wrap the call in ``server.atomic()``)."""
+        frame = self.timeline.frame(k)
+        pos, wxyz, _, rgb = self.poses(frame)
+        ships = self.nodes["ships"]
+        ships.batched_positions = pos
+        ships.batched_wxyzs = wxyz
+        ships.batched_colors = rgb
+        wakes = self.nodes["wakes"]
+        seg = self.wake_segments(k)
+        if len(seg):
+            wakes.points = seg
+            wakes.visible = True
+        else:
+            wakes.visible = False
+        for i, lab in enumerate(self.labels):
+            lab.position = self._label_position(pos[i], i)
+        self.index = k
+
+    def _label_position(self, centre: np.ndarray, i: int) -> tuple[float, float, float]:
+        """North of the whole hull (screen-up in the top-down view), whatever the heading."""
+        north = 0.5 * float(self.fleet.length[i]) + 5.0
+        return (float(centre[0]), float(centre[1]) + north, float(self._height[i]) + 1.0)
+
+    def ship_position(self, k: int, i: int) -> np.ndarray:
+        """``(3,)`` viewer position of ship ``i``'s reference point in frame ``k``."""
+        fr = self.timeline.frame(k)
+        return to_viewer_xyz(fr[F.X, i], fr[F.Y, i])

@@ -1,0 +1,551 @@
+"""``serve``: the viewer's server, its GUI panel, its playback thread and the handle that drives it.
+
+The handle returns at once (the server and the playback run in background threads), so a
+notebook cell finishes and the same handle controls the viewer from Python: ``seek``, ``play``,
+``pause``, ``step``, ``reset``, ``select``, ``order`` and ``stop``. One timestep index drives the
+scene (as in viser's record3d example): the time slider, the play loop and the Python calls all
+set it, and every frame switch is one ``server.atomic()`` block.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import math
+import socket
+import sys
+import threading
+import time
+import traceback
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from shiplab.scenario.schema import Scenario
+from shiplab.simulate import Trajectory
+from shiplab.viewer.live import LiveSim
+from shiplab.viewer.readout import land_geometry, readout_markdown, ship_readout
+from shiplab.viewer.scene import SceneView, scene_extent
+from shiplab.viewer.timeline import (
+    Fleet,
+    Timeline,
+    fleet_from_params,
+    fleet_from_records,
+    timeline_from_records,
+    timeline_from_trajectory,
+)
+
+__all__ = ["SPEEDS", "ViewerHandle", "free_port", "resolve_source", "serve"]
+
+SPEEDS: dict[str, float] = {
+    "1x": 1.0,
+    "2x": 2.0,
+    "5x": 5.0,
+    "10x": 10.0,
+    "50x": 50.0,
+    "100x": 100.0,
+    "500x": 500.0,
+    "1000x": 1000.0,
+    "max": math.inf,
+}
+"""Playback speeds: simulated seconds per wall-clock second. ``max`` steps a live run as fast as
+it goes (the scene redrawn about 20 times a second) and plays a replay through in about 5 s."""
+
+FPS = 20.0
+"""Redraws per second while playing."""
+
+
+def free_port(host: str = "127.0.0.1") -> int:
+    """A TCP port that is free on ``host`` now."""
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
+        s.bind((host, 0))
+        return int(s.getsockname()[1])
+
+
+def resolve_source(
+    source: Any, scenario: Any = None
+) -> tuple[Fleet, Timeline, LiveSim | None, str]:
+    """What ``serve`` shows for ``source``: ``(fleet, timeline, live sim or None, title)``.
+
+    Args:
+        source: a :class:`~shiplab.scenario.Scenario` (live), a :class:`~shiplab.simulate.Trajectory`
+            (replay), a records DataFrame (replay), or a path: ``.yaml``/``.yml`` scenario file
+            (live) or ``.parquet``/``.csv`` records file (replay).
+        scenario: for a scenario file, the scenario's name (default the first); for records, the
+            :class:`Scenario` (or scenario file) the run came from, for hull sizes, routes and land.
+    """
+    from shiplab.records import load_records
+    from shiplab.scenario.io import load_scenario
+
+    if isinstance(source, str | Path):
+        path = Path(source)
+        if path.suffix in (".yaml", ".yml"):
+            source = load_scenario(path, scenario)
+            scenario = None
+        elif path.suffix in (".parquet", ".csv"):
+            source = load_records(path)
+        else:
+            raise ValueError(f"{path}: the viewer reads .yaml scenarios or .parquet/.csv records")
+    if isinstance(source, Scenario):
+        live = LiveSim(source)
+        fleet = fleet_from_params(live.initial.params, [source])
+        return fleet, live.timeline, live, source.name
+    if isinstance(source, Trajectory):
+        fleet = fleet_from_params(source.params, source.scenarios)
+        return fleet, timeline_from_trajectory(source), None, source.params.scenario_names[0]
+    if isinstance(source, pd.DataFrame):
+        scs: list[Scenario] = []
+        if isinstance(scenario, str | Path):
+            from shiplab.scenario.io import load_scenarios
+
+            scs = list(load_scenarios(scenario).values())
+        elif isinstance(scenario, Scenario):
+            scs = [scenario]
+        title = str(source["scenario"].iloc[0]) if len(source) else "records"
+        return fleet_from_records(source, scs), timeline_from_records(source), None, title
+    raise TypeError(
+        "serve() shows a Scenario, a Trajectory, a records DataFrame or a .yaml/.parquet/.csv path"
+    )
+
+
+class ViewerHandle:
+    """A running viewer. Made by :func:`serve`; :meth:`stop` it when done (or use ``with``).
+
+    Attributes:
+        server: the ``viser.ViserServer``.
+        scene: the :class:`~shiplab.viewer.scene.SceneView` (its ``nodes`` by kind).
+        gui: the GUI handles by name (``play``, ``pause``, ``step``, ``reset``, ``time``,
+            ``speed``, ``jump_to``, ``jump``, ``ship``, ``follow``, ``info``, ``rudder``, ``engine``,
+            ``give_orders``, ``autopilot``).
+        fleet: the static fleet shown.
+        timeline: the frames (growing in live mode).
+        live: the :class:`~shiplab.viewer.live.LiveSim` in live mode, else None.
+        host: the interface served on.
+    """
+
+    def __init__(
+        self,
+        fleet: Fleet,
+        timeline: Timeline,
+        live: LiveSim | None,
+        *,
+        title: str = "shiplab",
+        host: str = "127.0.0.1",
+        port: int | None = None,
+        speed: str = "10x",
+        wake_s: float = 300.0,
+    ):
+        import viser
+
+        self.fleet = fleet
+        self.timeline = timeline
+        self.live = live
+        self.host = host
+        self._lock = threading.RLock()
+        self._local = threading.local()
+        self._stop_event = threading.Event()
+        self._wake = threading.Event()
+        self._playing = False
+        self._t_play = timeline.t_first
+        self._selected = 0
+        self._stopped = False
+        self.errors: list[str] = []
+        with contextlib.redirect_stdout(io.StringIO()):  # viser's banner; our callers print the URL
+            self.server = viser.ViserServer(
+                host=host,
+                port=port if port is not None else free_port(host),
+                label=title,
+                verbose=False,
+            )
+        try:
+            extent = None
+            if live is not None:  # leave room for where the ships may go
+                x0, x1, y0, y1 = scene_extent(fleet, timeline)
+                px, py = 0.5 * (x1 - x0), 0.5 * (y1 - y0)
+                extent = (x0 - px, x1 + px, y0 - py, y1 + py)
+            self.scene = SceneView(self.server, fleet, timeline, extent=extent, wake_s=wake_s)
+            self._land = land_geometry(fleet)
+            self.gui: dict[str, Any] = {}
+            self._build_gui(speed)
+            self._show(0)
+        except BaseException:
+            with contextlib.redirect_stdout(io.StringIO()):
+                self.server.stop()
+            raise
+        self._thread = threading.Thread(target=self._run, name="shiplab-viewer", daemon=True)
+        self._thread.start()
+
+    # --- public API ------------------------------------------------------------------------
+    @property
+    def port(self) -> int:
+        """The TCP port served on."""
+        return int(self.server.get_port())
+
+    @property
+    def url(self) -> str:
+        """The address to open in a browser."""
+        host = "127.0.0.1" if self.host in ("0.0.0.0", "") else self.host
+        return f"http://{host}:{self.port}"
+
+    @property
+    def index(self) -> int:
+        """Index of the frame shown."""
+        return self.scene.index
+
+    @property
+    def t(self) -> float:
+        """Time of the frame shown [s]."""
+        return self.timeline.time(self.scene.index)
+
+    @property
+    def playing(self) -> bool:
+        """Whether the playback runs."""
+        return self._playing
+
+    @property
+    def selected(self) -> int:
+        """Index of the selected ship."""
+        return self._selected
+
+    def seek(self, t: float) -> None:
+        """Show the last frame at or before time ``t`` [s]; in live mode, simulate up to ``t``
+        first when it lies ahead of the newest state."""
+        with self._lock:
+            if self.live is not None and t > self.timeline.t_last:
+                self.live.run_until(t)
+            k = self.timeline.index_at(t)
+            self._t_play = self.timeline.time(k)
+            self._show(k)
+
+    def play(self) -> None:
+        """Start (or go on) playing at the chosen speed."""
+        with self._lock:
+            if self._at_end():
+                self._t_play = self.timeline.t_first
+                self._show(0)
+            self._playing = True
+            self._wake.set()
+
+    def pause(self) -> None:
+        """Stop playing (the frame shown stays)."""
+        self._playing = False
+
+    def step(self) -> None:
+        """Pause, then show the next frame (in live mode, simulate it when needed)."""
+        with self._lock:
+            self.pause()
+            k = self.scene.index
+            if k + 1 >= len(self.timeline) and self.live is not None:
+                self.live.step()
+            k = min(k + 1, len(self.timeline) - 1)
+            self._t_play = self.timeline.time(k)
+            self._show(k)
+
+    def reset(self) -> None:
+        """Pause and go back to the start; a live run starts again from its initial state."""
+        with self._lock:
+            self.pause()
+            if self.live is not None:
+                self.live.reset()
+            self._t_play = self.timeline.t_first
+            self._show(0)
+
+    def set_speed(self, speed: str) -> None:
+        """Choose a playback speed from :data:`SPEEDS` (``"1x"`` ... ``"1000x"``, ``"max"``)."""
+        if speed not in SPEEDS:
+            raise ValueError(f"speed must be one of {list(SPEEDS)}, got {speed!r}")
+        self.gui["speed"].value = speed
+
+    def select(self, ship: int | str) -> None:
+        """Select a ship (index, id or label) for the readout, following and manual orders."""
+        i = self._ship_index(ship)
+        self.gui["ship"].value = self.fleet.labels[i]
+
+    def order(
+        self,
+        ship: int | str,
+        *,
+        rudder_deg: float | None = None,
+        engine: float | None = None,
+        autopilot: bool | None = None,
+    ) -> None:
+        """Give a ship an order in live mode (from the frame shown: later frames are dropped).
+
+        Args:
+            ship: index, id or label.
+            rudder_deg: rudder order [deg], positive to starboard (switches the autopilot off).
+            engine: telegraph in [-1, 1].
+            autopilot: switch the ship's autopilot on or off.
+        """
+        if self.live is None:
+            raise RuntimeError("orders need live mode (serve a Scenario); this is a replay")
+        with self._lock:
+            k = self.scene.index
+            if k < len(self.timeline) - 1:
+                self.live.branch(k)
+                self._sync_slider_range()
+            self.live.order(
+                self._ship_index(ship), rudder_deg=rudder_deg, engine=engine, autopilot=autopilot
+            )
+
+    def info(self, ship: int | str | None = None) -> dict[str, Any]:
+        """The readout of a ship (default: the selected one) at the frame shown."""
+        i = self._selected if ship is None else self._ship_index(ship)
+        k = self.scene.index
+        return ship_readout(
+            self.fleet, self.timeline.frame(k), self.timeline.time(k), i, self._land
+        )
+
+    def stop(self) -> None:
+        """Stop the playback thread and the server; frees the port. Safe to call twice."""
+        if self._stopped:
+            return
+        self._stopped = True
+        self._playing = False
+        self._stop_event.set()
+        self._wake.set()
+        self._thread.join(timeout=10.0)
+        with contextlib.redirect_stdout(io.StringIO()):
+            self.server.stop()
+
+    def show(self, height: int = 500) -> Any:
+        """An ``IPython.display.IFrame`` of the live viewer, for a notebook cell (the browser must
+        reach ``url``: a local Jupyter)."""
+        from IPython.display import IFrame
+
+        return IFrame(self.url, width="100%", height=height)
+
+    def _repr_html_(self) -> str:
+        return (
+            f'<iframe src="{self.url}" width="100%" height="500" style="border:none"></iframe>'
+            f"<div><small>shiplab viewer at <a href='{self.url}' target='_blank'>{self.url}</a>"
+            "</small></div>"
+        )
+
+    def __enter__(self) -> ViewerHandle:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.stop()
+
+    def __repr__(self) -> str:
+        mode = "live" if self.live is not None else "replay"
+        return f"ViewerHandle({self.url}, {mode}, t={self.t:g} s, n_ships={self.fleet.n_ships})"
+
+    # --- internals -------------------------------------------------------------------------
+    def _ship_index(self, ship: int | str) -> int:
+        if isinstance(ship, int | np.integer):
+            if not 0 <= int(ship) < self.fleet.n_ships:
+                raise IndexError(f"no ship {ship}")
+            return int(ship)
+        for names in (self.fleet.labels, self.fleet.ids):
+            if ship in names:
+                return names.index(ship)
+        raise KeyError(f"no ship {ship!r}")
+
+    def _at_end(self) -> bool:
+        last = self.scene.index >= len(self.timeline) - 1
+        return last and (self.live is None or self.live.finished)
+
+    def _build_gui(self, speed: str) -> None:
+        import viser
+
+        gui = self.server.gui
+        g = self.gui
+        fl = self.fleet
+        tl = self.timeline
+        dt = self._dt()
+        live = self.live is not None
+        with gui.add_folder("Playback"):
+            g["play"] = gui.add_button("Play", icon=viser.Icon.PLAYER_PLAY)
+            g["pause"] = gui.add_button("Pause", icon=viser.Icon.PLAYER_PAUSE)
+            g["step"] = gui.add_button("Step", icon=viser.Icon.PLAYER_TRACK_NEXT)
+            g["reset"] = gui.add_button("Reset", icon=viser.Icon.ROTATE)
+            g["time"] = gui.add_slider(
+                "Time [s]",
+                min=tl.t_first,
+                max=max(tl.t_last, tl.t_first + dt),
+                step=dt,
+                initial_value=tl.t_first,
+            )
+            g["speed"] = gui.add_dropdown("Speed", list(SPEEDS), initial_value=speed)
+            g["jump_to"] = gui.add_number("Jump to [s]", tl.t_first, min=0.0, step=dt)
+            g["jump"] = gui.add_button("Jump")
+        with gui.add_folder("Ship"):
+            g["ship"] = gui.add_dropdown("Ship", list(fl.labels), initial_value=fl.labels[0])
+            g["follow"] = gui.add_checkbox("Follow", False)
+            g["info"] = gui.add_markdown("")
+        with gui.add_folder("Orders", expand_by_default=live):
+            rmax = float(fl.rudder_max_deg[0])
+            g["rudder"] = gui.add_slider(
+                "Rudder [deg]", min=-rmax, max=rmax, step=1.0, initial_value=0.0, disabled=not live
+            )
+            g["engine"] = gui.add_slider(
+                "Engine", min=-1.0, max=1.0, step=0.05, initial_value=1.0, disabled=not live
+            )
+            g["give_orders"] = gui.add_button("Give orders", disabled=not live)
+            g["autopilot"] = gui.add_button("Autopilot on", disabled=not live)
+
+        g["play"].on_click(lambda _: self.play())
+        g["pause"].on_click(lambda _: self.pause())
+        g["step"].on_click(lambda _: self.step())
+        g["reset"].on_click(lambda _: self.reset())
+        g["jump"].on_click(lambda _: self.seek(float(g["jump_to"].value)))
+
+        @g["time"].on_update
+        def _(_: Any) -> None:
+            if not getattr(self._local, "syncing", False):
+                self.seek(float(g["time"].value))
+
+        @g["ship"].on_update
+        def _(_: Any) -> None:
+            self._selected = self._ship_index(str(g["ship"].value))
+            r = float(self.fleet.rudder_max_deg[self._selected])
+            g["rudder"].min, g["rudder"].max = -r, r
+            self._show(self.scene.index)
+
+        g["follow"].on_update(lambda _: self._show(self.scene.index))
+
+        def give(_: Any) -> None:
+            if self.live is not None:
+                self.order(
+                    self._selected,
+                    rudder_deg=float(g["rudder"].value),
+                    engine=float(g["engine"].value),
+                )
+
+        def autopilot(_: Any) -> None:
+            if self.live is not None:
+                self.order(self._selected, autopilot=True)
+
+        g["give_orders"].on_click(give)
+        g["autopilot"].on_click(autopilot)
+
+    def _dt(self) -> float:
+        if len(self.timeline) > 1:
+            return float(self.timeline.time(1) - self.timeline.time(0))
+        return float(self.live.initial.params.dt) if self.live is not None else 1.0
+
+    def _sync_slider_range(self) -> None:
+        s = self.gui["time"]
+        hi = max(self.timeline.t_last, self.timeline.t_first + self._dt())
+        if s.max != hi:
+            self._local.syncing = True
+            try:
+                if s.value > hi:
+                    s.value = hi
+                s.max = hi
+            finally:
+                self._local.syncing = False
+
+    def _show(self, k: int) -> None:
+        """Switch every node, the slider and the readout to frame ``k`` at once."""
+        with self._lock, self.server.atomic():
+            self.scene.show(k)
+            self._sync_slider_range()
+            self._local.syncing = True
+            try:
+                self.gui["time"].value = self.timeline.time(k)
+            finally:
+                self._local.syncing = False
+            self.gui["info"].content = readout_markdown(self.info())
+            if self.gui["follow"].value:
+                p = self.scene.ship_position(k, self._selected)
+                for client in self.server.get_clients().values():
+                    off = np.asarray(client.camera.position) - np.asarray(client.camera.look_at)
+                    client.camera.look_at = tuple(p)
+                    client.camera.position = tuple(p + off)
+
+    def _advance(self, elapsed: float) -> None:
+        """One tick of the playback: move the play clock and show its frame."""
+        tl = self.timeline
+        speed = SPEEDS[str(self.gui["speed"].value)]
+        with self._lock:
+            if math.isinf(speed):
+                if self.live is not None:
+                    budget = time.perf_counter() + 0.5 / FPS
+                    while time.perf_counter() < budget and self.live.step():
+                        pass
+                    self._t_play = tl.t_last
+                else:
+                    self._t_play += max((tl.t_last - tl.t_first) / 5.0, self._dt() * FPS) * elapsed
+            else:
+                self._t_play += speed * elapsed
+                if self.live is not None and self._t_play > tl.t_last:
+                    budget = time.perf_counter() + 0.5 / FPS
+                    while (
+                        tl.t_last < self._t_play
+                        and time.perf_counter() < budget
+                        and self.live.step()
+                    ):
+                        pass
+            self._t_play = min(self._t_play, tl.t_last)
+            k = tl.index_at(self._t_play)
+            if k != self.scene.index:
+                self._show(k)
+            if self._at_end():
+                self._playing = False
+
+    def _run(self) -> None:
+        last = time.perf_counter()
+        while not self._stop_event.is_set():
+            if not self._playing:
+                self._wake.wait(0.1)
+                self._wake.clear()
+                last = time.perf_counter()
+                continue
+            now = time.perf_counter()
+            try:
+                self._advance(now - last)
+            except Exception:  # keep the thread alive; show the error, stop playing
+                self._playing = False
+                msg = traceback.format_exc()
+                self.errors.append(msg)
+                print(msg, file=sys.stderr)
+            last = now
+            self._stop_event.wait(max(0.0, 1.0 / FPS - (time.perf_counter() - now)))
+
+
+def serve(
+    source: Any,
+    host: str = "127.0.0.1",
+    port: int | None = None,
+    *,
+    scenario: Any = None,
+    speed: str = "10x",
+    wake_s: float = 300.0,
+) -> ViewerHandle:
+    """Serve the viewer of ``source`` and return its handle at once.
+
+    Args:
+        source: a Scenario (live: simulated with its autopilots and scheduled orders as the viewer
+            plays), a Trajectory or a records DataFrame (replay), or a path to a ``.yaml`` scenario
+            file (live) or a ``.parquet``/``.csv`` records file (replay).
+        host: interface to serve on (127.0.0.1: this machine only).
+        port: TCP port; None picks a free one.
+        scenario: a scenario name in a file (live), or the Scenario / file a records table came
+            from (replay: hull sizes, routes and land).
+        speed: initial playback speed (a key of :data:`SPEEDS`).
+        wake_s: wake length [s].
+
+    Returns:
+        The :class:`ViewerHandle` (``.url``, ``.port``, ``.seek(t)``, ``.play()``, ``.pause()``,
+        ``.stop()``).
+
+    Examples:
+        >>> import shiplab, shiplab.viewer
+        >>> sc = shiplab.ScenarioBuilder("v").ship("a", preset="lifeboat", position=(0, 0),
+        ...      speed_kn=8, destination=(500, 0), autopilot=True).build()
+        >>> with shiplab.viewer.serve(sc) as viewer:
+        ...     viewer.seek(10.0)
+        ...     viewer.t, viewer.url.startswith("http://127.0.0.1:")
+        (10.0, True)
+    """
+    if speed not in SPEEDS:
+        raise ValueError(f"speed must be one of {list(SPEEDS)}, got {speed!r}")
+    fleet, timeline, live, title = resolve_source(source, scenario)
+    return ViewerHandle(
+        fleet, timeline, live, title=title, host=host, port=port, speed=speed, wake_s=wake_s
+    )

@@ -1,0 +1,20 @@
+"""Notebook widgets (ipywidgets 8): the :class:`Player` that plays, scrubs and branches runs.
+
+Not imported by ``import shiplab``; ``import shiplab.widgets`` needs the ``notebook`` extra.
+The pure parts (the :mod:`~shiplab.widgets.timeline`, the :mod:`~shiplab.widgets.panel` values and
+the :mod:`~shiplab.widgets.view` renderer) do not import ipywidgets.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+__all__ = ["Player"]
+
+
+def __getattr__(name: str) -> Any:
+    if name == "Player":
+        from shiplab.widgets.player import Player
+
+        return Player
+    raise AttributeError(f"module 'shiplab.widgets' has no attribute {name!r}")

@@ -1,0 +1,172 @@
+"""The information panel (thesis 4.7.2): one ship's values at one frame, as data and as HTML.
+
+Pure functions of a frame; no widget code.  Units at this edge: knots, degrees, rpm, metres.
+"""
+
+from __future__ import annotations
+
+import html
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import shapely
+
+from shiplab._layout import F
+from shiplab.geometry import hull_corners
+from shiplab.records import STATUS_NAMES
+from shiplab.units import KNOT
+from shiplab.widgets.timeline import StaticInfo, describe_orders
+
+__all__ = ["ShipInfo", "info_html", "land_geometry", "ship_info"]
+
+
+@dataclass(frozen=True, kw_only=True)
+class ShipInfo:
+    """What the panel shows for one ship at one time.
+
+    Attributes:
+        ship: ship id.
+        t: time [s].
+        x, y: pivot-point position, x north, y east [m].
+        speed_kn: speed over ground [kn].
+        heading_deg: heading [deg], clockwise from north.
+        rudder_deg: rudder angle [deg], positive to starboard.
+        rpm: propeller revolutions [rev/min].
+        status: ``sailing``, ``arrived`` or ``collided``.
+        dist_destination_m: distance to the destination [m] (NaN: none).
+        dist_closest_ship_m: distance to the closest ship of the same scenario [m] (NaN: alone).
+        closest_ship: its id ("" when alone).
+        dist_land_m: distance from the hull to the nearest land [m] (NaN: no land).
+        action: the orders given in this frame (live), or the standing orders (replay).
+    """
+
+    ship: str
+    t: float
+    x: float
+    y: float
+    speed_kn: float
+    heading_deg: float
+    rudder_deg: float
+    rpm: float
+    status: str
+    dist_destination_m: float
+    dist_closest_ship_m: float
+    closest_ship: str
+    dist_land_m: float
+    action: str
+
+
+def land_geometry(static: StaticInfo) -> Any:
+    """All land polygons as one shapely geometry (None when there is no land)."""
+    if not static.land:
+        return None
+    return shapely.union_all([shapely.Polygon(p) for p in static.land if len(p) >= 3])
+
+
+def _standing_orders(frame: np.ndarray, i: int) -> str:
+    col = frame[:, i]
+    parts = [
+        f"rudder {_signed(math.degrees(col[F.RUDDER_ORDER]))} deg",
+        f"{col[F.N_ORDER] * 60:.0f} rpm",
+    ]
+    if not math.isnan(col[F.HEADING_ORDER]):
+        parts.append(f"heading {math.degrees(col[F.HEADING_ORDER]) % 360:.1f} deg")
+    if not math.isnan(col[F.SPEED_ORDER]):
+        parts.append(f"speed {col[F.SPEED_ORDER] / KNOT:.1f} kn")
+    parts.append("autopilot " + ("on" if col[F.AUTOPILOT] else "off"))
+    return "standing: " + ", ".join(parts)
+
+
+def ship_info(
+    static: StaticInfo,
+    frame: np.ndarray,
+    t: float,
+    i: int,
+    *,
+    land: Any = None,
+    action: np.ndarray | None = None,
+) -> ShipInfo:
+    """The values of ship ``i`` in ``frame`` (``(F.COUNT, n_ships)``) at time ``t`` [s].
+
+    ``land`` is :func:`land_geometry` of ``static`` (computed once by the caller); ``action`` the
+    packed orders given in this frame, if known.
+    """
+    x, y = float(frame[F.X, i]), float(frame[F.Y, i])
+    same = np.nonzero((static.scenario == static.scenario[i]) & (np.arange(static.n_ships) != i))[0]
+    if same.size:
+        d = np.hypot(frame[F.X, same] - x, frame[F.Y, same] - y)
+        j = int(np.argmin(d))
+        closest, dist_ship = static.ids[same[j]], float(d[j])
+    else:
+        closest, dist_ship = "", math.nan
+    dest = static.destination[i]
+    dist_dest = float(np.hypot(dest[0] - x, dest[1] - y))
+    if land is not None:
+        c = hull_corners(
+            frame[F.X, i : i + 1],
+            frame[F.Y, i : i + 1],
+            frame[F.PSI, i : i + 1],
+            static.length[i : i + 1],
+            static.width[i : i + 1],
+            static.bow[i : i + 1],
+        )[0]
+        dist_land = float(shapely.distance(shapely.Polygon(c), land))
+    else:
+        dist_land = math.nan
+    return ShipInfo(
+        ship=static.ids[i],
+        t=float(t),
+        x=x,
+        y=y,
+        speed_kn=float(np.hypot(frame[F.U, i], frame[F.V, i]) / KNOT),
+        heading_deg=math.degrees(float(frame[F.PSI, i])) % 360.0,
+        rudder_deg=math.degrees(float(frame[F.DELTA, i])),
+        rpm=float(frame[F.N, i]) * 60.0,
+        status=STATUS_NAMES[int(frame[F.STATUS, i])],
+        dist_destination_m=dist_dest,
+        dist_closest_ship_m=dist_ship,
+        closest_ship=closest,
+        dist_land_m=dist_land,
+        action=describe_orders(action, i) if action is not None else _standing_orders(frame, i),
+    )
+
+
+def _signed(v: float) -> str:
+    """``v`` with one decimal and its sign, never ``-0.0``."""
+    return f"{round(v, 1) + 0.0:+.1f}"
+
+
+def _m(v: float) -> str:
+    return "–" if math.isnan(v) else f"{v:.0f} m"
+
+
+def info_html(info: ShipInfo) -> str:
+    """An HTML table of ``info``; each value cell has ``data-key`` naming its field."""
+    rows = [
+        ("ship", "ship", html.escape(info.ship)),
+        ("t", "time", f"{info.t:.1f} s"),
+        ("status", "status", info.status),
+        ("speed_kn", "speed", f"{info.speed_kn:.2f} kn"),
+        ("heading_deg", "heading", f"{info.heading_deg:.1f} deg"),
+        ("x", "position x (north)", f"{info.x:.1f} m"),
+        ("y", "position y (east)", f"{info.y:.1f} m"),
+        ("rudder_deg", "rudder", f"{_signed(info.rudder_deg)} deg"),
+        ("rpm", "revolutions", f"{info.rpm:.1f} rpm"),
+        ("dist_destination_m", "to destination", _m(info.dist_destination_m)),
+        (
+            "dist_closest_ship_m",
+            "to closest ship",
+            _m(info.dist_closest_ship_m)
+            + (f" ({html.escape(info.closest_ship)})" if info.closest_ship else ""),
+        ),
+        ("dist_land_m", "to land", _m(info.dist_land_m)),
+        ("action", "orders", html.escape(info.action)),
+    ]
+    body = "".join(
+        f'<tr><th style="text-align:left;padding-right:8px">{label}</th>'
+        f'<td class="shiplab-{key}" data-key="{key}">{value}</td></tr>'
+        for key, label, value in rows
+    )
+    return f'<table class="shiplab-info" style="font-size:12px">{body}</table>'

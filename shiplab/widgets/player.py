@@ -1,0 +1,447 @@
+"""The notebook player: map, time controls, information panel and manual orders (thesis 4.7.2).
+
+Layout::
+
+    [ map image (PNG, blitted Agg canvas)        ] [ ship buttons | info table | orders ]
+    [ play | step slider | clock                 ]
+    [ reset, step back/forward, jump to t, speed, 10x/100x, branch, zoom, pan, follow ]
+
+The ``Play`` widget is linked (kernel side, ``widgets.link``) to the step slider; every change of
+the slider's value draws that step.  A Play tick moves the slider by ``Play.step`` steps every
+``Play.interval`` milliseconds, so the speed sets both:
+``steps per tick = speed * interval / dt``, with the interval stretched (up to ``dt / speed``) when
+one step per tick is already fast enough.  "max" ("as fast as possible") ticks every 40 ms by
+the number of steps the simulation made in 40 ms the last time (live) or by 1 % of the run
+(replay).  Seeking indexes the recorded frames; only a live timeline's new steps are simulated.
+
+Ship selection is by the ship buttons (or dropdown, for more than 12 ships) in the panel; clicking
+the map itself is not possible without ``ipyevents``, which shiplab does not require.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import ipywidgets as widgets
+import pandas as pd
+
+from shiplab.scenario.schema import Scenario
+from shiplab.simulate import Trajectory
+from shiplab.widgets.panel import info_html, land_geometry, ship_info
+from shiplab.widgets.timeline import Agent, Timeline
+from shiplab.widgets.view import MapView
+
+__all__ = ["SPEEDS", "Player"]
+
+SPEEDS: tuple[tuple[str, float], ...] = (
+    ("1x", 1.0),
+    ("2x", 2.0),
+    ("5x", 5.0),
+    ("10x", 10.0),
+    ("20x", 20.0),
+    ("50x", 50.0),
+    ("100x", 100.0),
+    ("200x", 200.0),
+    ("500x", 500.0),
+    ("1000x", 1000.0),
+    ("max", math.inf),
+)
+MIN_INTERVAL_MS = 40  # 25 frames per second at most
+
+
+class Player:
+    """A notebook widget that plays a run: live from a scenario, or replayed.
+
+    Args:
+        source: a :class:`~shiplab.Scenario` (live: stepped with its autopilots and scheduled
+            orders, the states recorded as they come), a :class:`~shiplab.Trajectory` (replay;
+            can branch) or a records file / DataFrame (replay of the recorded columns only; see
+            :mod:`shiplab.widgets.timeline` for what that cannot do).
+        scenario: for a records source: the scenario that made it (hull sizes, routes, land).
+        agent: agent or policy of live steps (see :data:`shiplab.widgets.timeline.Agent`).
+        width_px, height_px: map size [px].
+        speed: initial speed, times real time (``math.inf``: as fast as possible).
+
+    Attributes:
+        timeline: the frames (:class:`~shiplab.widgets.timeline.Timeline`).
+        view: the map renderer (:class:`~shiplab.widgets.view.MapView`).
+        widget: the root ipywidgets box (what the notebook displays).
+        selected: index of the selected ship.
+
+    Examples:
+        >>> import shiplab
+        >>> from shiplab.widgets import Player
+        >>> sc = shiplab.ScenarioBuilder("go").ship("boat", preset="lifeboat", position=(0, 0),
+        ...       speed_kn=10, destination=(300, 300), autopilot=True).build()
+        >>> p = Player(shiplab.simulate(sc, steps=60))
+        >>> p.seek(30.0)
+        30
+        >>> p.reset(); p.index
+        0
+    """
+
+    def __init__(
+        self,
+        source: Scenario | Trajectory | str | Path | pd.DataFrame,
+        *,
+        scenario: Scenario | None = None,
+        agent: Agent = None,
+        width_px: int = 640,
+        height_px: int = 480,
+        speed: float = 10.0,
+    ) -> None:
+        self.timeline = Timeline.from_source(source, scenario=scenario, agent=agent)
+        st = self.timeline.static
+        self.view = MapView(st, width_px, height_px)
+        self.view.fit(self.timeline.frames)
+        self.selected = 0
+        self._land = land_geometry(st)
+        self._step_rate = 1000.0  # live steps per second, measured
+        self.log = widgets.Output()
+        # --- time controls
+        self.image = widgets.Image(format="png", layout=widgets.Layout(width=f"{width_px}px"))
+        self.image.add_class("shiplab-map")
+        top = self._top_index()
+        self.slider = widgets.IntSlider(
+            value=0,
+            min=0,
+            max=top,
+            description="step",
+            continuous_update=True,
+            layout=widgets.Layout(width=f"{max(width_px - 120, 200)}px"),
+        )
+        self.play_widget = widgets.Play(
+            value=0, min=0, max=top, step=1, interval=100, show_repeat=False
+        )
+        self._link = widgets.link((self.play_widget, "value"), (self.slider, "value"))
+        self.clock = widgets.Label()
+        self.clock.add_class("shiplab-clock")
+        self.jump = widgets.FloatText(
+            description="jump t [s]", continuous_update=False, layout=widgets.Layout(width="170px")
+        )
+        self.speed_widget = widgets.SelectionSlider(options=SPEEDS, value=10.0, description="speed")
+        self.toggle_10_100 = widgets.ToggleButton(
+            value=False, description="10x / 100x", tooltip="toggle between 10x and 100x"
+        )
+        b = self._button
+        self.back_button = b("◀ step", "step back", lambda: self.step_back())
+        self.forward_button = b("step ▶", "step forward", lambda: self.step_forward())
+        self.reset_button = b("reset", "back to the start", lambda: self.reset())
+        self.branch_button = b("branch", "continue live from this step", lambda: self.branch())
+        self.mode = widgets.Label()
+        # --- view controls
+        self.sensors_box = widgets.Checkbox(
+            value=True, description="sensors", indent=False, layout=widgets.Layout(width="80px")
+        )
+        self.follow_box = widgets.Checkbox(
+            value=False, description="follow", indent=False, layout=widgets.Layout(width="80px")
+        )
+        view_buttons = [
+            b("+", "zoom in", lambda: self._view(lambda: self.view.zoom(1.5)), "36px"),
+            b("−", "zoom out", lambda: self._view(lambda: self.view.zoom(1 / 1.5)), "36px"),
+            b("↑", "pan north", lambda: self._view(lambda: self.view.pan(0.2, 0.0)), "36px"),
+            b("↓", "pan south", lambda: self._view(lambda: self.view.pan(-0.2, 0.0)), "36px"),
+            b("←", "pan west", lambda: self._view(lambda: self.view.pan(0.0, -0.2)), "36px"),
+            b("→", "pan east", lambda: self._view(lambda: self.view.pan(0.0, 0.2)), "36px"),
+            b("fit", "show everything", lambda: self._view(self._fit), "46px"),
+        ]
+        # --- panel
+        ids = list(st.ids)
+        options = [(sid, i) for i, sid in enumerate(ids)]
+        if len(ids) <= 12:
+            self.ship_select: widgets.ValueWidget = widgets.ToggleButtons(
+                options=options, value=0, style={"button_width": "70px"}
+            )
+        else:
+            self.ship_select = widgets.Dropdown(options=options, value=0, description="ship")
+        self.ship_select.add_class("shiplab-ships")
+        self.info = widgets.HTML()
+        self.info.add_class("shiplab-info")
+        rudder = [
+            b(label, f"rudder {deg:+d} deg", self._rudder_order(deg), "52px")
+            for label, deg in (("P35", -35), ("P10", -10), ("mid", 0), ("S10", 10), ("S35", 35))
+        ]
+        engine = [
+            b(label, f"telegraph {e:+.1f}", self._engine_order(e), "52px")
+            for label, e in (("FA", -1.0), ("HA", -0.5), ("stop", 0.0), ("HF", 0.5), ("FF", 1.0))
+        ]
+        panel = widgets.VBox(
+            [
+                self.ship_select,
+                self.info,
+                widgets.Label("rudder (port / starboard):"),
+                widgets.HBox(rudder),
+                widgets.Label("engine (astern / ahead):"),
+                widgets.HBox(engine),
+            ],
+            layout=widgets.Layout(width="360px"),
+        )
+        panel.add_class("shiplab-panel")
+        # --- wiring
+        self.slider.add_class("shiplab-time")
+        self.slider.observe(self._guard(self._on_index), names="value")
+        self.speed_widget.observe(self._guard(lambda c: self._apply_speed()), names="value")
+        self.toggle_10_100.observe(
+            self._guard(lambda c: self.set_speed(100.0 if c["new"] else 10.0)), names="value"
+        )
+        self.jump.observe(self._guard(lambda c: self.seek(float(c["new"]))), names="value")
+        self.ship_select.observe(self._guard(lambda c: self.select(int(c["new"]))), names="value")
+        self.follow_box.observe(self._guard(lambda c: self.redraw()), names="value")
+        self.sensors_box.observe(
+            self._guard(lambda c: self._show_sensors(bool(c["new"]))), names="value"
+        )
+        controls = widgets.VBox(
+            [
+                widgets.HBox([self.play_widget, self.slider, self.clock]),
+                widgets.HBox(
+                    [
+                        self.reset_button,
+                        self.back_button,
+                        self.forward_button,
+                        self.jump,
+                        self.branch_button,
+                        self.mode,
+                    ]
+                ),
+                widgets.HBox([self.speed_widget, self.toggle_10_100]),
+                widgets.HBox([*view_buttons, self.follow_box, self.sensors_box]),
+            ]
+        )
+        self.widget = widgets.VBox(
+            [widgets.HBox([widgets.VBox([self.image, controls]), panel]), self.log]
+        )
+        self.widget.add_class("shiplab-player")
+        self.set_speed(speed)
+        self.redraw()
+
+    # --- helpers -------------------------------------------------------------------------------
+    def _button(
+        self, label: str, tip: str, fn: Callable[[], Any], width: str = "auto"
+    ) -> widgets.Button:
+        btn = widgets.Button(description=label, tooltip=tip, layout=widgets.Layout(width=width))
+        btn.on_click(self._guard(lambda _b: fn()))
+        return btn
+
+    def _guard(self, fn: Callable[[Any], Any]) -> Callable[[Any], None]:
+        """Run a callback with its errors shown in the player's ``log`` Output."""
+
+        def run(arg: Any) -> None:
+            with self.log:
+                fn(arg)
+
+        return run
+
+    def _rudder_order(self, deg: int) -> Callable[[], None]:
+        return lambda: self.order(rudder_deg=float(deg))
+
+    def _engine_order(self, e: float) -> Callable[[], None]:
+        return lambda: self.order(engine=e)
+
+    def _top_index(self) -> int:
+        tl = self.timeline
+        return tl.max_steps if tl.live else tl.n_frames - 1
+
+    def _show_sensors(self, on: bool) -> None:
+        self.view.show_sensors = on
+        self.redraw()
+
+    def _fit(self) -> None:
+        self.view.fit(self.timeline.frames)
+
+    def _view(self, change: Callable[[], None]) -> None:
+        change()
+        self.redraw()
+
+    # --- state ---------------------------------------------------------------------------------
+    @property
+    def index(self) -> int:
+        """The step index shown."""
+        return int(self.slider.value)
+
+    @property
+    def t(self) -> float:
+        """The time shown [s]."""
+        return self.timeline.time(self.index)
+
+    @property
+    def speed(self) -> float:
+        """Playback speed, times real time (``math.inf``: as fast as possible)."""
+        return float(self.speed_widget.value)
+
+    @property
+    def steps_per_tick(self) -> int:
+        """Steps one Play tick advances."""
+        return int(self.play_widget.step)
+
+    @property
+    def interval_ms(self) -> int:
+        """Milliseconds between Play ticks."""
+        return int(self.play_widget.interval)
+
+    # --- drawing -------------------------------------------------------------------------------
+    def _on_index(self, change: dict[str, Any]) -> None:
+        k = int(change["new"])
+        tl = self.timeline
+        last = tl.n_frames - 1
+        if k > last and tl.live:
+            t0 = time.perf_counter()
+            before = tl.n_frames
+            last = tl.extend_to(k)
+            made = tl.n_frames - before
+            if made > 0:
+                self._step_rate = made / max(time.perf_counter() - t0, 1e-6)
+                if math.isinf(self.speed):
+                    self._apply_speed()
+        if k > last:
+            self.pause()
+            self.slider.value = last  # draws the last frame
+            return
+        self.redraw()
+
+    def redraw(self) -> None:
+        """Draw the current step into the map, the clock and the panel."""
+        tl = self.timeline
+        k = self.index
+        frame = tl.frame(k)
+        t = tl.time(k)
+        i = self.selected
+        if self.follow_box.value:
+            self.view.follow(float(frame[0, i]), float(frame[1, i]))
+        self.image.value = self.view.render(frame, tl.history(k, self.view.wake_steps), t, i)
+        self.clock.value = f"t = {t:.1f} s"
+        info = ship_info(tl.static, frame, t, i, land=self._land, action=tl.action(k))
+        self.info.value = info_html(info)
+        mode = "live" if tl.live else "replay"
+        self.mode.value = f"{mode}, {tl.n_frames} steps recorded"
+
+    # --- public controls -------------------------------------------------------------------------
+    def seek_step(self, k: int) -> int:
+        """Show step ``k`` (a live timeline steps up to it if needed); returns the step shown."""
+        self.slider.value = int(max(0, min(k, self.slider.max)))
+        return self.index
+
+    def seek(self, t: float) -> int:
+        """Jump to time ``t`` [s]: the last step at or before it; returns that step index."""
+        tl = self.timeline
+        if tl.live and t > tl.times[-1]:
+            tl.extend_to(tl.n_frames - 1 + math.ceil((t - tl.times[-1]) / tl.static.dt - 1e-9))
+        k = tl.index_at_time(t)
+        if k == self.index:
+            self.redraw()
+        return self.seek_step(k)
+
+    def play(self) -> None:
+        """Start playing (the browser's Play timer ticks; see :meth:`tick` without a browser)."""
+        if self.index >= self.slider.max:
+            self.seek_step(0)
+        self.play_widget.playing = True
+
+    def pause(self) -> None:
+        """Stop playing."""
+        self.play_widget.playing = False
+
+    @property
+    def playing(self) -> bool:
+        """Whether the Play widget is playing."""
+        return bool(self.play_widget.playing)
+
+    def tick(self) -> int:
+        """What one Play tick does: advance by :attr:`steps_per_tick` (for use without a browser)."""
+        pw = self.play_widget
+        new = min(int(pw.value) + int(pw.step), int(pw.max))
+        pw.value = new
+        if self.index >= pw.max or self.index < new:
+            self.pause()
+        return self.index
+
+    def step_forward(self) -> int:
+        """One step forward (a live timeline simulates it when it is new)."""
+        return self.seek_step(self.index + 1)
+
+    def step_back(self) -> int:
+        """One step back."""
+        return self.seek_step(self.index - 1)
+
+    def reset(self) -> None:
+        """Pause and go back to step 0 (the recorded history is kept)."""
+        self.pause()
+        self.seek_step(0)
+        if self.index == 0:
+            self.redraw()
+
+    def set_speed(self, speed: float) -> None:
+        """Set the playback speed (one of :data:`SPEEDS`, e.g. 10.0, or ``math.inf``)."""
+        values = [v for _, v in SPEEDS]
+        if speed not in values:
+            raise ValueError(f"speed must be one of {values}, got {speed}")
+        if self.speed_widget.value == speed:
+            self._apply_speed()
+        self.speed_widget.value = speed
+
+    def _apply_speed(self) -> None:
+        s = self.speed
+        dt = self.timeline.static.dt
+        if math.isinf(s):
+            interval = MIN_INTERVAL_MS
+            if self.timeline.live:
+                step = max(1, int(self._step_rate * interval / 1000.0))
+            else:
+                step = max(1, math.ceil(self.timeline.n_frames / 100))
+        else:
+            interval = max(MIN_INTERVAL_MS, round(dt * 1000.0 / s))
+            step = max(1, round(s * interval / 1000.0 / dt))
+        with self.play_widget.hold_sync():
+            self.play_widget.interval = int(interval)
+            self.play_widget.step = int(step)
+        if s in (10.0, 100.0):
+            self.toggle_10_100.value = s == 100.0
+
+    def select(self, ship: int | str) -> None:
+        """Select a ship by index or id (highlighted on the map, shown in the panel)."""
+        i = self.timeline.static.ids.index(ship) if isinstance(ship, str) else int(ship)
+        if not 0 <= i < self.timeline.static.n_ships:
+            raise IndexError(f"no ship {ship!r}")
+        self.selected = i
+        if self.ship_select.value != i:
+            self.ship_select.value = i
+        self.redraw()
+
+    def branch(self, agent: Agent = None) -> None:
+        """Continue live from the step shown, with ``agent`` (None: the current one; a replay of a
+        trajectory has none, so autopilots and standing orders).  The steps after it are dropped;
+        the state of that step is re-stepped deterministically."""
+        k = self.index
+        self.pause()
+        self.timeline.branch(k, agent)
+        top = self._top_index()
+        self.play_widget.max = top
+        self.slider.max = top
+        self.redraw()
+
+    def order(
+        self,
+        *,
+        rudder_deg: float | None = None,
+        engine: float | None = None,
+        ship: int | str | None = None,
+    ) -> None:
+        """Give the selected ship (or ``ship``) a rudder order [deg] and/or an engine telegraph
+        order in [-1, 1] at the next step, as :class:`shiplab.Controls` do.  In a replay, or back
+        in a live run's history, this branches first."""
+        if ship is not None:
+            self.select(ship)
+        tl = self.timeline
+        if not tl.live or self.index < tl.n_frames - 1:
+            self.branch()
+        tl.set_manual(
+            self.selected,
+            rudder=None if rudder_deg is None else math.radians(rudder_deg),
+            engine=engine,
+        )
+
+    def _repr_mimebundle_(self, **kwargs: Any) -> Any:
+        return self.widget._repr_mimebundle_(**kwargs)

@@ -1,0 +1,304 @@
+"""The player's top-down map: a matplotlib Agg canvas whose artists are updated, not recreated.
+
+Static things (water, land, routes, destinations, the scale bar) are drawn once per view change
+and kept as a background bitmap; each frame restores that bitmap and draws only the moving
+artists (hulls, wakes, labels, the highlight, the clock) over it (blitting), then encodes the
+canvas as PNG bytes for an ``ipywidgets.Image``.
+
+Screen convention, in this one place (:func:`to_screen`): east (y) to the right, north (x) up.
+"""
+
+from __future__ import annotations
+
+import io
+import math
+
+import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.collections import PolyCollection
+from matplotlib.figure import Figure
+from matplotlib.patches import Polygon
+from PIL import Image
+
+from shiplab._layout import F
+from shiplab.geometry import hull_corners
+from shiplab.plot import LAND_COLOUR, SHIP_COLOUR, WATER_COLOUR
+from shiplab.widgets.timeline import StaticInfo
+
+__all__ = ["MapView", "to_screen"]
+
+HIGHLIGHT_COLOUR = "#1f3fbf"
+WAKE_COLOUR = "#5a6f86"
+ROUTE_COLOUR = "#44546a"
+SENSOR_COLOUR = "#2e8b57"
+SENSOR_FILL = (0.18, 0.55, 0.34, 0.08)
+_NICE = (1.0, 2.0, 5.0)
+_ARC = np.linspace(0.0, 1.0, 33)
+
+
+def to_screen(points: np.ndarray) -> np.ndarray:
+    """``(..., 2)`` points (x north, y east) [m] as screen data coordinates (east, north)."""
+    return points[..., ::-1]
+
+
+def _nice_length(span: float) -> float:
+    """A round length [m] of about a fifth of ``span`` (1, 2 or 5 times a power of ten)."""
+    target = max(span / 5.0, 1e-9)
+    p = 10.0 ** math.floor(math.log10(target))
+    return max(m * p for m in _NICE if m * p <= target)
+
+
+class MapView:
+    """Draws frames of a timeline into PNG bytes.
+
+    Args:
+        static: the ships' sizes, routes and land.
+        width_px, height_px: image size [px].
+        wake_s: how far back the dotted wakes reach [s].
+        wake_every_s: time between wake dots [s].
+        labels: draw ship ids beside the hulls (only up to 30 ships).
+
+    Attributes:
+        center: ``(2,)`` view centre (x north, y east) [m].
+        span: width of the view, west to east [m].
+    """
+
+    def __init__(
+        self,
+        static: StaticInfo,
+        width_px: int = 640,
+        height_px: int = 480,
+        *,
+        wake_s: float = 120.0,
+        wake_every_s: float = 10.0,
+        labels: bool = True,
+    ) -> None:
+        self.static = static
+        self.width_px = int(width_px)
+        self.height_px = int(height_px)
+        self.wake_steps = max(1, round(wake_s / static.dt))
+        self.wake_stride = max(1, round(wake_every_s / static.dt))
+        dpi = 100.0
+        self.fig = Figure(figsize=(self.width_px / dpi, self.height_px / dpi), dpi=dpi)
+        self.canvas = FigureCanvasAgg(self.fig)
+        self.fig.patch.set_facecolor(WATER_COLOUR)
+        ax = self.fig.add_axes((0.0, 0.0, 1.0, 1.0))
+        ax.set_axis_off()
+        ax.set_facecolor(WATER_COLOUR)
+        self.ax = ax
+        self.center = np.zeros(2)
+        self.span = 1000.0
+        # --- static artists (part of the background)
+        if static.land:
+            ax.add_collection(
+                PolyCollection(
+                    [to_screen(p) for p in static.land],
+                    facecolors=LAND_COLOUR,
+                    edgecolors="#7a6a40",
+                    linewidths=0.8,
+                    zorder=1,
+                )
+            )
+        for i in range(static.n_ships):
+            n_r = int(static.n_route[i])
+            if n_r == 0:
+                continue
+            pts = to_screen(static.route[i, :n_r])
+            ax.plot(pts[:, 0], pts[:, 1], ":", color=ROUTE_COLOUR, lw=0.8, zorder=2)
+            if n_r > 1:
+                ax.plot(pts[:-1, 0], pts[:-1, 1], "o", color=ROUTE_COLOUR, ms=3, zorder=2)
+            ax.plot(pts[-1, 0], pts[-1, 1], "x", color="#b22222", ms=8, mew=2, zorder=2)
+        (self._scale_line,) = ax.plot([], [], "-", color="black", lw=3, zorder=8)
+        self._scale_text = ax.text(0, 0, "", fontsize=8, ha="center", va="bottom", zorder=8)
+        # --- moving artists (drawn over the background each frame)
+        self.show_sensors = True
+        self._sensors = PolyCollection(
+            [],
+            facecolors=SENSOR_FILL,
+            edgecolors=SENSOR_COLOUR,
+            linewidths=0.7,
+            zorder=2.5,
+            animated=True,
+        )
+        ax.add_collection(self._sensors)
+        self._wakes = ax.scatter([], [], s=1.5, c=WAKE_COLOUR, zorder=3, animated=True)
+        self._hulls = PolyCollection(
+            [],
+            facecolors=SHIP_COLOUR,
+            edgecolors="#333333",
+            linewidths=0.6,
+            zorder=5,
+            animated=True,
+        )
+        ax.add_collection(self._hulls)
+        self._highlight = Polygon(
+            np.zeros((4, 2)),
+            closed=True,
+            fill=False,
+            edgecolor=HIGHLIGHT_COLOUR,
+            lw=2.0,
+            zorder=6,
+            animated=True,
+        )
+        ax.add_patch(self._highlight)
+        self._ring = ax.scatter(
+            [],
+            [],
+            s=260,
+            facecolors="none",
+            edgecolors=HIGHLIGHT_COLOUR,
+            lw=1.5,
+            zorder=6,
+            animated=True,
+        )
+        self._labels = [
+            ax.text(0, 0, sid, fontsize=7, zorder=7, animated=True, clip_on=True)
+            for sid in (static.ids if labels and static.n_ships <= 30 else ())
+        ]
+        self._clock = ax.text(
+            0.01, 0.99, "", transform=ax.transAxes, fontsize=9, va="top", zorder=9, animated=True
+        )
+        self._background: object = None
+        self._view_key: tuple[float, float, float] | None = None
+
+    # --- the view ----------------------------------------------------------------------------
+    def fit(self, frames: np.ndarray) -> None:
+        """Centre and scale the view on the tracks of ``frames`` ``(m, F.COUNT, n)``, routes and
+        land."""
+        pts = [np.stack([frames[:, F.X].ravel(), frames[:, F.Y].ravel()], axis=-1)]
+        for i in range(self.static.n_ships):
+            pts.append(self.static.route[i, : int(self.static.n_route[i])])
+        pts.extend(self.static.land)
+        allp = np.concatenate([p.reshape(-1, 2) for p in pts])
+        allp = allp[np.all(np.isfinite(allp), axis=1)]
+        lo, hi = allp.min(axis=0), allp.max(axis=0)
+        self.center = 0.5 * (lo + hi)
+        aspect = self.width_px / self.height_px
+        self.span = (
+            max(
+                float(hi[1] - lo[1]),
+                float(hi[0] - lo[0]) * aspect,
+                4.0 * float(np.max(self.static.length)),
+            )
+            * 1.1
+        )
+
+    def zoom(self, factor: float) -> None:
+        """Zoom in by ``factor`` (> 1) or out (< 1)."""
+        self.span = float(np.clip(self.span / factor, 1.0, 1e8))
+
+    def pan(self, north: float, east: float) -> None:
+        """Move the view by fractions of its width to the north and the east."""
+        self.center = self.center + np.array([north, east]) * self.span
+
+    def _limits(self) -> tuple[float, float, float, float]:
+        half_w = 0.5 * self.span
+        half_h = half_w * self.height_px / self.width_px
+        x0, y0 = float(self.center[0]), float(self.center[1])
+        return y0 - half_w, y0 + half_w, x0 - half_h, x0 + half_h
+
+    def _refresh_background(self) -> None:
+        e0, e1, n0, n1 = self._limits()
+        self.ax.set_xlim(e0, e1)
+        self.ax.set_ylim(n0, n1)
+        length = _nice_length(self.span)
+        ex = e0 + 0.05 * (e1 - e0)
+        ny = n0 + 0.04 * (n1 - n0)
+        self._scale_line.set_data([ex, ex + length], [ny, ny])
+        label = f"{length / 1000:g} km" if length >= 1000 else f"{length:g} m"
+        self._scale_text.set_position((ex + 0.5 * length, ny + 0.01 * (n1 - n0)))
+        self._scale_text.set_text(label)
+        self.canvas.draw()
+        self._background = self.canvas.copy_from_bbox(self.fig.bbox)
+        self._view_key = (float(self.center[0]), float(self.center[1]), float(self.span))
+
+    def follow(self, x: float, y: float) -> None:
+        """Keep point ``(x, y)`` in the middle half of the view (recentres only when it leaves)."""
+        e0, e1, n0, n1 = self._limits()
+        if not (
+            e0 + 0.25 * (e1 - e0) <= y <= e1 - 0.25 * (e1 - e0)
+            and n0 + 0.25 * (n1 - n0) <= x <= n1 - 0.25 * (n1 - n0)
+        ):
+            self.center = np.array([x, y], dtype=float)
+
+    # --- drawing -----------------------------------------------------------------------------
+    def draw(
+        self, frame: np.ndarray, history: np.ndarray, t: float, selected: int | None = None
+    ) -> None:
+        """Draw ``frame`` ``(F.COUNT, n)`` with wakes from ``history`` ``(m, F.COUNT, n)`` (oldest
+        first) at time ``t`` [s], ``selected`` ship highlighted, into the canvas."""
+        st = self.static
+        key = (float(self.center[0]), float(self.center[1]), float(self.span))
+        if self._background is None or key != self._view_key:
+            self._refresh_background()
+        self.canvas.restore_region(self._background)
+        corners = hull_corners(frame[F.X], frame[F.Y], frame[F.PSI], st.length, st.width, st.bow)
+        scr = to_screen(corners)
+        self._hulls.set_verts(list(scr))
+        past = history[-1 :: -self.wake_stride][1:]  # every wake_stride-th frame before this one
+        if len(past):
+            pc = hull_corners(
+                past[:, F.X], past[:, F.Y], past[:, F.PSI], st.length, st.width, st.bow
+            )
+            rudder = 0.5 * (pc[:, :, 2] + pc[:, :, 3])  # middle of the stern
+            dots = np.concatenate([pc.reshape(-1, 2), rudder.reshape(-1, 2)])
+            self._wakes.set_offsets(to_screen(dots))
+        else:
+            self._wakes.set_offsets(np.zeros((0, 2)))
+        shapes = self.sensor_shapes(frame) if self.show_sensors else []
+        if shapes:
+            self._sensors.set_verts([to_screen(p) for p in shapes])
+            self.ax.draw_artist(self._sensors)
+        self.ax.draw_artist(self._wakes)
+        self.ax.draw_artist(self._hulls)
+        if selected is not None:
+            self._highlight.set_xy(scr[selected])
+            self._ring.set_offsets([[frame[F.Y, selected], frame[F.X, selected]]])
+            self.ax.draw_artist(self._highlight)
+            self.ax.draw_artist(self._ring)
+        pad = 0.01 * self.span
+        for i, lab in enumerate(self._labels):
+            lab.set_position((float(frame[F.Y, i]) + pad, float(frame[F.X, i]) + pad))
+            self.ax.draw_artist(lab)
+        self._clock.set_text(f"t = {t:.0f} s")
+        self.ax.draw_artist(self._clock)
+
+    def sensor_shapes(self, frame: np.ndarray) -> list[np.ndarray]:
+        """Outlines ``(m, 2)`` (x north, y east) [m] of the lidar circles and camera cones of
+        the ships in ``frame``, around each ship's reference point."""
+        st = self.static
+        out: list[np.ndarray] = []
+        if st.lidar_range is not None:
+            for i in np.nonzero(np.isfinite(st.lidar_range))[0]:
+                a = 2.0 * np.pi * _ARC
+                r = st.lidar_range[i]
+                out.append(
+                    np.stack([frame[F.X, i] + r * np.cos(a), frame[F.Y, i] + r * np.sin(a)], -1)
+                )
+        if st.camera is not None:
+            for i in np.nonzero(np.isfinite(st.camera[:, 0]))[0]:
+                half, r = st.camera[i]
+                a = frame[F.PSI, i] + half * (2.0 * _ARC - 1.0)  # clockwise from north
+                x0, y0 = frame[F.X, i], frame[F.Y, i]
+                arc = np.stack([x0 + r * np.cos(a), y0 + r * np.sin(a)], -1)
+                out.append(np.concatenate([[[x0, y0]], arc]))
+        return out
+
+    def rgba(self) -> np.ndarray:
+        """``(height_px, width_px, 4)`` uint8 pixels of the canvas."""
+        return np.asarray(self.canvas.buffer_rgba())
+
+    def png(self) -> bytes:
+        """The canvas as PNG bytes (fast zlib level)."""
+        buf = io.BytesIO()
+        w, h = self.canvas.get_width_height()
+        rgba = Image.frombuffer("RGBA", (w, h), self.canvas.buffer_rgba(), "raw", "RGBA", 0, 1)
+        rgba.convert("RGB").save(buf, format="PNG", compress_level=1)
+        return buf.getvalue()
+
+    def render(
+        self, frame: np.ndarray, history: np.ndarray, t: float, selected: int | None = None
+    ) -> bytes:
+        """:meth:`draw` then :meth:`png`."""
+        self.draw(frame, history, t, selected)
+        return self.png()

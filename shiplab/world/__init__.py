@@ -1,0 +1,47 @@
+"""The world the ships sail in (thesis 4.5): land from map images, polygons and GeoJSON files.
+
+* :mod:`shiplab.world.raster`: land masks and exact polygons from map images (:class:`Palette`,
+  :func:`load_map_image`, :func:`make_archipelago_image`).
+* :class:`World` (:mod:`shiplab.world.world`): the land of a scenario, immutable, with one
+  spatial index and exact compiled distance, ray and collision queries.
+* :func:`build_world`, :func:`world_from_scenario` (:mod:`shiplab.world.build`): a world from a
+  scenario's map image, ``land:`` obstacles and GeoJSON files (cached, built once).
+* :class:`Environment` (:mod:`shiplab.world.environment`): what ``ShipParams.world`` holds, the
+  worlds, collision thresholds and sensor settings of a batch; :func:`world_of` gets one world.
+"""
+
+from shiplab.world.build import LandError, build_world, load_geojson, world_from_scenario
+from shiplab.world.environment import Environment, world_of
+from shiplab.world.raster import (
+    DEFAULT_PALETTE,
+    LAKE_RGB,
+    LAND_RGB,
+    SAND_RGB,
+    WATER_RGB,
+    Palette,
+    land_mask,
+    load_map_image,
+    make_archipelago_image,
+    mask_to_polygons,
+)
+from shiplab.world.world import World
+
+__all__ = [
+    "DEFAULT_PALETTE",
+    "LAKE_RGB",
+    "LAND_RGB",
+    "SAND_RGB",
+    "WATER_RGB",
+    "Environment",
+    "LandError",
+    "Palette",
+    "World",
+    "build_world",
+    "land_mask",
+    "load_geojson",
+    "load_map_image",
+    "make_archipelago_image",
+    "mask_to_polygons",
+    "world_from_scenario",
+    "world_of",
+]

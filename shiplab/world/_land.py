@@ -1,0 +1,684 @@
+"""Compiled geometry of the world: exact hull-to-land distances, ray casts, hull-to-hull distances.
+
+The land's boundary is a set of straight segments ``segs`` ``(n_seg, 4)`` [x0, y0, x1, y1] [m],
+registered on a coarse square grid (origin ``(gx, gy)``, cell side ``h`` [m], ``nx`` x ``ny``
+cells): ``cell_start`` ``(nx * ny + 1,)`` and ``cell_seg`` list, cell by cell (CSR, row-major
+``ix * ny + iy``), the segments that pass within ``h sqrt(2) / 2`` of the cell's centre (a superset
+of the segments that cross the cell).  Two per-cell fields come with it: ``lb`` ``(nx, ny)``, a lower
+bound [m] of the distance from any point of the cell to the boundary, and ``inside`` ``(nx, ny)``,
+whether the cell's centre is on land.
+
+Everything here is exact: the grid only says where not to look.  A hull far from land costs one
+lookup; the others are measured edge by edge against the segments that a bounding-volume
+hierarchy over the segments (``build_bvh``) cannot rule out, nearest boxes first.  The grid also
+answers "is this point on land" (parity of the boundary crossings between the point and its cell's
+centre, whose side is stored) and carries the rays of the lidar and camera cell by cell.
+
+numba's cache keys on this file only; the kernels here import nothing that is compiled elsewhere.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from shiplab._layout import (
+    AUTOPILOT,
+    BOW,
+    COLLIDED,
+    HEADING_ORDER,
+    LENGTH,
+    N_ORDER,
+    PSI,
+    SAILING,
+    SPEED_ORDER,
+    STATUS,
+    WIDTH,
+    N,
+    R,
+    U,
+    V,
+    X,
+    Y,
+)
+
+# Reference point of each cell, as fractions of its side: off the lattice of pixel maps and round
+# coordinates, so that the segment from it to a query point meets no boundary vertex by accident.
+REF_X = 0.5 + 0.0123456789
+REF_Y = 0.5 - 0.0098765432
+
+__all__ = [
+    "REF_X",
+    "REF_Y",
+    "build_bvh",
+    "hull_land_distance",
+    "land_collisions",
+    "ray_cast",
+    "rect_distance",
+    "ship_threshold_collisions",
+]
+
+
+@njit(cache=True, inline="always")
+def _point_segment(px: float, py: float, ax: float, ay: float, bx: float, by: float) -> float:
+    """Distance [m] from point p to segment ab."""
+    dx = bx - ax
+    dy = by - ay
+    ll = dx * dx + dy * dy
+    t = 0.0
+    if ll > 0.0:
+        t = ((px - ax) * dx + (py - ay) * dy) / ll
+        t = min(max(t, 0.0), 1.0)
+    ex = ax + t * dx - px
+    ey = ay + t * dy - py
+    return math.sqrt(ex * ex + ey * ey)
+
+
+@njit(cache=True, inline="always")
+def _cross(ax: float, ay: float, bx: float, by: float, cx: float, cy: float) -> float:
+    return (bx - ax) * (cy - ay) - (by - ay) * (cx - ax)
+
+
+@njit(cache=True)
+def _seg_seg(
+    ax: float, ay: float, bx: float, by: float, cx: float, cy: float, dx: float, dy: float
+) -> float:
+    """Distance [m] between segments ab and cd (0 where they cross or touch)."""
+    d1 = _cross(cx, cy, dx, dy, ax, ay)
+    d2 = _cross(cx, cy, dx, dy, bx, by)
+    d3 = _cross(ax, ay, bx, by, cx, cy)
+    d4 = _cross(ax, ay, bx, by, dx, dy)
+    if ((d1 > 0.0 and d2 < 0.0) or (d1 < 0.0 and d2 > 0.0)) and (
+        (d3 > 0.0 and d4 < 0.0) or (d3 < 0.0 and d4 > 0.0)
+    ):
+        return 0.0
+    m = _point_segment(ax, ay, cx, cy, dx, dy)
+    m = min(m, _point_segment(bx, by, cx, cy, dx, dy))
+    m = min(m, _point_segment(cx, cy, ax, ay, bx, by))
+    return min(m, _point_segment(dx, dy, ax, ay, bx, by))
+
+
+@njit(cache=True)
+def _in_quad(px: float, py: float, q: np.ndarray) -> bool:
+    """Whether point p lies inside (or on) the convex quadrilateral ``q`` ``(4, 2)``."""
+    pos = False
+    neg = False
+    for k in range(4):
+        a = q[k]
+        b = q[(k + 1) % 4]
+        c = _cross(a[0], a[1], b[0], b[1], px, py)
+        if c > 0.0:
+            pos = True
+        elif c < 0.0:
+            neg = True
+    return not (pos and neg)
+
+
+@njit(cache=True)
+def _crosses(
+    ax: float, ay: float, bx: float, by: float, cx: float, cy: float, dx: float, dy: float
+) -> bool:
+    """Whether segment ab crosses segment cd (half-open at c and d, for parity counting)."""
+    # a crossing of the straight line through cd counts when exactly one end of ab is above it
+    d1 = _cross(cx, cy, dx, dy, ax, ay)
+    d2 = _cross(cx, cy, dx, dy, bx, by)
+    if (d1 > 0.0) == (d2 > 0.0):
+        return False
+    d3 = _cross(ax, ay, bx, by, cx, cy)
+    d4 = _cross(ax, ay, bx, by, dx, dy)
+    return (d3 > 0.0) != (d4 > 0.0)
+
+
+@njit(cache=True)
+def _on_land(
+    px: float,
+    py: float,
+    gx: float,
+    gy: float,
+    h: float,
+    nx: int,
+    ny: int,
+    cell_start: np.ndarray,
+    cell_seg: np.ndarray,
+    segs: np.ndarray,
+    inside: np.ndarray,
+) -> bool:
+    """Whether point p is on land: the side of the cell's reference point, flipped at each
+    boundary crossing between it and p (all such crossings are registered in the cell)."""
+    ix = math.floor((px - gx) / h)
+    iy = math.floor((py - gy) / h)
+    if ix < 0 or iy < 0 or ix >= nx or iy >= ny:
+        return False
+    cx = gx + (ix + REF_X) * h
+    cy = gy + (iy + REF_Y) * h
+    state = inside[ix, iy]
+    c = ix * ny + iy
+    for k in range(cell_start[c], cell_start[c + 1]):
+        s = cell_seg[k]
+        if _crosses(px, py, cx, cy, segs[s, 0], segs[s, 1], segs[s, 2], segs[s, 3]):
+            state = not state
+    return state
+
+
+@njit(cache=True)
+def build_bvh(segs: np.ndarray, leaf: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """A bounding-volume hierarchy over ``segs``: ``(box (m, 4) [x_lo, y_lo, x_hi, y_hi],
+    child (m, 2) (-1 for leaves), span (m, 2) [first, count] into perm, perm (n_seg,))``,
+    split at the median of the segments' midpoints along the longer side."""
+    n = segs.shape[0]
+    perm = np.arange(n)
+    cap = 2 * max(n, 1) + 1
+    box = np.empty((cap, 4))
+    child = np.full((cap, 2), -1, dtype=np.int64)
+    span = np.zeros((cap, 2), dtype=np.int64)
+    todo = np.empty((cap, 3), dtype=np.int64)
+    top = 0
+    todo[0, 0] = 0
+    todo[0, 1] = 0
+    todo[0, 2] = n
+    top = 1
+    n_nodes = 1
+    while top > 0:
+        top -= 1
+        node = todo[top, 0]
+        a = todo[top, 1]
+        b = todo[top, 2]
+        xl = math.inf
+        yl = math.inf
+        xh = -math.inf
+        yh = -math.inf
+        mxl = math.inf
+        myl = math.inf
+        mxh = -math.inf
+        myh = -math.inf
+        for k in range(a, b):
+            sg = perm[k]
+            xl = min(xl, segs[sg, 0], segs[sg, 2])
+            xh = max(xh, segs[sg, 0], segs[sg, 2])
+            yl = min(yl, segs[sg, 1], segs[sg, 3])
+            yh = max(yh, segs[sg, 1], segs[sg, 3])
+            mx = 0.5 * (segs[sg, 0] + segs[sg, 2])
+            my = 0.5 * (segs[sg, 1] + segs[sg, 3])
+            mxl = min(mxl, mx)
+            mxh = max(mxh, mx)
+            myl = min(myl, my)
+            myh = max(myh, my)
+        box[node, 0] = xl
+        box[node, 1] = yl
+        box[node, 2] = xh
+        box[node, 3] = yh
+        span[node, 0] = a
+        span[node, 1] = b - a
+        if b - a <= leaf:
+            continue
+        sub = perm[a:b].copy()
+        if mxh - mxl >= myh - myl:
+            key = 0.5 * (segs[sub, 0] + segs[sub, 2])
+        else:
+            key = 0.5 * (segs[sub, 1] + segs[sub, 3])
+        perm[a:b] = sub[np.argsort(key)]
+        m = (a + b) // 2
+        left = n_nodes
+        right = n_nodes + 1
+        n_nodes += 2
+        child[node, 0] = left
+        child[node, 1] = right
+        todo[top, 0] = left
+        todo[top, 1] = a
+        todo[top, 2] = m
+        top += 1
+        todo[top, 0] = right
+        todo[top, 1] = m
+        todo[top, 2] = b
+        top += 1
+    return box[:n_nodes].copy(), child[:n_nodes].copy(), span[:n_nodes].copy(), perm
+
+
+@njit(cache=True, inline="always")
+def _box_gap(box: np.ndarray, k: int, x0: float, y0: float, x1: float, y1: float) -> float:
+    """Distance [m] between node ``k``'s box and the box ``[x0, x1] x [y0, y1]``."""
+    gx = max(box[k, 0] - x1, x0 - box[k, 2], 0.0)
+    gy = max(box[k, 1] - y1, y0 - box[k, 3], 0.0)
+    return math.sqrt(gx * gx + gy * gy)
+
+
+@njit(cache=True)
+def _nearest_segment(
+    q: np.ndarray,
+    limit: float,
+    segs: np.ndarray,
+    box: np.ndarray,
+    child: np.ndarray,
+    span: np.ndarray,
+    perm: np.ndarray,
+    todo: np.ndarray,
+) -> tuple[float, int]:
+    """Exact distance [m] from hull ``q`` ``(4, 2)`` to the nearest segment within ``limit``, by
+    branch and bound over the hierarchy (nearer child first); ``(inf, -1)`` when none."""
+    cx = 0.25 * (q[0, 0] + q[1, 0] + q[2, 0] + q[3, 0])
+    cy = 0.25 * (q[0, 1] + q[1, 1] + q[2, 1] + q[3, 1])
+    rad = 0.0
+    x0 = q[0, 0]
+    x1 = q[0, 0]
+    y0 = q[0, 1]
+    y1 = q[0, 1]
+    for k in range(4):
+        rad = max(rad, math.hypot(q[k, 0] - cx, q[k, 1] - cy))
+        x0 = min(x0, q[k, 0])
+        x1 = max(x1, q[k, 0])
+        y0 = min(y0, q[k, 1])
+        y1 = max(y1, q[k, 1])
+    # the hull's own frame (bow axis u, starboard axis v) when it is a rectangle: the box of a
+    # segment in that frame bounds its distance from below far more tightly than the circle
+    ux = q[0, 0] - q[3, 0]
+    uy = q[0, 1] - q[3, 1]
+    vx = q[1, 0] - q[0, 0]
+    vy = q[1, 1] - q[0, 1]
+    ha = 0.5 * math.hypot(ux, uy)
+    hb = 0.5 * math.hypot(vx, vy)
+    rect = (
+        ha > 0.0
+        and hb > 0.0
+        and abs(ux * vx + uy * vy) <= 1e-9 * (ha * hb + 1.0)
+        and abs(q[1, 0] - q[2, 0] - ux) + abs(q[1, 1] - q[2, 1] - uy) <= 1e-9 * (ha + hb + 1.0)
+    )
+    if rect:
+        ux /= 2.0 * ha
+        uy /= 2.0 * ha
+        vx /= 2.0 * hb
+        vy /= 2.0 * hb
+    best = math.inf
+    best_seg = -1
+    top = 1
+    todo[0] = 0
+    while top > 0:
+        top -= 1
+        node = todo[top]
+        gap = _box_gap(box, node, x0, y0, x1, y1)
+        if gap > limit or gap >= best:
+            continue
+        left = child[node, 0]
+        if left < 0:
+            for k in range(span[node, 0], span[node, 0] + span[node, 1]):
+                sg = perm[k]
+                sx0 = segs[sg, 0]
+                sy0 = segs[sg, 1]
+                sx1 = segs[sg, 2]
+                sy1 = segs[sg, 3]
+                if gap == 0.0 and _in_quad(sx0, sy0, q):
+                    return 0.0, sg  # land inside the hull
+                if rect:
+                    a0 = (sx0 - cx) * ux + (sy0 - cy) * uy
+                    a1 = (sx1 - cx) * ux + (sy1 - cy) * uy
+                    b0 = (sx0 - cx) * vx + (sy0 - cy) * vy
+                    b1 = (sx1 - cx) * vx + (sy1 - cy) * vy
+                    gu = max(min(a0, a1) - ha, -ha - max(a0, a1), 0.0)
+                    gv = max(min(b0, b1) - hb, -hb - max(b0, b1), 0.0)
+                    if gu * gu + gv * gv >= best * best:
+                        continue
+                elif _point_segment(cx, cy, sx0, sy0, sx1, sy1) - rad >= best:
+                    continue
+                for e in range(4):
+                    f = (e + 1) % 4
+                    dist = _seg_seg(q[e, 0], q[e, 1], q[f, 0], q[f, 1], sx0, sy0, sx1, sy1)
+                    if dist < best:
+                        best = dist
+                        best_seg = sg
+                        if best == 0.0:
+                            return 0.0, sg
+            continue
+        right = child[node, 1]
+        gl = _box_gap(box, left, x0, y0, x1, y1)
+        gr = _box_gap(box, right, x0, y0, x1, y1)
+        if gl <= gr:  # the nearer child is popped first
+            todo[top] = right
+            todo[top + 1] = left
+        else:
+            todo[top] = left
+            todo[top + 1] = right
+        top += 2
+    if best > limit:
+        return math.inf, -1
+    return best, best_seg
+
+
+@njit(cache=True)
+def _hull_to_land(
+    q: np.ndarray,
+    limit: float,
+    gx: float,
+    gy: float,
+    h: float,
+    cell_start: np.ndarray,
+    cell_seg: np.ndarray,
+    segs: np.ndarray,
+    lb: np.ndarray,
+    inside: np.ndarray,
+    box: np.ndarray,
+    child: np.ndarray,
+    span: np.ndarray,
+    perm: np.ndarray,
+    todo: np.ndarray,
+) -> tuple[float, int]:
+    """Exact distance [m] from the convex hull ``q`` ``(4, 2)`` to land and the nearest segment,
+    or ``(inf, -1)`` when the land is farther than ``limit``; ``(0, -1)`` for a hull on land.
+
+    The grid's lower bound rejects far hulls in one lookup; the hierarchy finds the exact
+    nearest segment of the others."""
+    nx, ny = lb.shape
+    cx = 0.25 * (q[0, 0] + q[1, 0] + q[2, 0] + q[3, 0])
+    cy = 0.25 * (q[0, 1] + q[1, 1] + q[2, 1] + q[3, 1])
+    rad = 0.0
+    for k in range(4):
+        rad = max(rad, math.hypot(q[k, 0] - cx, q[k, 1] - cy))
+    ix = math.floor((cx - gx) / h)
+    iy = math.floor((cy - gy) / h)
+    if ix < 0 or iy < 0 or ix >= nx or iy >= ny:
+        ox = max(gx - cx, 0.0, cx - (gx + nx * h))
+        oy = max(gy - cy, 0.0, cy - (gy + ny * h))
+        bound = math.hypot(ox, oy) - rad
+    else:
+        if _on_land(cx, cy, gx, gy, h, nx, ny, cell_start, cell_seg, segs, inside):
+            return 0.0, -1
+        bound = lb[ix, iy] - rad
+    if bound > limit:
+        return math.inf, -1
+    return _nearest_segment(q, limit, segs, box, child, span, perm, todo)
+
+
+@njit(cache=True)
+def hull_land_distance(
+    corners: np.ndarray,
+    limit: np.ndarray,
+    gx: float,
+    gy: float,
+    h: float,
+    cell_start: np.ndarray,
+    cell_seg: np.ndarray,
+    segs: np.ndarray,
+    lb: np.ndarray,
+    inside: np.ndarray,
+    box: np.ndarray,
+    child: np.ndarray,
+    span: np.ndarray,
+    perm: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray]:
+    """``(n,)`` exact distances [m] from the hulls ``corners`` ``(n, 4, 2)`` to land (inf beyond
+    ``limit`` ``(n,)`` [m]) and ``(n,)`` the nearest segment (-1: none, or the hull is on land)."""
+    n = corners.shape[0]
+    out = np.empty(n)
+    seg = np.empty(n, dtype=np.int64)
+    todo = np.empty(2 * box.shape[0] + 64, dtype=np.int64)
+    for i in range(n):
+        out[i], seg[i] = _hull_to_land(
+            corners[i], limit[i], gx, gy, h, cell_start, cell_seg, segs, lb, inside,
+            box, child, span, perm, todo,
+        )  # fmt: skip
+    return out, seg
+
+
+@njit(cache=True, inline="always")
+def _corners(d: np.ndarray, tb: np.ndarray, i: int, q: np.ndarray) -> None:
+    """Hull corners of ship ``i`` into ``q`` ``(4, 2)`` (bow-port, bow-stbd, stern-stbd, stern-port)."""
+    c = math.cos(d[PSI, i])
+    s = math.sin(d[PSI, i])
+    bow = tb[BOW, i]
+    stern = bow - tb[LENGTH, i]
+    hw = 0.5 * tb[WIDTH, i]
+    x = d[X, i]
+    y = d[Y, i]
+    q[0, 0] = x + bow * c + hw * s
+    q[0, 1] = y + bow * s - hw * c
+    q[1, 0] = x + bow * c - hw * s
+    q[1, 1] = y + bow * s + hw * c
+    q[2, 0] = x + stern * c - hw * s
+    q[2, 1] = y + stern * s + hw * c
+    q[3, 0] = x + stern * c + hw * s
+    q[3, 1] = y + stern * s - hw * c
+
+
+@njit(cache=True, inline="always")
+def _freeze(d: np.ndarray, i: int) -> None:
+    """Stop ship ``i`` (as ``end_step`` stops every ship that is no longer sailing)."""
+    d[U, i] = 0.0
+    d[V, i] = 0.0
+    d[R, i] = 0.0
+    d[N, i] = 0.0
+    d[N_ORDER, i] = 0.0
+    d[SPEED_ORDER, i] = math.nan
+    d[HEADING_ORDER, i] = math.nan
+    d[AUTOPILOT, i] = 0.0
+
+
+@njit(cache=True)
+def land_collisions(
+    d: np.ndarray,
+    tb: np.ndarray,
+    index: np.ndarray,
+    threshold: np.ndarray,
+    gx: float,
+    gy: float,
+    h: float,
+    cell_start: np.ndarray,
+    cell_seg: np.ndarray,
+    segs: np.ndarray,
+    lb: np.ndarray,
+    inside: np.ndarray,
+    box: np.ndarray,
+    child: np.ndarray,
+    span: np.ndarray,
+    perm: np.ndarray,
+) -> None:
+    """Mark COLLIDED and stop the sailing ships ``index`` whose hull is within ``threshold[i]``
+    [m] of land (0: on touch), in place on the step's fresh array ``d``."""
+    q = np.empty((4, 2))
+    todo = np.empty(2 * box.shape[0] + 64, dtype=np.int64)
+    for i in index:
+        if d[STATUS, i] != SAILING:
+            continue
+        _corners(d, tb, i, q)
+        dist, _ = _hull_to_land(
+            q, threshold[i], gx, gy, h, cell_start, cell_seg, segs, lb, inside,
+            box, child, span, perm, todo,
+        )  # fmt: skip
+        if dist <= threshold[i]:
+            d[STATUS, i] = COLLIDED
+            _freeze(d, i)
+
+
+@njit(cache=True)
+def rect_distance(q: np.ndarray, p: np.ndarray) -> float:
+    """Exact distance [m] between two convex quadrilaterals ``(4, 2)`` (0 when they overlap)."""
+    if _in_quad(q[0, 0], q[0, 1], p) or _in_quad(p[0, 0], p[0, 1], q):
+        return 0.0
+    best = math.inf
+    for e in range(4):
+        f = (e + 1) % 4
+        for g in range(4):
+            k = (g + 1) % 4
+            dist = _seg_seg(q[e, 0], q[e, 1], q[f, 0], q[f, 1], p[g, 0], p[g, 1], p[k, 0], p[k, 1])
+            if dist < best:
+                best = dist
+    return best
+
+
+@njit(cache=True)
+def ship_threshold_collisions(
+    d: np.ndarray, tb: np.ndarray, scenario: np.ndarray, threshold: np.ndarray
+) -> None:
+    """Mark COLLIDED (and stop) pairs of ships of one scenario whose hulls come within the
+    scenario's ``threshold[i]`` [m] of each other; pairs that touch ``end_step`` has marked."""
+    n = d.shape[1]
+    q = np.empty((4, 2))
+    p = np.empty((4, 2))
+    cx = np.empty(n)
+    rad = np.empty(n)
+    for i in range(n):
+        cx[i] = d[X, i]
+        rad[i] = math.hypot(tb[LENGTH, i], 0.5 * tb[WIDTH, i])
+    order = np.argsort(cx)
+    reach = 2.0 * rad.max() + threshold.max()
+    for a in range(n):
+        i = order[a]
+        if threshold[i] <= 0.0:
+            continue
+        for b in range(a + 1, n):
+            j = order[b]
+            if cx[j] - cx[i] > reach:
+                break
+            if scenario[i] != scenario[j]:
+                continue
+            si = d[STATUS, i]
+            sj = d[STATUS, j]
+            if si != SAILING and sj != SAILING:
+                continue
+            if si == 1 or sj == 1:  # an arrived ship is out of play
+                continue
+            if math.hypot(d[X, j] - d[X, i], d[Y, j] - d[Y, i]) > rad[i] + rad[j] + threshold[i]:
+                continue
+            _corners(d, tb, i, q)
+            _corners(d, tb, j, p)
+            if rect_distance(q, p) <= threshold[i]:
+                d[STATUS, i] = COLLIDED
+                d[STATUS, j] = COLLIDED
+                _freeze(d, i)
+                _freeze(d, j)
+
+
+@njit(cache=True)
+def ray_cast(
+    ox: np.ndarray,
+    oy: np.ndarray,
+    angle: np.ndarray,
+    max_range: np.ndarray,
+    gx: float,
+    gy: float,
+    h: float,
+    cell_start: np.ndarray,
+    cell_seg: np.ndarray,
+    segs: np.ndarray,
+    nx: int,
+    ny: int,
+) -> tuple[np.ndarray, np.ndarray]:
+    """``(n, k)`` distance [m] along each ray to the first land segment (inf: none within range)
+    and ``(n, k)`` that segment's index (-1: none).
+
+    Rays start at ``(ox[i], oy[i])`` [m] with direction ``angle[i, j]`` [rad] clockwise from north
+    and length ``max_range[i]`` [m]; cells are walked in order along the ray (Amanatides-Woo).
+    """
+    n, k = angle.shape
+    out = np.full((n, k), math.inf)
+    hit = np.full((n, k), -1, dtype=np.int64)
+    if segs.shape[0] == 0:
+        return out, hit
+    gx1 = gx + nx * h
+    gy1 = gy + ny * h
+    for i in range(n):
+        for j in range(k):
+            dx = math.cos(angle[i, j])
+            dy = math.sin(angle[i, j])
+            rng = max_range[i]
+            # clip the ray to the grid's box (slab method)
+            t0 = 0.0
+            t1 = rng
+            ok = True
+            if abs(dx) < 1e-15:
+                ok = gx <= ox[i] <= gx1
+            else:
+                ta = (gx - ox[i]) / dx
+                tb_ = (gx1 - ox[i]) / dx
+                t0 = max(t0, min(ta, tb_))
+                t1 = min(t1, max(ta, tb_))
+            if abs(dy) < 1e-15:
+                ok = ok and gy <= oy[i] <= gy1
+            else:
+                ta = (gy - oy[i]) / dy
+                tb_ = (gy1 - oy[i]) / dy
+                t0 = max(t0, min(ta, tb_))
+                t1 = min(t1, max(ta, tb_))
+            if not ok or t0 > t1:
+                continue
+            px = ox[i] + dx * (t0 + 1e-9)
+            py = oy[i] + dy * (t0 + 1e-9)
+            ix = min(max(math.floor((px - gx) / h), 0), nx - 1)
+            iy = min(max(math.floor((py - gy) / h), 0), ny - 1)
+            step_x = 1 if dx > 0 else -1
+            step_y = 1 if dy > 0 else -1
+            if abs(dx) > 1e-15:
+                nxt = gx + (ix + (1 if dx > 0 else 0)) * h
+                tmax_x = (nxt - ox[i]) / dx
+                tdelta_x = h / abs(dx)
+            else:
+                tmax_x = math.inf
+                tdelta_x = math.inf
+            if abs(dy) > 1e-15:
+                nxt = gy + (iy + (1 if dy > 0 else 0)) * h
+                tmax_y = (nxt - oy[i]) / dy
+                tdelta_y = h / abs(dy)
+            else:
+                tmax_y = math.inf
+                tdelta_y = math.inf
+            best = math.inf
+            best_s = -1
+            ex = ox[i] + dx * rng
+            ey = oy[i] + dy * rng
+            while True:
+                c = ix * ny + iy
+                for m in range(cell_start[c], cell_start[c + 1]):
+                    s = cell_seg[m]
+                    t = _ray_segment(
+                        ox[i], oy[i], ex, ey, segs[s, 0], segs[s, 1], segs[s, 2], segs[s, 3]
+                    )
+                    if t < best:
+                        best = t
+                        best_s = s
+                t_exit = min(tmax_x, tmax_y)
+                if best * rng <= t_exit or t_exit > t1:
+                    break
+                if tmax_x < tmax_y:
+                    ix += step_x
+                    tmax_x += tdelta_x
+                else:
+                    iy += step_y
+                    tmax_y += tdelta_y
+                if ix < 0 or iy < 0 or ix >= nx or iy >= ny:
+                    break
+            if best <= 1.0:
+                out[i, j] = best * rng
+                hit[i, j] = best_s
+    return out, hit
+
+
+@njit(cache=True, inline="always")
+def _ray_segment(
+    ax: float, ay: float, bx: float, by: float, cx: float, cy: float, dx: float, dy: float
+) -> float:
+    """Parameter t in [0, 1] along ab of its first meeting with segment cd, or inf."""
+    rx = bx - ax
+    ry = by - ay
+    sx = dx - cx
+    sy = dy - cy
+    den = rx * sy - ry * sx
+    qx = cx - ax
+    qy = cy - ay
+    if abs(den) < 1e-300:
+        # parallel: collinear overlap meets at the nearer end of cd that lies on ab
+        if abs(qx * ry - qy * rx) > 1e-9 * (abs(rx) + abs(ry)):
+            return math.inf
+        rr = rx * rx + ry * ry
+        if rr == 0.0:
+            return math.inf
+        t_c = (qx * rx + qy * ry) / rr
+        t_d = ((dx - ax) * rx + (dy - ay) * ry) / rr
+        lo = min(t_c, t_d)
+        hi = max(t_c, t_d)
+        if hi < 0.0 or lo > 1.0:
+            return math.inf
+        return max(lo, 0.0)
+    t = (qx * sy - qy * sx) / den
+    u = (qx * ry - qy * rx) / den
+    if t < 0.0 or t > 1.0 or u < 0.0 or u > 1.0:
+        return math.inf
+    return t

@@ -1,0 +1,144 @@
+"""The static environment of a batch: each scenario's world, collision threshold and sensors.
+
+``make_state`` builds one :class:`Environment` and puts it in ``ShipParams.world``; ``step``
+reads from it the land each ship can hit and the scenario's collision threshold, and the sensors
+(:mod:`shiplab.sensors`) and records read their settings from it.  Like the state it is built
+once and never changes.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from shiplab.scenario.schema import SensorsSpec
+from shiplab.world import _land
+from shiplab.world.world import World
+
+__all__ = ["Environment", "world_of"]
+
+
+@dataclass(frozen=True, eq=False)
+class Environment:
+    """Static surroundings of every scenario of a batch.
+
+    Attributes:
+        worlds: the :class:`World` (land) of each scenario, or None for open water.
+        scenario: ``(n_ships,)`` scenario index of each ship.
+        collision_distance: ``(n_scenarios,)`` collision threshold [m] (0: on touch).
+        land_range: ``(n_scenarios,)`` range of the recorded distance to land [m].
+        seeds: ``(n_scenarios,)`` seed of each scenario's random streams.
+        sensors: the sensor settings of each ship.
+        dt: step length [s] (for sensor report intervals).
+    """
+
+    worlds: tuple[World | None, ...]
+    scenario: np.ndarray
+    collision_distance: np.ndarray
+    land_range: np.ndarray
+    seeds: tuple[int, ...]
+    sensors: tuple[SensorsSpec, ...]
+    groups: tuple[tuple[World, np.ndarray], ...] = field(init=False, repr=False)
+    ship_threshold: np.ndarray = field(init=False, repr=False)
+    active: bool = field(init=False)
+    any_threshold: bool = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        scen = np.asarray(self.scenario, dtype=np.int64)
+        set_ = object.__setattr__
+        set_(self, "scenario", scen)
+        set_(self, "collision_distance", np.asarray(self.collision_distance, dtype=np.float64))
+        set_(self, "land_range", np.asarray(self.land_range, dtype=np.float64))
+        thr = np.ascontiguousarray(self.collision_distance[scen]) if scen.size else np.zeros(0)
+        set_(self, "ship_threshold", thr)
+        groups: dict[int, tuple[World, list[int]]] = {}
+        for k, w in enumerate(self.worlds):
+            if w is None or w.empty:
+                continue
+            idx = np.nonzero(scen == k)[0].tolist()
+            if id(w) in groups:
+                groups[id(w)][1].extend(idx)
+            else:
+                groups[id(w)] = (w, idx)
+        set_(
+            self,
+            "groups",
+            tuple((w, np.array(sorted(idx), dtype=np.int64)) for w, idx in groups.values()),
+        )
+        set_(self, "any_threshold", bool(thr.size > 1 and np.any(thr > 0)))
+        set_(self, "active", bool(self.groups) or self.any_threshold)
+        for a in (self.scenario, self.collision_distance, self.land_range, self.ship_threshold):
+            a.setflags(write=False)
+
+    @classmethod
+    def single(cls, world: World | None, n_ships: int) -> Environment:
+        """One scenario of ``n_ships`` ships in ``world`` with the default settings."""
+        return cls(
+            worlds=(world,),
+            scenario=np.zeros(n_ships, dtype=np.int64),
+            collision_distance=np.zeros(1),
+            land_range=np.full(1, 2000.0),
+            seeds=(0,),
+            sensors=tuple(SensorsSpec() for _ in range(n_ships)),
+        )
+
+    @property
+    def world(self) -> World | None:
+        """The world shared by every scenario (the usual case of one scenario), else None."""
+        first = self.worlds[0] if self.worlds else None
+        return first if all(w is first for w in self.worlds) else None
+
+    def world_of(self, scenario: int) -> World | None:
+        """The world of scenario index ``scenario``."""
+        return self.worlds[scenario]
+
+    def apply(self, d: np.ndarray, table: np.ndarray) -> None:
+        """Land and threshold collisions, in place on the step's fresh array ``d``."""
+        for w, index in self.groups:
+            _land.land_collisions(d, table, index, self.ship_threshold, *w._grid_args())
+        if self.any_threshold:
+            _land.ship_threshold_collisions(d, table, self.scenario, self.ship_threshold)
+
+    def __repr__(self) -> str:
+        return f"Environment(worlds={list(self.worlds)}, ships={self.scenario.size})"
+
+
+def world_of(params: Any, scenario: int = 0) -> World | None:
+    """The :class:`World` of scenario ``scenario`` of ``ShipParams`` ``params`` (None: open water).
+
+    Accepts a ``params.world`` that is an :class:`Environment`, a bare :class:`World` or None.
+    """
+    env = params.world
+    if isinstance(env, Environment):
+        return env.world_of(scenario)
+    if isinstance(env, World):
+        return env
+    return None
+
+
+def make_environment(
+    scenarios: Sequence[Any], scenario_of_ship: np.ndarray, world: Any = None
+) -> Environment:
+    """The environment of ``scenarios`` (their worlds are built, or taken from the cache).
+
+    ``world`` overrides the land of every scenario (a :class:`World`), or is a ready
+    :class:`Environment`.
+    """
+    if isinstance(world, Environment):
+        return world
+    from shiplab.world.build import world_from_scenario
+
+    if world is not None and not isinstance(world, World):
+        raise TypeError(f"world must be a World or an Environment, got {type(world).__name__}")
+    worlds = tuple(world if world is not None else world_from_scenario(s) for s in scenarios)
+    return Environment(
+        worlds=worlds,
+        scenario=scenario_of_ship,
+        collision_distance=np.array([s.simulation.collision_distance_m for s in scenarios]),
+        land_range=np.array([s.simulation.land_range_m for s in scenarios]),
+        seeds=tuple(int(s.simulation.seed) for s in scenarios),
+        sensors=tuple(sp.sensors for s in scenarios for sp in s.ships),
+    )

@@ -1,0 +1,142 @@
+"""Collisions: bow to bow, ship to land, within a threshold distance; events and dist_land."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import shapely
+
+import shiplab
+from shiplab.geometry import hull_polygons
+from shiplab.state import ShipStatus
+
+EXACT_M = 1e-6
+ISLAND = [(500.0, -100.0), (500.0, 100.0), (700.0, 100.0), (700.0, -100.0)]  # south edge x = 500
+
+
+def _boat(builder: shiplab.ScenarioBuilder, ship_id: str, **kw: object) -> shiplab.ScenarioBuilder:
+    return builder.ship(ship_id, preset="lifeboat", **kw)  # type: ignore[arg-type]
+
+
+def test_ship_runs_onto_land_and_stops() -> None:
+    sc = (
+        _boat(shiplab.ScenarioBuilder("aground"), "a", position=(0, 0), speed_kn=8, heading_deg=0)
+        .land(ISLAND)
+        .build()
+    )
+    traj = shiplab.simulate(sc, steps=400)
+    final = traj.final
+    assert final.status.tolist() == [ShipStatus.COLLIDED]
+    assert final.u[0] == 0.0 and final.n[0] == 0.0
+    # it collided in the first step whose hull touches the island, not before
+    k = int(np.argmax(traj.stack[:, shiplab.state.F.STATUS, 0] == ShipStatus.COLLIDED))
+    touching = [
+        shapely.intersects(hull_polygons(traj[j])[0], shapely.Polygon(ISLAND)) for j in (k - 1, k)
+    ]
+    assert touching == [False, True]
+    ev = traj.events
+    assert ev["event"].tolist() == ["collided"]
+    assert ev["with"].tolist() == ["land obstacle #1"] and ev["land"].tolist() == [
+        "land obstacle #1"
+    ]
+    # a collided ship stays put
+    later = shiplab.step(final)
+    assert later.x[0] == final.x[0] and later.status[0] == ShipStatus.COLLIDED
+
+
+def test_threshold_distance_to_land() -> None:
+    def run(threshold: float) -> tuple[float, float]:
+        b = _boat(shiplab.ScenarioBuilder("t"), "a", position=(0, 0), speed_kn=8, heading_deg=0)
+        sc = b.land(ISLAND).simulation(collision_distance_m=threshold).build()
+        traj = shiplab.simulate(sc, steps=400)
+        k = int(np.argmax(traj.stack[:, shiplab.state.F.STATUS, 0] == ShipStatus.COLLIDED))
+        bow = 16.0 / 3.0
+        return float(500.0 - (traj.stack[k, 0, 0] + bow)), float(
+            500.0 - (traj.stack[k - 1, 0, 0] + bow)
+        )
+
+    gap_at, gap_before = run(50.0)
+    assert gap_at <= 50.0 < gap_before  # first step within 50 m of the island
+    gap_at, gap_before = run(0.0)
+    assert gap_at <= 0.0 < gap_before
+
+
+def test_bow_to_bow() -> None:
+    b = shiplab.ScenarioBuilder("bow")
+    b = _boat(b, "a", position=(0, 0), heading_deg=0, speed_kn=8)
+    b = _boat(b, "b", position=(200, 0), heading_deg=180, speed_kn=8)
+    traj = shiplab.simulate(b.build(), steps=200)
+    assert traj.final.status.tolist() == [ShipStatus.COLLIDED] * 2
+    ev = traj.events
+    assert sorted(ev["ship"]) == ["a", "b"]
+    assert dict(zip(ev["ship"], ev["with"], strict=True)) == {"a": "b", "b": "a"}
+    assert set(ev["land"]) == {""}
+    # they stopped at the first step their hulls overlap
+    polys = hull_polygons(traj.final)
+    assert shapely.intersects(polys[0], polys[1])
+
+
+def test_threshold_between_ships() -> None:
+    def first_gap(threshold: float) -> float:
+        b = shiplab.ScenarioBuilder("pass").simulation(collision_distance_m=threshold)
+        b = _boat(b, "a", position=(0, 0), heading_deg=0, speed_kn=8)
+        b = _boat(b, "b", position=(400, 0), heading_deg=180, speed_kn=8)
+        traj = shiplab.simulate(b.build(), steps=200)
+        k = int(np.argmax(traj.stack[:, shiplab.state.F.STATUS, 0] == ShipStatus.COLLIDED))
+        p = hull_polygons(traj[k])
+        q = hull_polygons(traj[k - 1])
+        assert shapely.distance(q[0], q[1]) > threshold
+        return float(shapely.distance(p[0], p[1]))
+
+    assert first_gap(30.0) <= 30.0
+    assert 0.0 < first_gap(30.0)  # stopped before touching
+
+
+def test_ships_passing_clear_do_not_collide_and_land_far_is_ignored() -> None:
+    b = shiplab.ScenarioBuilder("clear").land([(5000, 5000), (5000, 5100), (5100, 5100)])
+    b = _boat(b, "a", position=(0, 0), heading_deg=0, speed_kn=8)
+    b = _boat(b, "b", position=(400, 30), heading_deg=180, speed_kn=8)
+    traj = shiplab.simulate(b.build(), steps=150)
+    assert traj.final.status.tolist() == [ShipStatus.SAILING] * 2
+
+
+def test_dist_land_records_are_exact() -> None:
+    b = shiplab.ScenarioBuilder("d").land(ISLAND).simulation(land_range_m=300.0)
+    b = _boat(b, "a", position=(0, 0), heading_deg=0, speed_kn=8)
+    traj = shiplab.simulate(b.build(), steps=200)
+    df = traj.to_dataframe()
+    polys = shapely.polygons(
+        np.stack([shiplab.geometry.state_hull_corners(s)[0] for s in traj.states])
+    )
+    ref = shapely.distance(polys, shapely.Polygon(ISLAND))
+    ref = np.where(ref <= 300.0, ref, np.nan)
+    got = df["dist_land"].to_numpy()
+    assert np.array_equal(np.isnan(got), np.isnan(ref))
+    ok = ~np.isnan(ref)
+    assert np.max(np.abs(got[ok] - ref[ok])) < EXACT_M
+    assert set(df.loc[ok, "closest_land"]) == {"land obstacle #1"}
+    assert set(df.loc[~ok, "closest_land"]) == {""}
+
+
+def test_open_water_records_have_no_land() -> None:
+    b = _boat(shiplab.ScenarioBuilder("o"), "a", position=(0, 0), speed_kn=5)
+    df = shiplab.simulate(b.build(), steps=5).to_dataframe()
+    assert df["dist_land"].isna().all() and (df["closest_land"] == "").all()
+
+
+def test_land_check_is_pure_and_deterministic() -> None:
+    b = _boat(shiplab.ScenarioBuilder("p"), "a", position=(493, 0), speed_kn=8).land(ISLAND)
+    s0 = shiplab.make_state(b.build())
+    before = s0.data.copy()
+    s1 = shiplab.step(s0)
+    s2 = shiplab.step(s0)
+    assert np.array_equal(s0.data, before, equal_nan=True)
+    assert np.array_equal(s1.data, s2.data, equal_nan=True)
+    assert s1.status[0] == ShipStatus.COLLIDED
+
+
+@pytest.mark.parametrize("heading_deg", [0.0, 37.0, 90.0, 200.0])
+def test_hull_inside_land_collides(heading_deg: float) -> None:
+    b = _boat(shiplab.ScenarioBuilder("in"), "a", position=(600, 0), heading_deg=heading_deg)
+    s1 = shiplab.step(shiplab.make_state(b.land(ISLAND).build()))
+    assert s1.status[0] == ShipStatus.COLLIDED

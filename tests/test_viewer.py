@@ -1,0 +1,335 @@
+"""The viser viewer, server side: scene nodes and poses for known states, seeking, the GUI
+callbacks, live mode, records replay, export, the CLI and a clean stop.
+
+Hand numbers: the tanker is 235 m x 42 m and the lifeboat 16 m x 5.34 m (their pilot cards); the
+reference point is the pivot point, a third of the length behind the bow (thesis 4.3.1), so the
+hull's midpoint lies L/6 astern of it. The viewer frame is east, north, up.
+"""
+
+from __future__ import annotations
+
+import math
+import socket
+import threading
+import time
+
+import numpy as np
+import pytest
+import shapely
+import viser.transforms as vtf
+
+import shiplab
+from shiplab.cli import main
+from shiplab.geometry import state_hull_corners
+from shiplab.simulate import Trajectory
+from shiplab.viewer import heading_wxyz, serve, to_viewer_xyz
+from shiplab.viewer.meshes import hull_prism
+from shiplab.viewer.scene import GRID_CELL_M, STATUS_RGB
+from shiplab.world.world import World
+
+POSE_TOL = 1e-3  # m: float32 positions of the scene messages
+ANGLE_TOL = 1e-6
+
+
+def _scenario() -> shiplab.Scenario:
+    return (
+        shiplab.ScenarioBuilder("view")
+        .ship(
+            "tanker",
+            preset="oil_tanker",
+            position=(100, 200),
+            heading_deg=90,
+            speed_kn=12,
+            destination=(100, 3200),
+            waypoints=[(100, 1500)],
+            autopilot=True,
+        )
+        .ship(
+            "boat",
+            preset="lifeboat",
+            position=(-50, 0),
+            heading_deg=0,
+            speed_kn=8,
+            destination=(600, 0),
+            autopilot=True,
+        )
+        .ship("drifter", preset="lifeboat", position=(800, -400), heading_deg=225)
+        .land([(1000, 1000), (1400, 1000), (1400, 1600), (1200, 1300)])
+        .build()
+    )
+
+
+@pytest.fixture(scope="module")
+def traj() -> Trajectory:
+    return shiplab.simulate(_scenario(), steps=60)
+
+
+def _world_vertices(pos: np.ndarray, wxyz: np.ndarray, scale: np.ndarray) -> np.ndarray:
+    """The hull template placed as three.js does it: T * R * S, rotations by viser's SO3."""
+    v, _ = hull_prism()
+    return np.stack(
+        [
+            vtf.SO3(np.asarray(q, np.float64)).apply(v * s) + p
+            for p, q, s in zip(pos, wxyz, scale, strict=False)
+        ]
+    )
+
+
+def test_frame_conversion_by_hand():
+    np.testing.assert_allclose(to_viewer_xyz(np.array(100.0), np.array(200.0)), [200, 100, 0])
+    bow = np.array([1.0, 0.0, 0.0])
+    for psi_deg, east, north in [
+        (0, 0, 1),
+        (90, 1, 0),
+        (45, 0.5**0.5, 0.5**0.5),
+        (180, 0, -1),
+        (270, -1, 0),
+    ]:
+        q = heading_wxyz(np.array(math.radians(psi_deg)))
+        np.testing.assert_allclose(vtf.SO3(q).apply(bow), [east, north, 0], atol=ANGLE_TOL)
+
+
+def test_scene_holds_one_node_per_kind_with_the_known_poses():
+    s0 = shiplab.make_state(_scenario())
+    with serve(Trajectory(states=(s0,), scenarios=(_scenario(),))) as v:
+        nodes = v.scene.nodes
+        assert set(nodes) == {
+            "water",
+            "land",
+            "routes",
+            "destinations",
+            "waypoints",
+            "ships",
+            "wakes",
+        }
+        assert len(v.scene.labels) == 3
+        assert [lab.text for lab in v.scene.labels] == ["tanker", "boat", "drifter"]
+        ships = nodes["ships"]
+        pos = np.asarray(ships.batched_positions)
+        assert pos.shape == (3, 3)
+        # tanker heading east: midpoint 235/6 m west of (x=100 N, y=200 E); no yaw
+        np.testing.assert_allclose(pos[0], [200 - 235 / 6, 100, 0], atol=POSE_TOL)
+        np.testing.assert_allclose(ships.batched_wxyzs[0], [1, 0, 0, 0], atol=ANGLE_TOL)
+        # boat heading north: midpoint 16/6 m south of (x=-50, y=0); yaw +90 deg about up
+        np.testing.assert_allclose(pos[1], [0, -50 - 16 / 6, 0], atol=POSE_TOL)
+        c = math.cos(math.pi / 4)
+        np.testing.assert_allclose(ships.batched_wxyzs[1], [c, 0, 0, c], atol=ANGLE_TOL)
+        np.testing.assert_allclose(ships.batched_scales[:2, :2], [[235, 42], [16, 5.34]], rtol=1e-6)
+        np.testing.assert_array_equal(ships.batched_colors, [STATUS_RGB[0]] * 3)
+        # the drawn prism's stern corners are the true hull's; its bow point is the bow's middle
+        world = _world_vertices(pos, ships.batched_wxyzs, ships.batched_scales)
+        hull = state_hull_corners(s0)  # bow-port, bow-stb, stern-stb, stern-port (x N, y E)
+        hull_v = to_viewer_xyz(hull[..., 0], hull[..., 1])[..., :2]
+        np.testing.assert_allclose(world[:, 0, :2], hull_v[:, 2], atol=POSE_TOL)
+        np.testing.assert_allclose(world[:, 4, :2], hull_v[:, 3], atol=POSE_TOL)
+        np.testing.assert_allclose(world[:, 2, :2], hull_v[:, :2].mean(axis=1), atol=POSE_TOL)
+        # water: 100 m squares covering every ship, route point and land corner
+        water = nodes["water"]
+        assert water.cell_size == GRID_CELL_M
+        half = np.array(water.width) / 2, np.array(water.height) / 2
+        assert abs(water.position[0] - 0) % GRID_CELL_M == 0
+        assert water.position[0] - half[0] < -400 and water.position[0] + half[0] > 3200
+        # land: one polygon, concave, extruded to 10 m: its footprint is the polygon
+        land = nodes["land"]
+        tops = np.asarray(land.vertices)[np.asarray(land.vertices)[:, 2] == 10.0]
+        assert tops[:, 0].min() == 1000 and tops[:, 0].max() == 1600  # east
+        assert tops[:, 1].min() == 1000 and tops[:, 1].max() == 1400  # north
+        tri = np.asarray(land.vertices)[np.asarray(land.faces)]
+        top = tri[(tri[:, :, 2] == 10.0).all(axis=1)]
+        e1, e2 = top[:, 1, :2] - top[:, 0, :2], top[:, 2, :2] - top[:, 0, :2]
+        area = 0.5 * np.abs(e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0])
+        # shoelace by hand over (north, east) (1000,1000) (1400,1000) (1400,1600) (1200,1300):
+        # 0.5 |(-400000) + 840000 + (-100000) + (-100000)| = 120000 m^2
+        assert area.sum() == pytest.approx(120_000.0, rel=1e-6)
+        # routes: tanker start -> waypoint -> destination, boat start -> destination
+        assert np.asarray(nodes["routes"].points).shape == (3, 2, 3)
+        np.testing.assert_allclose(nodes["destinations"].points[:, :2], [[3200, 100], [0, 600]])
+        np.testing.assert_allclose(nodes["waypoints"].points[:, :2], [[1500, 100]])
+
+
+def test_seek_shows_that_steps_poses(traj):
+    with serve(traj) as v:
+        for t in (20.0, 20.5, 59.0, 0.0):
+            v.seek(t)
+            k = math.floor(t)
+            assert v.index == k and v.t == traj.times[k]
+            state = traj[k]
+            hull = state_hull_corners(state).mean(axis=1)
+            want = to_viewer_xyz(hull[:, 0], hull[:, 1])
+            np.testing.assert_allclose(
+                v.scene.nodes["ships"].batched_positions, want, atol=POSE_TOL
+            )
+            np.testing.assert_allclose(
+                v.scene.nodes["ships"].batched_wxyzs, heading_wxyz(state.psi), atol=ANGLE_TOL
+            )
+            assert v.gui["time"].value == pytest.approx(traj.times[k])
+        v.seek(40.0)
+        wakes = np.asarray(v.scene.nodes["wakes"].points)
+        assert v.scene.nodes["wakes"].visible and wakes.shape[1:] == (2, 3)
+        # the boat's wake ends where its reference point is now
+        boat_now = to_viewer_xyz(traj[40].x[1], traj[40].y[1], 0.2)
+        assert np.min(np.linalg.norm(wakes[:, 1] - boat_now, axis=1)) < POSE_TOL
+
+
+def test_records_replay_gives_the_trajectorys_poses_and_readout(traj, tmp_path):
+    path = traj.save(tmp_path / "records.parquet")
+    df = traj.to_dataframe()
+    with serve(path, scenario=_scenario()) as v, serve(traj) as w:
+        assert v.live is None and len(v.timeline) == len(traj)
+        for t in (0.0, 33.0, 60.0):
+            v.seek(t)
+            w.seek(t)
+            np.testing.assert_allclose(
+                v.scene.nodes["ships"].batched_positions,
+                w.scene.nodes["ships"].batched_positions,
+                atol=POSE_TOL,
+            )
+            row = df[(df["t"] == t) & (df["ship"] == "boat")].iloc[0]
+            info = v.info("boat")
+            assert info["dist_destination_m"] == pytest.approx(row["dist_destination"], abs=1e-6)
+            assert info["dist_closest_ship_m"] == pytest.approx(row["dist_closest_ship"], abs=1e-6)
+            assert info["closest_ship"] == row["closest_ship"]
+            assert info["sog_kn"] == pytest.approx(row["sog_kn"], abs=1e-9)
+            assert info["heading_deg"] == pytest.approx(row["heading_deg"], abs=1e-9)
+            assert info["rpm"] == pytest.approx(row["rpm"], abs=1e-9)
+        # distance from the tanker to the land polygon by hand: shapely's is the reference
+        v.seek(0.0)
+        land = shapely.Polygon([(1000, 1000), (1400, 1000), (1400, 1600), (1200, 1300)])
+        assert v.info("tanker")["dist_land_m"] == pytest.approx(
+            land.distance(shapely.Point(100, 200)), rel=1e-12
+        )
+    with serve(path) as v:  # no scenario: default hull sizes, no routes
+        assert set(v.scene.nodes) == {"water", "ships", "wakes"}
+
+
+def test_world_polygons_are_drawn_as_land():
+    sc = shiplab.ScenarioBuilder("w").ship("a", preset="lifeboat", position=(0, 0)).build()
+    world = World.from_polygons([shapely.box(500, 500, 700, 800)])  # x 500-700 N, y 500-800 E
+    s0 = shiplab.make_state(sc, world=world)
+    with serve(Trajectory(states=(s0,), scenarios=(sc,))) as v:
+        verts = np.asarray(v.scene.nodes["land"].vertices)
+        assert verts[:, 0].min() == 500 and verts[:, 0].max() == 800
+        assert verts[:, 1].min() == 500 and verts[:, 1].max() == 700
+
+
+def test_status_colours_follow_the_state():
+    sc = _scenario()
+    s0 = shiplab.make_state(sc)
+    s1 = s0.replace(status=[1.0, 2.0, 0.0], t=1.0, step_index=1)
+    with serve(Trajectory(states=(s0, s1), scenarios=(sc,))) as v:
+        v.seek(1.0)
+        np.testing.assert_array_equal(
+            v.scene.nodes["ships"].batched_colors, [STATUS_RGB[1], STATUS_RGB[2], STATUS_RGB[0]]
+        )
+        assert v.info("boat")["status"] == "collided"
+
+
+def _wait(cond, timeout=10.0):
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        if cond():
+            return True
+        time.sleep(0.02)
+    return False
+
+
+def test_gui_callbacks_change_the_state_as_stated(traj):
+    with serve(traj) as v:
+        g = v.gui
+        g["time"].value = 30.0  # the slider seeks
+        assert v.index == 30
+        g["step"].value = True  # buttons: assigning True clicks them
+        assert v.index == 31 and not v.playing
+        g["jump_to"].value = 12.0
+        g["jump"].value = True
+        assert v.t == 12.0
+        g["speed"].value = "100x"
+        g["play"].value = True
+        assert v.playing
+        assert _wait(lambda: v.index > 12)
+        g["pause"].value = True
+        assert not v.playing
+        k = v.index
+        time.sleep(0.2)
+        assert v.index == k
+        g["play"].value = True
+        assert _wait(lambda: not v.playing)  # stops at the end of the replay
+        assert v.index == len(traj) - 1
+        g["reset"].value = True
+        assert v.index == 0 and not v.playing
+        g["ship"].value = "boat"
+        assert v.selected == 1 and "**boat**" in g["info"].content
+        assert g["rudder"].max == pytest.approx(35.0)
+        assert g["rudder"].disabled  # no orders in a replay
+        with pytest.raises(RuntimeError):
+            v.order("boat", rudder_deg=10)
+
+
+def test_live_mode_orders_branching_and_reset():
+    sc = _scenario()
+    with serve(sc) as v:
+        assert v.live is not None and len(v.timeline) == 1
+        v.seek(30.0)  # simulates ahead
+        assert len(v.timeline) == 31 and v.t == 30.0
+        assert v.info("boat")["autopilot"]
+        v.select("boat")
+        g = v.gui
+        g["rudder"].value = 20.0
+        g["engine"].value = 0.5
+        g["give_orders"].value = True
+        for _ in range(3):
+            g["step"].value = True
+        r = v.info("boat")
+        assert r["rudder_order_deg"] == pytest.approx(20.0) and not r["autopilot"]
+        rpm_max = shiplab.presets.load("lifeboat").ship["rpm_max"]
+        assert r["rpm_order"] == pytest.approx(0.5 * rpm_max)
+        g["autopilot"].value = True
+        g["step"].value = True
+        assert v.info("boat")["autopilot"]
+        # an order given at an earlier frame branches there: the later frames are dropped
+        v.seek(10.0)
+        v.order("drifter", rudder_deg=-15)
+        assert len(v.timeline) == 11
+        v.step()
+        assert v.info("drifter")["rudder_order_deg"] == pytest.approx(-15.0)
+        # the branch is what a run with that order gives: the boat is as in a plain run
+        plain = shiplab.simulate(sc, steps=11)
+        np.testing.assert_array_equal(v.timeline.frame(11)[:, 1], plain[11].data[:, 1])
+        g["reset"].value = True
+        assert len(v.timeline) == 1 and v.index == 0
+        # play as fast as it goes until every ship is done or the step limit
+        g["speed"].value = "max"
+        v.play()
+        assert _wait(lambda: not v.playing, timeout=15.0)
+        assert v.live.finished and v.index == len(v.timeline) - 1
+        assert not v.errors
+
+
+def test_stop_frees_the_port_and_leaves_no_threads():
+    before = {t.ident for t in threading.enumerate()}
+    v = serve(_scenario())
+    port = v.port
+    assert v.url == f"http://127.0.0.1:{port}"
+    v.play()
+    time.sleep(0.2)
+    v.stop()
+    v.stop()  # twice is fine
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", port))
+    assert _wait(lambda: {t.ident for t in threading.enumerate() if t.is_alive()} <= before)
+
+
+def test_cli_view_serves_prints_the_url_and_stops(tmp_path, capsys, traj):
+    scen = tmp_path / "s.yaml"
+    shiplab.dump_scenario(_scenario(), scen)
+    assert main(["view", str(scen), "--seconds", "0.3", "--play"]) == 0
+    out = capsys.readouterr().out
+    assert "shiplab viewer: http://127.0.0.1:" in out
+    rec = traj.save(tmp_path / "r.parquet")
+    assert main(["view", str(rec), "--scenario", str(scen), "--seconds", "0.1"]) == 0
+    html = tmp_path / "replay.html"
+    assert main(["view", str(rec), "--export", str(html)]) == 0
+    text = html.read_text()
+    assert "__VISER_EMBED_DATA__" in text and len(text) > 100_000
+    assert main(["view", str(tmp_path / "missing.yaml"), "--seconds", "0.1"]) == 2
+    assert main(["view", str(scen), "--speed", "3x", "--seconds", "0.1"]) == 2

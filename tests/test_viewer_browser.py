@@ -1,0 +1,175 @@
+"""The viewer in a real browser: Debian's Chromium, headless, WebGL through SwiftShader.
+
+The test serves a replay on 127.0.0.1, opens it, waits for the canvas, takes a screenshot, drags
+the time slider with the mouse (arrow keys would move viser's camera), takes another, and checks
+that the two differ and that the ships are drawn: ship-coloured pixels where the ships are, read
+from a render of the connected client with a known top-down camera. It fails, never skips, when
+Chromium cannot start. Screenshots go to ``$SHIPLAB_ARTEFACTS`` (or pytest's tmp folder).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PIL import Image
+from playwright.sync_api import sync_playwright
+
+import shiplab
+from shiplab.viewer import serve, to_viewer_xyz
+from shiplab.viewer.scene import WATER_RGB
+
+CHROMIUM = os.environ.get("CHROMIUM", "/usr/bin/chromium")
+CHROMIUM_ARGS = [  # ../shared/ecosystem.md; never --disable-software-rasterizer (no WebGL then)
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-quic",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--disable-dev-shm-usage",
+    "--enable-unsafe-swiftshader",
+]
+MIN_CHANGED_FRACTION = 0.001  # of the canvas pixels that differ between the two screenshots
+MIN_SHIP_PIXELS = 100  # ship-coloured pixels in a screenshot (two 235 m tankers: ~ 2 x 500)
+RED_OVER_BLUE = 20  # ship pixels: red - blue above this (lit salmon ~ 224/187; water 219/246)
+
+
+@pytest.fixture
+def artefacts(tmp_path: Path) -> Path:
+    folder = os.environ.get("SHIPLAB_ARTEFACTS")
+    out = Path(folder) / "viewer" if folder else tmp_path
+    out.mkdir(parents=True, exist_ok=True)
+    return out
+
+
+def _wait(cond, timeout: float, what: str) -> None:
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        if cond():
+            return
+        time.sleep(0.05)
+    raise AssertionError(f"timed out waiting for {what}")
+
+
+def _drawn(page) -> None:
+    """Give the scene updates time to arrive, then wait for two drawn frames."""
+    time.sleep(0.5)
+    page.evaluate("() => new Promise(r => requestAnimationFrame(() => requestAnimationFrame(r)))")
+
+
+def _shipness(rgb: np.ndarray) -> np.ndarray:
+    """Boolean mask of pixels that look like a sailing ship (salmon), not water (light blue)."""
+    rgb = rgb[..., :3].astype(np.int64)
+    return (rgb[..., 0] - rgb[..., 2]) > RED_OVER_BLUE
+
+
+def _in_own_thread(fn, timeout: float = 120.0) -> None:
+    """Run ``fn`` in a fresh thread (Playwright's sync API refuses a thread whose asyncio loop
+    another test left running) and re-raise what it raised."""
+    errors: list[BaseException] = []
+
+    def target() -> None:
+        try:
+            fn()
+        except BaseException as exc:
+            errors.append(exc)
+
+    th = threading.Thread(target=target, name="browser-test")
+    th.start()
+    th.join(timeout)
+    assert not th.is_alive(), "the browser test thread did not finish"
+    if errors:
+        raise errors[0]
+
+
+def _browse(viewer, traj, artefacts: Path) -> None:
+    """Open the viewer in Chromium, drag the slider, check the screenshots."""
+    with sync_playwright() as pw:
+        browser = pw.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
+        try:
+            # wide enough that the ships stay clear of the GUI panel on the right
+            page = browser.new_page(viewport={"width": 1280, "height": 720})
+            page.goto(viewer.url)
+            page.wait_for_selector("canvas", timeout=30_000)
+            page.add_style_tag(content=".mantine-Notifications-root{display:none}")
+            _wait(lambda: len(viewer.server.get_clients()) == 1, 20, "the client")
+            client = next(iter(viewer.server.get_clients().values()))
+            cam = viewer.server.initial_camera
+            _wait(
+                lambda: np.allclose(client.camera.position, cam.position, atol=1.0),
+                20,
+                "the top-down camera",
+            )
+            slider = page.locator(".mantine-Slider-root").first
+            slider.wait_for(timeout=20_000)
+            _drawn(page)
+            before = artefacts / "viewer_t0.png"
+            page.screenshot(path=str(before))
+
+            # drag the time slider's thumb to 80 % with the mouse
+            thumb = page.locator(".mantine-Slider-thumb").first
+            tb = thumb.bounding_box()
+            rb = slider.bounding_box()
+            assert tb is not None and rb is not None
+            page.mouse.move(tb["x"] + tb["width"] / 2, tb["y"] + tb["height"] / 2)
+            page.mouse.down()
+            page.mouse.move(rb["x"] + 0.8 * rb["width"], tb["y"] + tb["height"] / 2, steps=2)
+            page.mouse.up()
+            _wait(lambda: viewer.index > 150, 20, "the slider to move the viewer")
+            k = viewer.index
+            _drawn(page)
+            after = artefacts / "viewer_t_moved.png"
+            page.screenshot(path=str(after))
+
+            a = np.asarray(Image.open(before).convert("RGB"), dtype=np.int64)
+            b = np.asarray(Image.open(after).convert("RGB"), dtype=np.int64)
+            changed = np.any(np.abs(a - b) > 30, axis=-1).mean()
+            assert changed > MIN_CHANGED_FRACTION, f"only {changed:.5f} of the pixels changed"
+            for img in (a, b):
+                assert _shipness(img).sum() > MIN_SHIP_PIXELS
+
+            # the ships' pixels: project their hull midpoints with the top-down camera
+            box = page.locator("canvas").first.bounding_box()
+            assert box is not None
+            x_c, y_c, z_c = cam.position
+            f = 0.5 * box["height"] / math.tan(0.5 * cam.fov)  # vertical field of view
+            for img, k_shown in ((a, 0), (b, k)):
+                state = traj[k_shown]
+                ship = _shipness(img)
+                for i in range(state.n_ships):
+                    # hull midpoint: L/6 astern of the pivot point (235 m tankers)
+                    fwd = np.array([math.cos(state.psi[i]), math.sin(state.psi[i])])
+                    mid = np.array([state.x[i], state.y[i]]) - 235.0 / 6.0 * fwd
+                    east, north, _ = to_viewer_xyz(mid[0], mid[1])
+                    u = round(box["x"] + 0.5 * box["width"] + f * (east - x_c) / z_c)
+                    v = round(box["y"] + 0.5 * box["height"] - f * (north - y_c) / z_c)
+                    patch = ship[v - 3 : v + 4, u - 3 : u + 4]
+                    assert patch.mean() > 0.5, f"no ship {i} at pixel ({u}, {v}), step {k_shown}"
+                # and water beside them: 150 m south of the last (east-going) ship
+                v_w = v + round(f * 150.0 / z_c)
+                assert np.abs(img[v_w, u] - WATER_RGB).max() < 40, img[v_w, u]
+        finally:
+            browser.close()
+
+
+def test_viewer_draws_ships_and_the_time_slider_moves_them(artefacts: Path):
+    sc = (
+        shiplab.ScenarioBuilder("browser")
+        .ship("north", preset="oil_tanker", position=(0, 0), heading_deg=0, speed_kn=14)
+        .ship("east", preset="oil_tanker", position=(2500, -1500), heading_deg=90, speed_kn=14)
+        .build()
+    )
+    traj = shiplab.simulate(sc, steps=300)
+    viewer = serve(traj, speed="1x")
+    try:
+        _in_own_thread(lambda: _browse(viewer, traj, artefacts))
+    finally:
+        viewer.stop()

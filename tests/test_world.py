@@ -1,0 +1,326 @@
+"""The world: land from obstacles, GeoJSON files and map images; exact distances; bad input."""
+
+from __future__ import annotations
+
+import json
+import math
+import pickle
+import warnings
+from pathlib import Path
+
+import numpy as np
+import pytest
+import shapely
+from PIL import Image
+
+import shiplab
+from shiplab.geometry import hull_corners
+from shiplab.scenario import ScenarioError, ScenarioWarning, load_scenario
+from shiplab.world.build import build_world, load_geojson
+from shiplab.world.environment import world_of
+from shiplab.world.world import World
+
+ROOT = Path(__file__).resolve().parents[1]
+EXACT_M = 1e-6  # exact geometry: only floating-point rounding of metre coordinates
+SQUARE = [(0.0, 0.0), (0.0, 100.0), (100.0, 100.0), (100.0, 0.0)]  # 100 m island, x north, y east
+
+
+def _hull(x: float, y: float, heading_deg: float, length: float = 30.0, width: float = 6.0):
+    psi = np.radians(heading_deg)
+    return hull_corners(
+        np.array([x]), np.array([y]), np.array([psi]), np.array([length]), np.array([width]),
+        np.array([length / 3]),
+    )  # fmt: skip
+
+
+def test_hull_distance_to_a_square_island_by_hand() -> None:
+    w = World.from_polygons([SQUARE])
+    # hull lying east of the island, along y: its west edge is at y = 150 -> 50 m
+    assert w.hull_distance(_hull(50, 153, 0))[0] == pytest.approx(50.0, abs=EXACT_M)
+    # north of the island, heading north: the stern is 20 m behind the pivot at x = 170 -> 50 m
+    assert w.hull_distance(_hull(170, 50, 0))[0] == pytest.approx(50.0, abs=EXACT_M)
+    # off the north-east corner at 45 deg: corner-to-corner distance by Pythagoras
+    d = w.hull_distance(_hull(200, 200, 0))[0]
+    assert d == pytest.approx(math.hypot(200 - 20 - 100, 200 - 3 - 100), abs=EXACT_M)
+    # a hull inside the island, and one crossing its edge
+    assert w.hull_distance(_hull(50, 50, 0))[0] == 0.0
+    assert w.hull_distance(_hull(105, 50, 0))[0] == 0.0
+
+
+def test_hull_distance_range_and_no_land() -> None:
+    w = World.from_polygons([SQUARE])
+    h = _hull(50, 353, 0)  # 250 m east
+    assert w.hull_distance(h, 300.0)[0] == pytest.approx(250.0, abs=EXACT_M)
+    assert np.isnan(w.hull_distance(h, 200.0)[0])
+    assert np.isnan(World.from_polygons([]).hull_distance(h)[0])
+
+
+def test_compiled_distances_agree_with_shapely_on_many_hulls() -> None:
+    from shiplab.world.raster import land_mask, make_archipelago_image, mask_to_polygons
+
+    polys = mask_to_polygons(land_mask(make_archipelago_image(200, 150, seed=1)), scale=0.25)
+    w = World.from_polygons(polys)
+    rng = np.random.default_rng(0)
+    n = 2000
+    x, y = rng.uniform(-100, 700, n), rng.uniform(-100, 900, n)
+    psi = rng.uniform(0, 2 * np.pi, n)
+    length = rng.choice([16.0, 235.0], n)
+    q = hull_corners(x, y, psi, length, length / 6, length / 3)
+    got = w.hull_distance(q, 400.0)
+    ref = shapely.distance(shapely.polygons(q), w.union)
+    ref = np.where(ref <= 400.0, ref, np.nan)
+    assert np.array_equal(np.isnan(got), np.isnan(ref))
+    ok = ~np.isnan(ref)
+    assert np.max(np.abs(got[ok] - ref[ok])) < EXACT_M
+    assert (got == 0).sum() > 50 and (got > 0).sum() > 50  # both cases were exercised
+
+
+def test_ray_distance_against_shapely() -> None:
+    w = World.from_polygons([SQUARE, [(300, 300), (300, 400), (380, 350)]])
+    rng = np.random.default_rng(1)
+    n, k = 300, 16
+    x, y = rng.uniform(-200, 500, n), rng.uniform(-200, 600, n)
+    ang = rng.uniform(0, 2 * np.pi, (n, k))
+    got = w.ray_distance(x, y, ang, 500.0)
+    ends = np.stack([x[:, None] + 500 * np.cos(ang), y[:, None] + 500 * np.sin(ang)], -1)
+    starts = np.broadcast_to(np.stack([x, y], -1)[:, None], ends.shape)
+    lines = shapely.linestrings(np.stack([starts, ends], -2).reshape(-1, 2, 2))
+    hit = shapely.intersection(lines, w.union.boundary)
+    origin = shapely.points(starts.reshape(-1, 2))
+    ref = np.where(shapely.is_empty(hit), np.nan, shapely.distance(origin, hit)).reshape(n, k)
+    assert np.array_equal(np.isnan(got), np.isnan(ref))
+    ok = ~np.isnan(ref)
+    assert np.max(np.abs(got[ok] - ref[ok])) < EXACT_M
+
+
+def test_world_is_immutable_and_pickles() -> None:
+    w = World.from_polygons([SQUARE], ["rock"])
+    with pytest.raises(AttributeError):
+        w.names = ("x",)  # type: ignore[misc]
+    assert not w.segs.flags.writeable and not w.lower_bound.flags.writeable
+    w2 = pickle.loads(pickle.dumps(w))
+    assert w2.names == ("rock",) and np.array_equal(w2.segs, w.segs)
+    h = _hull(50, 153, 0)
+    assert w2.hull_distance(h)[0] == w.hull_distance(h)[0]
+
+
+def test_nearest_land_is_named() -> None:
+    w = World.from_polygons([SQUARE, [(0, 1000), (0, 1100), (100, 1100), (100, 1000)]], ["a", "b"])
+    dist, owner = w.hull_nearest(np.concatenate([_hull(50, 153, 0), _hull(50, 950, 0)]))
+    assert [w.names[i] for i in owner] == ["a", "b"]
+    assert dist.tolist() == pytest.approx([50.0, 47.0])
+
+
+# --------------------------------------------------------------------------------------------
+# All land sources in one world, through the scenario file
+# --------------------------------------------------------------------------------------------
+
+
+def _geojson(path: Path, polys: list[list[tuple[float, float]]]) -> Path:
+    feats = [
+        {
+            "type": "Feature",
+            "properties": {},
+            "geometry": {"type": "Polygon", "coordinates": [[[y, x] for x, y in [*p, p[0]]]]},
+        }
+        for p in polys
+    ]
+    path.write_text(json.dumps({"type": "FeatureCollection", "features": feats}))
+    return path
+
+
+def _map_png(path: Path, width: int = 40, height: int = 30) -> Path:
+    from shiplab.world.raster import LAND_RGB, WATER_RGB
+
+    img = np.empty((height, width, 3), dtype=np.uint8)
+    img[:] = WATER_RGB
+    img[5:15, 10:30] = LAND_RGB  # 10 rows x 20 columns of land
+    Image.fromarray(img).save(path)
+    return path
+
+
+def test_one_world_of_image_obstacles_and_geojson(tmp_path: Path) -> None:
+    _map_png(tmp_path / "map.png")
+    _geojson(tmp_path / "pier.geojson", [[(20, 350), (20, 370), (80, 370), (80, 350)]])
+    (tmp_path / "s.yaml").write_text(
+        "scenarios:\n  s:\n    - {id: a, preset: lifeboat, position: [20, 20]}\n"
+        "map: {image: map.png, scale: 0.1}\n"
+        "land:\n  - [[100, 100], [100, 150], [150, 150]]\n  - {file: pier.geojson}\n"
+    )
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # everything lies inside the map
+        sc = load_scenario(tmp_path / "s.yaml")
+    assert Path(sc.map.image or "").is_absolute() and sc.map.size == (40, 30)
+    assert sc.land_files == (str(tmp_path / "pier.geojson"),)
+    state = shiplab.make_state(sc)
+    w = world_of(state.params)
+    assert w is not None
+    assert w.names == ("map land #1", "land obstacle #1", "pier.geojson #1")
+    # the image's land: rows 5..15 of 30 from the top (north), columns 10..30, 10 m pixels
+    assert w.polygons[0].area == pytest.approx(10 * 20 * 100.0)
+    assert w.polygons[0].bounds == pytest.approx((150.0, 100.0, 250.0, 300.0))
+    assert w.polygons[2].area == pytest.approx(60 * 20)
+    # the world is built once: a second make_state shares it
+    assert world_of(shiplab.make_state(sc).params) is w
+    # dump/load round trip is equal (absolute paths)
+    shiplab.dump_scenario(sc, tmp_path / "copy.yaml")
+    assert load_scenario(tmp_path / "copy.yaml") == sc
+
+
+def test_builder_map_land_and_land_file(tmp_path: Path) -> None:
+    png = _map_png(tmp_path / "m.png")
+    gj = _geojson(tmp_path / "g.geojson", [[(20, 350), (20, 370), (80, 370)]])
+    sc = (
+        shiplab.ScenarioBuilder("b")
+        .ship("a", preset="lifeboat", position=(20, 20))
+        .map(image=png, scale=0.1, offset=(0, 0), palette={"tolerance": 10})
+        .land([(100, 100), (100, 150), (150, 150)])
+        .land_file(gj)
+        .build()
+    )
+    assert sc.map.palette is not None and sc.map.palette.tolerance == 10
+    assert len(sc.land) == 1 and sc.land_files == (str(gj),)
+    assert world_of(shiplab.make_state(sc).params).n_land == 3  # type: ignore[union-attr]
+
+
+def test_geojson_positions_are_easting_northing(tmp_path: Path) -> None:
+    path = tmp_path / "p.geojson"
+    path.write_text(
+        json.dumps(
+            {"type": "Polygon", "coordinates": [[[0, 1000], [10, 1000], [10, 1020], [0, 1000]]]}
+        )
+    )
+    (poly,) = load_geojson(path)
+    assert poly.bounds == (1000.0, 0.0, 1020.0, 10.0)  # x north from northing, y east from easting
+
+
+def test_custom_palette(tmp_path: Path) -> None:
+    img = np.zeros((10, 10, 3), dtype=np.uint8)
+    img[:] = (255, 255, 255)  # white sea
+    img[2:4, 2:4] = (255, 0, 0)  # red land
+    Image.fromarray(img).save(tmp_path / "red.png")
+    data = {
+        "scenarios": {"s": [{"id": "a", "preset": "lifeboat", "position": [0, 0]}]},
+        "map": {
+            "image": str(tmp_path / "red.png"),
+            "scale": 1.0,
+            "palette": {"land": [[255, 0, 0]], "water": [[255, 255, 255]]},
+        },
+    }
+    sc = shiplab.parse_scenarios(data)["s"]
+    w = world_of(shiplab.make_state(sc).params)
+    assert w is not None and w.polygons[0].area == pytest.approx(4.0)
+
+
+# --------------------------------------------------------------------------------------------
+# Bad input: each names the file and the item
+# --------------------------------------------------------------------------------------------
+
+
+def _scenario_file(tmp_path: Path, extra: str) -> Path:
+    path = tmp_path / "bad.yaml"
+    path.write_text(
+        "scenarios:\n  s:\n    - {id: a, preset: lifeboat, position: [20, 20]}\n" + extra
+    )
+    return path
+
+
+def test_missing_image(tmp_path: Path) -> None:
+    path = _scenario_file(tmp_path, "map: {image: nowhere.png}\n")
+    with pytest.raises(ScenarioError) as exc:
+        load_scenario(path)
+    msg = str(exc.value)
+    assert msg.startswith(f"{path}:4: map root, field 'image'") and "nowhere.png" in msg
+    assert "not found" in msg
+
+
+def test_unreadable_image(tmp_path: Path) -> None:
+    (tmp_path / "junk.png").write_bytes(b"this is not a picture")
+    path = _scenario_file(tmp_path, "map: {image: junk.png}\n")
+    with pytest.raises(
+        ScenarioError, match=r"map root, field 'image': cannot read map image .*junk\.png"
+    ):
+        load_scenario(path)
+
+
+def test_image_colours_matching_no_palette_entry(tmp_path: Path) -> None:
+    img = np.zeros((8, 8, 3), dtype=np.uint8)
+    img[:] = (0, 105, 148)
+    img[0, 0] = (255, 0, 255)  # magenta: neither land nor water
+    Image.fromarray(img).save(tmp_path / "odd.png")
+    path = _scenario_file(tmp_path, "map: {image: odd.png}\n")
+    with pytest.raises(ScenarioError) as exc:
+        load_scenario(path)
+    msg = str(exc.value)
+    assert "map root, field 'image'" in msg and "odd.png" in msg
+    assert "match no palette colour" in msg and "(255, 0, 255)" in msg
+
+
+def test_polygon_with_fewer_than_three_corners(tmp_path: Path) -> None:
+    path = _scenario_file(tmp_path, "land:\n  - [[0, 0], [10, 0]]\n")
+    with pytest.raises(ScenarioError, match=r"bad\.yaml:5: land obstacle #1: .*at least 3"):
+        load_scenario(path)
+
+
+def test_self_crossing_polygon(tmp_path: Path) -> None:
+    path = _scenario_file(
+        tmp_path,
+        "land:\n  - [[0, 0], [100, 0], [100, 50]]\n  - [[0, 0], [100, 100], [100, 0], [0, 100]]\n",
+    )
+    with pytest.raises(ScenarioError) as exc:
+        load_scenario(path)
+    (line,) = exc.value.problems
+    assert line.startswith(f"{path}:6: land obstacle #2: the polygon crosses itself")
+    assert "50 50" in line  # where the edges meet
+
+
+def test_self_crossing_polygon_in_geojson(tmp_path: Path) -> None:
+    _geojson(tmp_path / "bow.geojson", [SQUARE, [(0, 0), (100, 100), (100, 0), (0, 100)]])
+    path = _scenario_file(tmp_path, "land:\n  - {file: bow.geojson}\n")
+    with pytest.raises(ScenarioError) as exc:
+        load_scenario(path)
+    msg = str(exc.value)
+    assert msg.startswith(f"{path}:5: land obstacle #1, field 'file'")
+    assert "bow.geojson, feature #2: the polygon crosses itself" in msg
+
+
+def test_missing_and_bad_geojson(tmp_path: Path) -> None:
+    (tmp_path / "bad.geojson").write_text("{not json")
+    path = _scenario_file(tmp_path, "land:\n  - {file: none.geojson}\n")
+    with pytest.raises(
+        ScenarioError,
+        match=r"land obstacle #1, field 'file': GeoJSON file .*none\.geojson not found",
+    ):
+        load_scenario(path)
+    path = _scenario_file(tmp_path, "land:\n  - {file: bad.geojson}\n")
+    with pytest.raises(ScenarioError, match=r"bad\.geojson is not JSON"):
+        load_scenario(path)
+    path = _scenario_file(tmp_path, "land:\n  - {path: x.geojson}\n")
+    with pytest.raises(ScenarioError, match=r"land obstacle #1: unknown key 'path'"):
+        load_scenario(path)
+
+
+def test_obstacles_outside_the_map_warn(tmp_path: Path) -> None:
+    _geojson(tmp_path / "far.geojson", [[(90000, 0), (90000, 10), (90010, 10)]])
+    path = _scenario_file(
+        tmp_path,
+        "map: {size: [100, 100]}\nland:\n  - [[10, 10], [20, 10], [20, 20]]\n"
+        "  - [[900, 900], [2000, 900], [900, 950]]\n  - {file: far.geojson}\n",
+    )
+    with pytest.warns(ScenarioWarning) as record:
+        load_scenario(path)
+    messages = sorted(str(w.message) for w in record)
+    assert len(messages) == 2
+    assert (
+        messages[0].startswith(f"{path}:7: land obstacle #2:") and "outside the map" in messages[0]
+    )
+    assert (
+        messages[1].startswith(f"{path}:8: land obstacle #3:") and "far.geojson #1" in messages[1]
+    )
+
+
+def test_zero_area_obstacle_is_accepted() -> None:
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        w = build_world(land=[[(0, 0), (10, 10), (20, 20)]])
+    assert w is not None and w.hull_distance(_hull(10, 30, 0))[0] > 0
