@@ -12,6 +12,7 @@ from shiplab import analysis, presets, sensors, world
 from shiplab.controls import Controls
 from shiplab.engine import make_state, step
 from shiplab.evaluation import evaluate
+from shiplab.models.fit import fit_nomoto
 from shiplab.records import load_records, save_records
 from shiplab.scenario import MapSpec, Scenario, ScenarioError, ScenarioWarning, ShipSpec
 from shiplab.scenario.builder import ScenarioBuilder
@@ -44,6 +45,7 @@ __all__ = [
     "dump_scenario",
     "dump_scenarios",
     "evaluate",
+    "fit_nomoto",
     "load_records",
     "load_scenario",
     "load_scenarios",
