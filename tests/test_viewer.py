@@ -19,6 +19,7 @@ import shapely
 import viser.transforms as vtf
 
 import shiplab
+from shiplab._layout import F
 from shiplab.cli import main
 from shiplab.geometry import state_hull_corners
 from shiplab.simulate import Trajectory
@@ -333,3 +334,89 @@ def test_cli_view_serves_prints_the_url_and_stops(tmp_path, capsys, traj):
     assert "__VISER_EMBED_DATA__" in text and len(text) > 100_000
     assert main(["view", str(tmp_path / "missing.yaml"), "--seconds", "0.1"]) == 2
     assert main(["view", str(scen), "--speed", "3x", "--seconds", "0.1"]) == 2
+
+
+# --- live mode with the scenario's agents; sensor shapes -------------------------------------
+def _head_on(agent: str | None = "colreg") -> shiplab.Scenario:
+    """Two lifeboats head on, 400 m apart at 10 kn each (they collide at about step 38 without
+    an agent); ``a`` has a lidar (500 m) and a camera (30 deg either side, 800 m)."""
+    return (
+        shiplab.ScenarioBuilder("head_on")
+        .ship(
+            "a",
+            preset="lifeboat",
+            position=(0, 0),
+            heading_deg=0,
+            speed_kn=10,
+            destination=(600, 0),
+            autopilot=True,
+            agent=agent,
+            sensors={"lidar": {"range_m": 500.0}, "camera": {"half_angle_deg": 30, "range_m": 800}},
+        )
+        .ship(
+            "b",
+            preset="lifeboat",
+            position=(400, 5),
+            heading_deg=180,
+            speed_kn=10,
+            destination=(-300, 5),
+            autopilot=True,
+        )
+        .simulation(max_steps=300)
+        .build()
+    )
+
+
+def test_live_viewer_steps_the_scenarios_agents_as_simulate():
+    sc = _head_on()
+    ref = shiplab.simulate(sc, steps=80)
+    assert not np.any(ref.stack[:, F.STATUS] == 2.0)  # colreg avoids ...
+    assert len(shiplab.simulate(_head_on(None), steps=80)) < 40  # ... the collision of a plain run
+    with serve(sc) as v:
+        v.seek(80.0)
+        assert len(v.timeline) == 81
+        np.testing.assert_array_equal(v.timeline.window(0, 81), ref.stack)
+        # a branch mid-avoidance replays the agent's memory: the same run again
+        v.live.branch(25)
+        assert len(v.timeline) == 26
+        v.seek(80.0)
+        np.testing.assert_array_equal(v.timeline.window(0, 81), ref.stack)
+        assert not v.errors
+
+
+def test_sensor_node_has_the_hand_computed_lidar_circle_and_camera_cone(traj):
+    from shiplab.viewer.scene import CONE_ARC_SEGMENTS, LIDAR_SEGMENTS
+
+    sc = _head_on()
+    run = shiplab.simulate(sc, steps=20)
+    with serve(run) as v:
+        node = v.scene.nodes["sensors"]
+        pts = np.asarray(node.points, dtype=np.float64)
+        # ship a only: a lidar circle and a camera cone (2 edges and the arc)
+        assert pts.shape == (LIDAR_SEGMENTS + 2 + CONE_ARC_SEGMENTS, 2, 3)
+        circle = pts[:LIDAR_SEGMENTS].reshape(-1, 3)
+        # a at the origin: every circle point 500 m from it (viewer east, north = y, x)
+        np.testing.assert_allclose(np.hypot(circle[:, 0], circle[:, 1]), 500.0, atol=POSE_TOL)
+        # heading north, half-angle 30 deg, 800 m: edges from (0, 0) to east -+800 sin 30 = -+400,
+        # north 800 cos 30 = 692.8203 (viewer east, north)
+        edges = pts[LIDAR_SEGMENTS : LIDAR_SEGMENTS + 2, :, :2]
+        np.testing.assert_allclose(
+            edges, [[[0, 0], [-400.0, 692.8203]], [[0, 0], [400.0, 692.8203]]], atol=POSE_TOL
+        )
+        arc = pts[LIDAR_SEGMENTS + 2 :].reshape(-1, 3)
+        np.testing.assert_allclose(np.hypot(arc[:, 0], arc[:, 1]), 800.0, atol=POSE_TOL)
+        # the shapes follow the ship frame by frame
+        v.seek(20.0)
+        moved = np.asarray(v.scene.nodes["sensors"].points, dtype=np.float64)
+        apex = to_viewer_xyz(run[20].x[0], run[20].y[0])[:2]
+        np.testing.assert_allclose(moved[LIDAR_SEGMENTS, 0, :2], apex, atol=POSE_TOL)
+        # the GUI toggle hides and shows them
+        g = v.gui
+        assert not g["sensors"].disabled and node.visible
+        g["sensors"].value = False
+        assert not node.visible and not v.scene.show_sensors
+        g["sensors"].value = True
+        assert node.visible
+    # a scenario without lidar or camera: no sensor node, the toggle disabled
+    with serve(traj) as v:
+        assert "sensors" not in v.scene.nodes and v.gui["sensors"].disabled

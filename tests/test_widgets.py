@@ -450,3 +450,108 @@ def test_analysis_plots_take_and_return_ax(traj: shiplab.Trajectory) -> None:
     assert "closest" in axs[0, 2].get_title()
     plt.close(fig)
     assert KNOT == pytest.approx(1852 / 3600, rel=1e-15)
+
+
+# --- live mode with the scenario's agents (the ships' ``agent:`` fields) ---------------------
+def _head_on(agent_a: str | None = "colreg", agent_b: str | None = None) -> shiplab.Scenario:
+    """Two lifeboats head on, 400 m apart at 10 kn each: without an agent they collide at about
+    step 38; ``a`` has a lidar (500 m) and a camera (30 deg either side, 800 m)."""
+    return (
+        shiplab.ScenarioBuilder("head_on")
+        .ship(
+            "a",
+            preset="lifeboat",
+            position=(0, 0),
+            heading_deg=0,
+            speed_kn=10,
+            destination=(600, 0),
+            autopilot=True,
+            agent=agent_a,
+            sensors={"lidar": {"range_m": 500.0}, "camera": {"half_angle_deg": 30, "range_m": 800}},
+        )
+        .ship(
+            "b",
+            preset="lifeboat",
+            position=(400, 5),
+            heading_deg=180,
+            speed_kn=10,
+            destination=(-300, 5),
+            autopilot=True,
+            agent=agent_b,
+        )
+        .simulation(max_steps=300)
+        .build()
+    )
+
+
+AGENT_STEPS = 80
+
+
+@pytest.fixture(scope="module")
+def colreg_traj() -> shiplab.Trajectory:
+    return shiplab.simulate(_head_on(), steps=AGENT_STEPS)
+
+
+def test_live_player_steps_the_scenarios_agents_as_simulate(
+    colreg_traj: shiplab.Trajectory,
+) -> None:
+    p = Player(_head_on())
+    p.seek_step(AGENT_STEPS)
+    assert p.index == AGENT_STEPS
+    assert np.array_equal(p.timeline.frames, colreg_traj.stack, equal_nan=True)
+    # the agent mattered: without it the boats collide before step 40
+    plain = shiplab.simulate(_head_on(None), steps=AGENT_STEPS)
+    assert len(plain) < 40 and plain.final.status.tolist() == [2, 2]
+    assert not np.any(colreg_traj.stack[:, F.STATUS] == 2.0)
+    # the agent's orders are the recorded actions (autopilots alone record none)
+    assert any(p.timeline.action(k) is not None for k in range(AGENT_STEPS))
+
+
+def test_branch_with_the_same_agents_re_steps_bit_identically(
+    colreg_traj: shiplab.Trajectory,
+) -> None:
+    p = Player(colreg_traj)
+    p.seek_step(25)  # mid-avoidance: the agent's memory is replayed over steps 0..24
+    p.branch()
+    p.seek_step(AGENT_STEPS)
+    assert np.array_equal(p.timeline.frames, colreg_traj.stack, equal_nan=True)
+
+
+def test_branch_with_another_agent_replaces_the_selected_ships_agent_only(
+    colreg_traj: shiplab.Trajectory,
+) -> None:
+    # from step 0, selected ship b gets colreg: ship a keeps its own (colreg) agent
+    p = Player(colreg_traj)
+    p.select("b")
+    p.seek_step(0)
+    p.branch(agent="colreg")
+    assert p.timeline.overrides == {1: "colreg"}
+    p.seek_step(60)
+    both = shiplab.simulate(_head_on("colreg", "colreg"), steps=60)
+    assert np.array_equal(p.timeline.frames, both.stack, equal_nan=True)
+    # ship a switched to keep_course at step 20: the history is kept, b still has no agent
+    q = Player(colreg_traj)
+    q.seek_step(20)
+    q.branch(agent="keep_course")
+    assert q.timeline.overrides == {0: "keep_course"}
+    q.seek_step(60)
+    assert np.array_equal(q.timeline.frames[:21], colreg_traj.stack[:21], equal_nan=True)
+    assert not np.array_equal(q.timeline.frames[60], colreg_traj.stack[60], equal_nan=True)
+
+
+def test_player_sensor_shapes_from_the_scenarios_sensor_settings() -> None:
+    p = Player(_head_on(), width_px=320, height_px=240)
+    st = p.timeline.static
+    assert st.lidar_range is not None and st.camera is not None
+    assert st.lidar_range[0] == 500.0 and math.isnan(st.lidar_range[1])
+    assert np.allclose(st.camera[0], [math.radians(30.0), 800.0], rtol=0, atol=1e-12)
+    assert np.all(np.isnan(st.camera[1]))
+    circle, cone = p.view.sensor_shapes(p.timeline.frame(0))
+    # ship a at the origin heading north: lidar circle of 500 m; camera cone apex (0, 0), arc
+    # ends at bearings -30 and +30 deg, 800 m out: (800 cos 30, -+800 sin 30) = (692.82, -+400)
+    assert np.allclose(np.hypot(circle[:, 0], circle[:, 1]), 500.0, rtol=1e-12)
+    assert np.allclose(cone[0], [0.0, 0.0], rtol=0, atol=1e-9)
+    assert np.allclose(cone[[1, -1]], [[692.8203230, -400.0], [692.8203230, 400.0]], atol=1e-6)
+    on = p.image.value
+    p.sensors_box.value = False
+    assert not p.view.show_sensors and p.image.value != on

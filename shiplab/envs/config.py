@@ -103,7 +103,9 @@ class EnvConfig:
         ais_range_m: AIS range [m]; also the scale of the targets' positions.
         goal_range_m: distance to the goal that maps to 1 in the observation [m].
         tcpa_scale_s: time to the closest point of approach that maps to 1 [s].
-        lidar_beams: lidar beams appended to the observation (0: none).
+        lidar_beams: lidar beams appended to the observation (0: none): the learning ship's
+            :func:`shiplab.sensors.lidar` readings with this many beams (range and noise from
+            its scenario entry's ``sensors: lidar:``), see :mod:`shiplab.envs.sensing`.
         dt_s: seconds per environment step (one ``shiplab.step`` call each); ``None`` takes the
             scenario's step length.
         max_steps: environment steps per episode; ``None`` takes the scenario's simulated

@@ -7,7 +7,8 @@ The ships of a slot carry the slot's scenario index, so ships only see ships of 
 
 A step is one call of each compiled stage for the whole batch: actions -> orders
 (:func:`~shiplab.envs._kernels.decode_discrete`), ``shiplab.step``, observation and reward
-(:func:`~shiplab.envs._kernels.task_rows`).  A slot that ends is reset by splicing its initial
+(:func:`~shiplab.envs._kernels.task_rows`), then, only with sensors on (lidar beams or a
+configured AIS), the sensor slots from :mod:`shiplab.sensors` (:mod:`shiplab.envs.sensing`).  A slot that ends is reset by splicing its initial
 columns (one candidate scenario drawn with the slot's generator, optionally perturbed) into the
 batch data (``SimState.replace(data=...)``); the static table is rebuilt only when a slot
 switches to another candidate scenario (routes live in :class:`~shiplab.ShipParams`).
@@ -28,6 +29,7 @@ from shiplab.engine import make_params, step
 from shiplab.envs import _kernels as KR
 from shiplab.envs.config import REWARD_TERMS, EnvConfig
 from shiplab.envs.observation import obs_size
+from shiplab.envs.sensing import SlotSensing
 from shiplab.scenario.schema import Scenario
 from shiplab.state import ShipParams, ShipStatus, SimState
 from shiplab.units import KNOT
@@ -173,6 +175,21 @@ class BatchSim:
         self._flags = np.zeros(n_l, dtype=np.int64)
         self.state: SimState | None = None
         self.params: ShipParams | None = None
+        # sensor readings (lidar, configured AIS) of shiplab.sensors; None: sensors off
+        self.sensing: SlotSensing | None = None
+        if SlotSensing.needed(self.scenarios, lidx, self.config):
+            self.sensing = SlotSensing(
+                self.scenarios,
+                self._blocks,
+                [t[3] for t in self._tmpl],
+                self._learn,
+                self.m,
+                self.config,
+                self.dt,
+            )
+        self._sense_seed = np.zeros(self.n_envs, dtype=np.int64)
+        self._held = self.sensing.new_held(n_l) if self.sensing is not None else {}
+        self._all_rows = np.arange(n_l, dtype=np.int64)
 
     # --- templates -------------------------------------------------------------------------
     def _padded(self, c: int, n_pts: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -216,6 +233,9 @@ class BatchSim:
             n = self._tmpl[c][3].n_ships
             if rand.active:
                 self._perturb(block, n, rand.position_m, rand.heading_deg, rand.speed_kn, rng)
+            if self.sensing is not None:
+                # the episode's sensor noise, from the slot's generator (so seeds reproduce it)
+                self._sense_seed[s] = int(rng.integers(2**62))
             cols = slice(s * self.m, (s + 1) * self.m)
             data[:, cols] = block
             if self.candidate[s] != c:
@@ -313,6 +333,7 @@ class BatchSim:
             KR.observe_rows(
                 self.state.data, self.params_table, self.lcol, self.span, self.goal, self._cfg, out
             )
+            self._sense(out, self._all_rows)
             return out
         idx = np.asarray(learners, dtype=np.int64)
         out = np.empty((len(idx), self._obs.shape[1]), dtype=np.float32)
@@ -325,7 +346,24 @@ class BatchSim:
             self._cfg,
             out,
         )
+        self._sense(out, idx)
         return out
+
+    def _sense(self, out: np.ndarray, rows: np.ndarray) -> None:
+        """Overwrite the sensor slots of the observations ``out`` of learners ``rows``."""
+        if self.sensing is None:
+            return
+        assert self.state is not None
+        self.sensing.fill(
+            out,
+            rows,
+            self.state.data,
+            self.slot_of,
+            self.candidate,
+            self.steps,
+            self._sense_seed,
+            self._held,
+        )
 
     @property
     def params_table(self) -> np.ndarray:
@@ -384,6 +422,7 @@ class BatchSim:
             self._reward,
             self._flags,
         )
+        self._sense(self._obs, self._all_rows)
         truncated = steps >= self.max_steps
         if self.n_per_slot != 1:
             truncated = truncated[self.slot_of]

@@ -18,13 +18,25 @@ index      meaning
            distance / ``ais_range_m``; relative velocity ahead and to starboard / ``2 u_max``;
            ``sin``, ``cos`` of the course difference (target minus own); CPA / ``ais_range_m``;
            TCPA / ``tcpa_scale_s`` (0 when the closest point is past)
-then       ``lidar_beams`` lidar ranges / range (1 = nothing seen), when configured
+then       ``lidar_beams`` lidar ranges / the lidar's ``range_m`` (1 = nothing seen), beam 0
+           dead ahead then clockwise, when ``lidar_beams > 0``
 =========  ==================================================================================
 
 Targets are the other ships of the same scenario that are still sailing (or wrecked), within
-``ais_range_m``.  Until the sensors package (``shiplab.sensors``) exists, the AIS part is read
-from the ground-truth state (a perfect AIS), in :func:`shiplab.envs._kernels.observe_into`;
-:func:`ais_source` names what is used.
+``ais_range_m``.  In the environments (:mod:`shiplab.envs.sensing`):
+
+* the AIS part comes from :func:`shiplab.sensors.ais` when the learning ship's scenario entry
+  configures its AIS (``sensors: ais:`` with a ``range_m``, an ``interval_s``, noise, or
+  ``enabled: false``), with noise seeded from the environment's seed; otherwise (the default,
+  perfect AIS) it is read from the ground-truth state, which is what a perfect AIS reports;
+* the lidar slots are :func:`shiplab.sensors.lidar` of the learning ship (``lidar_beams`` beams,
+  the range and noise of its scenario entry's ``sensors: lidar:``, default 2000 m) against the
+  land and the other hulls of its scenario.
+
+The stand-alone :func:`observe` and :func:`observe_many` (what agents read outside the
+environments) take the AIS part from the ground truth, and the lidar slots from
+:func:`shiplab.sensors.lidar` of the given state (its noise seeded by the state, see
+:mod:`shiplab.sensors`); :func:`ais_source` names what the environments use.
 
 Examples:
     >>> import shiplab
@@ -46,6 +58,7 @@ import numpy as np
 from shiplab._layout import C
 from shiplab.envs import _kernels as K
 from shiplab.envs.config import EnvConfig
+from shiplab.scenario.schema import SensorsSpec
 from shiplab.state import SimState
 
 __all__ = [
@@ -89,8 +102,20 @@ def observation_names(config: EnvConfig | None = None) -> list[str]:
     return names
 
 
-def ais_source() -> str:
-    """Where the AIS part comes from: ``"ground truth"`` (the state itself)."""
+def ais_source(sensors: SensorsSpec | None = None) -> str:
+    """Where the environments read the AIS part of a learning ship with ``sensors`` (its
+    scenario entry's ``sensors:``): ``"shiplab.sensors.ais"`` when its AIS is configured
+    (range, interval, noise, or off), else ``"ground truth"`` (the state itself).
+
+    Examples:
+        >>> from shiplab.scenario.schema import SensorsSpec
+        >>> ais_source(), ais_source(SensorsSpec.model_validate({"ais": {"range_m": 3000}}))
+        ('ground truth', 'shiplab.sensors.ais')
+    """
+    from shiplab.envs.sensing import ais_configured
+
+    if sensors is not None and ais_configured(sensors):
+        return "shiplab.sensors.ais"
     return "ground truth"
 
 
@@ -131,7 +156,31 @@ def observe_many(
     K.observe_rows(
         state.data, state.params.table, idx, scenario_spans(state, idx), g, cfg.packed(), out
     )
+    if cfg.lidar_beams > 0:
+        out[:, obs_size(cfg) - cfg.lidar_beams :] = _lidar_slots(state, idx, cfg.lidar_beams)
     return out
+
+
+def _lidar_slots(state: SimState, idx: np.ndarray, beams: int) -> np.ndarray:
+    """``(len(idx), beams)`` normalised lidar ranges of the ships ``idx`` of ``state`` (their
+    scenario's lidar range and noise, ``beams`` beams; the other ships' lidars are not read)."""
+    from dataclasses import replace
+
+    from shiplab.sensors import lidar
+    from shiplab.sensors._common import environment
+
+    env = environment(state)
+    chosen = set(idx.tolist())
+    specs = []
+    for k, spec in enumerate(env.sensors):
+        on = k in chosen
+        lid = spec.lidar.model_copy(update={"enabled": on, "n_beams": beams})
+        specs.append(spec.model_copy(update={"lidar": lid}))
+    params = replace(state.params, world=replace(env, sensors=tuple(specs)))
+    sub = SimState(data=state.data, t=state.t, step_index=state.step_index, params=params)
+    dist = lidar(sub).distance[idx, :beams]
+    rng_m = np.array([specs[int(i)].lidar.range_m for i in idx])[:, None]
+    return np.clip(np.nan_to_num(dist / rng_m, nan=1.0), 0.0, 1.0)
 
 
 def scenario_spans(state: SimState, indices: np.ndarray) -> np.ndarray:

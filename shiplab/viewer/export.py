@@ -23,17 +23,19 @@ def export_html(
     duration_s: float = 30.0,
     max_frames: int = 300,
     dark_mode: bool = False,
+    agents: Any = None,
 ) -> Path:
     """Write a replay of ``source`` to ``path`` as a standalone HTML file.
 
     Args:
         source: what :func:`shiplab.viewer.serve` takes; a scenario is simulated to its end first
-            (its ``simulation.max_steps``).
+            (its ``simulation.max_steps``), with its ships' agents.
         path: the ``.html`` file to write.
         scenario: as for :func:`~shiplab.viewer.serve`.
         duration_s: wall-clock length of the recorded playback [s].
         max_frames: record at most this many frames, evenly spread over the run.
         dark_mode: viser's dark colour scheme.
+        agents: the allowed agents of a scenario's ``agent:`` fields (as for ``serve``).
 
     Returns:
         The path written.
@@ -51,7 +53,7 @@ def export_html(
 
     from shiplab.viewer.server import free_port, resolve_source
 
-    fleet, timeline, live, title = resolve_source(source, scenario)
+    fleet, timeline, live, title = resolve_source(source, scenario, agents)
     if live is not None:
         while live.step():
             pass

@@ -1,19 +1,26 @@
-"""Live mode: a scenario stepped with its own autopilots and scheduled orders, plus manual orders
-from the viewer, appending every state to a :class:`~shiplab.viewer.timeline.Timeline`.
+"""Live mode: a scenario stepped with its ships' agents (an
+:class:`~shiplab.agents.loop.AgentLoop` for the ``agent:`` fields), autopilots and scheduled
+orders, plus manual orders from the viewer, appending every state to a
+:class:`~shiplab.viewer.timeline.Timeline`.
 
 The simulation stays pure: each step is :func:`shiplab.step` on the last state with that step's
-orders. Branching (an order given while an earlier frame is shown) cuts the timeline at that
-frame and goes on from its state; the scenario's order schedule is rebuilt by replaying it over
-the kept states, so the branch is what a run with that order would have been.
+orders, merged as :func:`shiplab.simulate` merges them (schedule < agents < manual), so a live
+run without manual orders is bit for bit ``simulate(scenario)``. Branching (an order given while
+an earlier frame is shown) cuts the timeline at that frame and goes on from its state; the
+scenario's order schedule and the agents' memories are rebuilt by replaying them over the kept
+states, so the branch is what a run with that order would have been.
 """
 
 from __future__ import annotations
 
 import threading
+from collections.abc import Mapping
+from typing import Any
 
 import numpy as np
 
 from shiplab._layout import C, K
+from shiplab.agents.loop import AgentLoop
 from shiplab.controls import Controls
 from shiplab.engine import make_state, step
 from shiplab.orders import OrderSchedule
@@ -31,10 +38,19 @@ class LiveSim:
         scenario: the scenario to run.
         world: the static world passed to :func:`shiplab.make_state` (or None).
         max_steps: step limit (default the scenario's ``simulation.max_steps``).
+        agents: the caller's allowed agents ``{name: factory or agent}`` for the ships'
+            ``agent:`` fields (as ``agents=`` of :func:`shiplab.simulate`).
     """
 
-    def __init__(self, scenario: Scenario, world: object = None, max_steps: int | None = None):
+    def __init__(
+        self,
+        scenario: Scenario,
+        world: object = None,
+        max_steps: int | None = None,
+        agents: Mapping[str, Any] | None = None,
+    ):
         self.scenario = scenario
+        self.agents = dict(agents or {})
         self.world = world
         self.max_steps = int(max_steps if max_steps is not None else scenario.simulation.max_steps)
         self._lock = threading.RLock()
@@ -42,6 +58,7 @@ class LiveSim:
         self.states: list[SimState] = [self.initial]
         self.timeline = Timeline([self.initial.t], [self.initial.data])
         self._schedule = OrderSchedule([scenario], self.initial)
+        self._loop = AgentLoop([scenario], self.agents)
         self._pending: np.ndarray | None = None
 
     @property
@@ -60,7 +77,9 @@ class LiveSim:
             if self.finished:
                 return False
             s = self.state
-            orders = self._schedule(s)
+            orders = self._loop(s) if not self._loop.empty else None
+            if not self._schedule.empty:
+                orders = _merge(self._schedule(s), orders)
             if self._pending is not None:
                 pend = self._pending
                 orders = pend if orders is None else np.where(np.isnan(pend), orders, pend)
@@ -84,8 +103,12 @@ class LiveSim:
             del self.states[k + 1 :]
             self.timeline.truncate(k + 1)
             self._schedule = OrderSchedule([self.scenario], self.initial)
+            self._loop = AgentLoop([self.scenario], self.agents)
             for s in self.states[:-1]:
-                self._schedule(s)
+                if not self._loop.empty:
+                    self._loop(s)
+                if not self._schedule.empty:
+                    self._schedule(s)
             self._pending = None
 
     def reset(self) -> None:
@@ -130,3 +153,10 @@ class LiveSim:
                 packed = np.where(np.isnan(packed), self._pending, packed)
             assert packed.shape == (K.COUNT, n)
             self._pending = packed
+
+
+def _merge(base: np.ndarray | None, over: np.ndarray | None) -> np.ndarray | None:
+    """``base`` orders overridden ship by ship (and field by field) where ``over`` gives any."""
+    if base is None or over is None:
+        return over if base is None else base
+    return np.where(np.isnan(over), base, over)

@@ -11,6 +11,11 @@ Nodes (names in the viser scene tree):
 ``/ships``          every ship as one instance of the hull prism: one batched mesh, its instances
                     posed, sized (length, width, height) and coloured by status
 ``/wakes``          each ship's track over the last ``wake_s`` seconds, as line segments
+``/sensors``        the sensor shapes of the ships whose scenario enables them, as line
+                    segments: a lidar circle of the lidar range around the reference point and a
+                    camera cone (apex at the reference point, half-angle either side of the
+                    heading, arc at the camera range); only when some ship has one, hidden by
+                    :attr:`SceneView.show_sensors` ``= False``
 ``/labels/<k>``     one label per ship with its id (up to ``label_limit`` ships)
 ==================  ===========================================================================
 
@@ -31,12 +36,15 @@ from shiplab.viewer.meshes import extrude_polygons, hull_centres, hull_prism
 from shiplab.viewer.timeline import Fleet, Timeline
 
 __all__ = [
+    "CONE_ARC_SEGMENTS",
     "GRID_CELL_M",
+    "LIDAR_SEGMENTS",
     "STATUS_RGB",
     "WATER_RGB",
     "SceneView",
     "hull_height",
     "scene_extent",
+    "sensor_segments",
 ]
 
 GRID_CELL_M = 100.0
@@ -52,6 +60,12 @@ STATUS_RGB = {
 }
 """Ship colour by :class:`~shiplab.state.ShipStatus`."""
 WAKE_RGB = (90, 120, 170)
+SENSOR_RGB = (40, 140, 120)
+LIDAR_SEGMENTS = 64
+"""Chords of a drawn lidar circle."""
+CONE_ARC_SEGMENTS = 16
+"""Chords of a drawn camera cone's arc."""
+SENSOR_Z_M = 0.4
 ROUTE_RGB = (90, 100, 120)
 LAND_HEIGHT_M = 10.0
 
@@ -74,6 +88,34 @@ def scene_extent(
     lo, hi = allp.min(axis=0), allp.max(axis=0)
     pad = np.maximum(margin * (hi - lo), 300.0)
     return (lo[0] - pad[0], hi[0] + pad[0], lo[1] - pad[1], hi[1] + pad[1])
+
+
+def sensor_segments(fleet: Fleet, frame: np.ndarray, z: float = SENSOR_Z_M) -> np.ndarray:
+    """``(m, 2, 3)`` float64 viewer line segments of the ships' sensor shapes in ``frame``.
+
+    Per ship with a lidar (``fleet.lidar_range`` finite): :data:`LIDAR_SEGMENTS` chords of the
+    circle of that radius [m] about the reference point. Per ship with a camera (``fleet.camera``
+    finite): the two cone edges from the reference point out to the range at ``heading -+
+    half-angle``, then :data:`CONE_ARC_SEGMENTS` chords of the arc between them, from port to
+    starboard. Ships in shiplab's frame, converted by :func:`to_viewer_xyz`.
+    """
+    parts: list[np.ndarray] = []
+    x, y, psi = frame[F.X], frame[F.Y], frame[F.PSI]
+    if fleet.lidar_range is not None:
+        a = np.linspace(0.0, 2.0 * np.pi, LIDAR_SEGMENTS + 1)
+        for i in np.nonzero(np.isfinite(fleet.lidar_range))[0]:
+            rng = float(fleet.lidar_range[i])
+            p = to_viewer_xyz(x[i] + rng * np.cos(a), y[i] + rng * np.sin(a), z)
+            parts.append(np.stack([p[:-1], p[1:]], axis=1))
+    if fleet.camera is not None:
+        for i in np.nonzero(np.isfinite(fleet.camera[:, 1]))[0]:
+            half, rng = float(fleet.camera[i, 0]), float(fleet.camera[i, 1])
+            b = psi[i] + np.linspace(-half, half, CONE_ARC_SEGMENTS + 1)
+            arc = to_viewer_xyz(x[i] + rng * np.cos(b), y[i] + rng * np.sin(b), z)
+            apex = to_viewer_xyz(x[i], y[i], z)
+            edges = np.stack([np.stack([apex, arc[0]]), np.stack([apex, arc[-1]])])
+            parts.append(np.concatenate([edges, np.stack([arc[:-1], arc[1:]], axis=1)]))
+    return np.concatenate(parts) if parts else np.zeros((0, 2, 3))
 
 
 class SceneView:
@@ -108,6 +150,7 @@ class SceneView:
         self.nodes: dict[str, Any] = {}
         self.labels: list[Any] = []
         self.index = -1
+        self._show_sensors = True
         self._height = hull_height(fleet.length)
         self._build()
 
@@ -205,6 +248,14 @@ class SceneView:
             thickness_units="screen",
             visible=False,
         )
+        if fl.has_sensor_shapes:
+            self.nodes["sensors"] = scene.add_line_segments(
+                "/sensors",
+                points=sensor_segments(fl, first).astype(np.float32),
+                colors=SENSOR_RGB,
+                thickness=1.5,
+                thickness_units="screen",
+            )
         n_lab = min(fl.n_ships, self.label_limit)
         for i in range(n_lab):
             self.labels.append(
@@ -277,9 +328,23 @@ class SceneView:
             wakes.visible = True
         else:
             wakes.visible = False
+        sensors = self.nodes.get("sensors")
+        if sensors is not None:
+            if self._show_sensors:
+                sensors.points = sensor_segments(self.fleet, frame).astype(np.float32)
+            sensors.visible = self._show_sensors
         for i, lab in enumerate(self.labels):
             lab.position = self._label_position(pos[i], i)
         self.index = k
+
+    @property
+    def show_sensors(self) -> bool:
+        """Whether the ``/sensors`` node is shown (set it, then :meth:`show` the frame)."""
+        return self._show_sensors
+
+    @show_sensors.setter
+    def show_sensors(self, on: bool) -> None:
+        self._show_sensors = bool(on)
 
     def _label_position(self, centre: np.ndarray, i: int) -> tuple[float, float, float]:
         """North of the whole hull (screen-up in the top-down view), whatever the heading."""

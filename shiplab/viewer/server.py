@@ -65,7 +65,7 @@ def free_port(host: str = "127.0.0.1") -> int:
 
 
 def resolve_source(
-    source: Any, scenario: Any = None
+    source: Any, scenario: Any = None, agents: Any = None
 ) -> tuple[Fleet, Timeline, LiveSim | None, str]:
     """What ``serve`` shows for ``source``: ``(fleet, timeline, live sim or None, title)``.
 
@@ -75,6 +75,8 @@ def resolve_source(
             (live) or ``.parquet``/``.csv`` records file (replay).
         scenario: for a scenario file, the scenario's name (default the first); for records, the
             :class:`Scenario` (or scenario file) the run came from, for hull sizes, routes and land.
+        agents: live mode: the caller's allowed agents ``{name: factory or agent}`` for the
+            ships' ``agent:`` fields (as ``agents=`` of :func:`shiplab.simulate`).
     """
     from shiplab.records import load_records
     from shiplab.scenario.io import load_scenario
@@ -89,7 +91,7 @@ def resolve_source(
         else:
             raise ValueError(f"{path}: the viewer reads .yaml scenarios or .parquet/.csv records")
     if isinstance(source, Scenario):
-        live = LiveSim(source)
+        live = LiveSim(source, agents=agents)
         fleet = fleet_from_params(live.initial.params, [source])
         return fleet, live.timeline, live, source.name
     if isinstance(source, Trajectory):
@@ -117,8 +119,9 @@ class ViewerHandle:
         server: the ``viser.ViserServer``.
         scene: the :class:`~shiplab.viewer.scene.SceneView` (its ``nodes`` by kind).
         gui: the GUI handles by name (``play``, ``pause``, ``step``, ``reset``, ``time``,
-            ``speed``, ``jump_to``, ``jump``, ``ship``, ``follow``, ``info``, ``rudder``, ``engine``,
-            ``give_orders``, ``autopilot``).
+            ``speed``, ``jump_to``, ``jump``, ``ship``, ``follow``, ``sensors`` (draw the sensor shapes; disabled
+            when no ship has a lidar or camera), ``info``, ``rudder``, ``engine``, ``give_orders``,
+            ``autopilot``).
         fleet: the static fleet shown.
         timeline: the frames (growing in live mode).
         live: the :class:`~shiplab.viewer.live.LiveSim` in live mode, else None.
@@ -376,6 +379,12 @@ class ViewerHandle:
         with gui.add_folder("Ship"):
             g["ship"] = gui.add_dropdown("Ship", list(fl.labels), initial_value=fl.labels[0])
             g["follow"] = gui.add_checkbox("Follow", False)
+            g["sensors"] = gui.add_checkbox(
+                "Sensors",
+                True,
+                disabled=not fl.has_sensor_shapes,
+                hint="lidar circles, camera cones",
+            )
             g["info"] = gui.add_markdown("")
         with gui.add_folder("Orders", expand_by_default=live):
             rmax = float(fl.rudder_max_deg[0])
@@ -407,6 +416,11 @@ class ViewerHandle:
             self._show(self.scene.index)
 
         g["follow"].on_update(lambda _: self._show(self.scene.index))
+
+        @g["sensors"].on_update
+        def _(_: Any) -> None:
+            self.scene.show_sensors = bool(g["sensors"].value)
+            self._show(self.scene.index)
 
         def give(_: Any) -> None:
             if self.live is not None:
@@ -516,12 +530,13 @@ def serve(
     scenario: Any = None,
     speed: str = "10x",
     wake_s: float = 300.0,
+    agents: Any = None,
 ) -> ViewerHandle:
     """Serve the viewer of ``source`` and return its handle at once.
 
     Args:
-        source: a Scenario (live: simulated with its autopilots and scheduled orders as the viewer
-            plays), a Trajectory or a records DataFrame (replay), or a path to a ``.yaml`` scenario
+        source: a Scenario (live: simulated with its ships' agents, autopilots and scheduled
+            orders, as :func:`shiplab.simulate` does, while the viewer plays), a Trajectory or a records DataFrame (replay), or a path to a ``.yaml`` scenario
             file (live) or a ``.parquet``/``.csv`` records file (replay).
         host: interface to serve on (127.0.0.1: this machine only).
         port: TCP port; None picks a free one.
@@ -529,6 +544,8 @@ def serve(
             from (replay: hull sizes, routes and land).
         speed: initial playback speed (a key of :data:`SPEEDS`).
         wake_s: wake length [s].
+        agents: live mode: the allowed agents of the ships' ``agent:`` fields (registered names
+            need nothing).
 
     Returns:
         The :class:`ViewerHandle` (``.url``, ``.port``, ``.seek(t)``, ``.play()``, ``.pause()``,
@@ -545,7 +562,7 @@ def serve(
     """
     if speed not in SPEEDS:
         raise ValueError(f"speed must be one of {list(SPEEDS)}, got {speed!r}")
-    fleet, timeline, live, title = resolve_source(source, scenario)
+    fleet, timeline, live, title = resolve_source(source, scenario, agents)
     return ViewerHandle(
         fleet, timeline, live, title=title, host=host, port=port, speed=speed, wake_s=wake_s
     )

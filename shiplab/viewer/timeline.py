@@ -58,6 +58,10 @@ class Fleet:
         routes: ``n_ships`` arrays ``(n_points, 2)`` of waypoints then destination, x north /
             y east [m] (empty when a ship has no destination).
         land: land and obstacle polygons (shapely, holes allowed), x north / y east [m].
+        lidar_range: ``(n_ships,)`` lidar range [m] of the ships whose scenario enables the
+            lidar (``ShipSpec.sensors.lidar``), NaN elsewhere; None: no sensor settings known.
+        camera: ``(n_ships, 2)`` camera half-angle [rad] and range [m] where the scenario
+            enables the camera, NaN elsewhere; None: no sensor settings known.
     """
 
     ids: tuple[str, ...]
@@ -69,10 +73,39 @@ class Fleet:
     rudder_max_deg: np.ndarray
     routes: tuple[np.ndarray, ...]
     land: tuple[Any, ...] = ()
+    lidar_range: np.ndarray | None = None
+    camera: np.ndarray | None = None
 
     @property
     def n_ships(self) -> int:
         return len(self.ids)
+
+    @property
+    def has_sensor_shapes(self) -> bool:
+        """Whether any ship has a lidar or a camera to draw."""
+        lid = self.lidar_range is not None and bool(np.any(np.isfinite(self.lidar_range)))
+        cam = self.camera is not None and bool(np.any(np.isfinite(self.camera[:, 1])))
+        return lid or cam
+
+
+def sensor_settings(world: Any, n_ships: int) -> tuple[np.ndarray, np.ndarray]:
+    """``(lidar_range (n,), camera (n, 2))`` from ``world.sensors`` (the
+    :class:`~shiplab.world.environment.Environment`'s one :class:`SensorsSpec` per ship): the
+    lidar range [m] and the camera half-angle [rad] and range [m] of the ships that enable them,
+    NaN elsewhere (and everywhere when the world has no sensor settings)."""
+    lidar = np.full(n_ships, np.nan)
+    camera = np.full((n_ships, 2), np.nan)
+    specs = getattr(world, "sensors", None) if world is not None else None
+    if specs is None or len(specs) != n_ships:
+        return lidar, camera
+    for i, spec in enumerate(specs):
+        ld = getattr(spec, "lidar", None)
+        if ld is not None and ld.enabled:
+            lidar[i] = float(ld.range_m)
+        cam = getattr(spec, "camera", None)
+        if cam is not None and cam.enabled:
+            camera[i] = (math.radians(float(cam.half_angle_deg)), float(cam.range_m))
+    return lidar, camera
 
 
 def land_polygons(scenarios: Sequence[Scenario], world: Any = None) -> tuple[Any, ...]:
@@ -107,6 +140,7 @@ def fleet_from_params(params: ShipParams, scenarios: Sequence[Scenario] = ()) ->
     n_route = params.n_route
     several = params.n_scenarios > 1
     scen = params.scenario
+    lidar, camera = sensor_settings(params.world, params.n_ships)
     labels = tuple(
         f"{params.scenario_names[s]}/{i}" if several else i
         for i, s in zip(params.ids, scen, strict=True)
@@ -121,6 +155,8 @@ def fleet_from_params(params: ShipParams, scenarios: Sequence[Scenario] = ()) ->
         rudder_max_deg=np.degrees(tb[C.RUDDER_MAX]),
         routes=tuple(np.array(params.route[i, : n_route[i]]) for i in range(params.n_ships)),
         land=land_polygons(scenarios, params.world),
+        lidar_range=lidar,
+        camera=camera,
     )
 
 
@@ -266,6 +302,9 @@ def fleet_from_records(df: pd.DataFrame, scenarios: Sequence[Scenario] = ()) -> 
     bow = np.full(n, math.nan)
     rudder = np.full(n, 35.0)
     routes: list[np.ndarray] = [np.zeros((0, 2)) for _ in range(n)]
+    lidar = np.full(n, np.nan)
+    camera = np.full((n, 2), np.nan)
+    sens = sensor_settings(params.world, params.n_ships) if params is not None else None
     for i, (scen, ship) in enumerate(keys):
         if params is not None and scen in params.scenario_names:
             try:
@@ -277,6 +316,8 @@ def fleet_from_records(df: pd.DataFrame, scenarios: Sequence[Scenario] = ()) -> 
                 length[i], width[i], bow[i] = tb[C.LENGTH, j], tb[C.WIDTH, j], tb[C.BOW, j]
                 rudder[i] = math.degrees(tb[C.RUDDER_MAX, j])
                 routes[i] = np.array(params.route[j, : params.n_route[j]])
+                if sens is not None:
+                    lidar[i], camera[i] = sens[0][j], sens[1][j]
         if "length_m" in sizes:
             length[i] = float(sizes["length_m"][(scen, ship)])
         if "width_m" in sizes:
@@ -293,4 +334,6 @@ def fleet_from_records(df: pd.DataFrame, scenarios: Sequence[Scenario] = ()) -> 
         rudder_max_deg=rudder,
         routes=tuple(routes),
         land=land_polygons(scenarios, params.world if params is not None else None),
+        lidar_range=lidar,
+        camera=camera,
     )

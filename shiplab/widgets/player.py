@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -57,12 +57,16 @@ class Player:
     """A notebook widget that plays a run: live from a scenario, or replayed.
 
     Args:
-        source: a :class:`~shiplab.Scenario` (live: stepped with its autopilots and scheduled
-            orders, the states recorded as they come), a :class:`~shiplab.Trajectory` (replay;
-            can branch) or a records file / DataFrame (replay of the recorded columns only; see
+        source: a :class:`~shiplab.Scenario` (live: stepped with its ships' agents, autopilots
+            and scheduled orders exactly as :func:`shiplab.simulate` steps it, the states
+            recorded as they come), a :class:`~shiplab.Trajectory` (replay; can branch) or a
+            records file / DataFrame (replay of the recorded columns only; see
             :mod:`shiplab.widgets.timeline` for what that cannot do).
         scenario: for a records source: the scenario that made it (hull sizes, routes, land).
-        agent: agent or policy of live steps (see :data:`shiplab.widgets.timeline.Agent`).
+        agent: a policy of live steps over all ships, or a ship agent (a name or an agent
+            object) that replaces every ship's agent (see :data:`shiplab.widgets.timeline.Agent`).
+        agents: the caller's allowed agents ``{name: factory or agent}`` for the ships'
+            ``agent:`` fields (as ``agents=`` of :func:`shiplab.simulate`).
         width_px, height_px: map size [px].
         speed: initial speed, times real time (``math.inf``: as fast as possible).
 
@@ -90,11 +94,12 @@ class Player:
         *,
         scenario: Scenario | None = None,
         agent: Agent = None,
+        agents: Mapping[str, Any] | None = None,
         width_px: int = 640,
         height_px: int = 480,
         speed: float = 10.0,
     ) -> None:
-        self.timeline = Timeline.from_source(source, scenario=scenario, agent=agent)
+        self.timeline = Timeline.from_source(source, scenario=scenario, agent=agent, agents=agents)
         st = self.timeline.static
         self.view = MapView(st, width_px, height_px)
         self.view.fit(self.timeline.frames)
@@ -411,12 +416,19 @@ class Player:
         self.redraw()
 
     def branch(self, agent: Agent = None) -> None:
-        """Continue live from the step shown, with ``agent`` (None: the current one; a replay of a
-        trajectory has none, so autopilots and standing orders).  The steps after it are dropped;
-        the state of that step is re-stepped deterministically."""
+        """Continue live from the step shown.  The steps after it are dropped; the state of that
+        step is re-stepped deterministically with the scenario's scheduled orders and agents.
+
+        Args:
+            agent: None keeps the agents (the ships' ``agent:`` fields, or what an earlier branch
+                set) and policy; a ship agent (a registered name such as ``"colreg"``, or an agent
+                object with ``predict``) replaces the agent of the **selected ship only**; a plain
+                function of the state replaces the policy over all ships (see
+                :data:`shiplab.widgets.timeline.Agent`).
+        """
         k = self.index
         self.pause()
-        self.timeline.branch(k, agent)
+        self.timeline.branch(k, agent, ship=self.selected)
         top = self._top_index()
         self.play_widget.max = top
         self.slider.max = top

@@ -5,8 +5,10 @@ A :class:`Timeline` holds every frame the player can show as one packed array pe
 :class:`SimState` objects themselves.  Three sources:
 
 * a :class:`~shiplab.Scenario` (live): the timeline starts at ``make_state`` and grows by
-  :func:`shiplab.step` under the scenario's autopilots, its scheduled orders, an optional agent and
-  manual orders, recording each state;
+  :func:`shiplab.step` under the scenario's autopilots, its scheduled orders, the agents its ships'
+  ``agent:`` fields name (an :class:`~shiplab.agents.loop.AgentLoop`, merged exactly as
+  :func:`shiplab.simulate` does: schedule < agents < policy), an optional policy and manual
+  orders, recording each state: a live run is bit for bit ``simulate(scenario)``;
 * a :class:`~shiplab.Trajectory` (replay): every state is there; :meth:`Timeline.branch` continues
   live from any of them;
 * a records file or DataFrame (replay of :func:`shiplab.load_records`): the frames are rebuilt from
@@ -23,7 +25,7 @@ its last frame steps the simulation.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -32,6 +34,7 @@ import numpy as np
 import pandas as pd
 
 from shiplab._layout import C, F, K
+from shiplab.agents.loop import AgentLoop
 from shiplab.controls import Controls
 from shiplab.engine import make_state, step
 from shiplab.orders import OrderSchedule
@@ -41,12 +44,26 @@ from shiplab.simulate import Trajectory
 from shiplab.state import ShipParams, SimState
 from shiplab.units import KNOT
 
-__all__ = ["Agent", "StaticInfo", "Timeline", "describe_orders", "frames_from_records"]
+__all__ = [
+    "Agent",
+    "StaticInfo",
+    "Timeline",
+    "describe_orders",
+    "frames_from_records",
+    "is_ship_agent",
+]
 
 Agent = Any
-"""A policy ``f(state) -> Controls | packed array | None`` (as for :func:`shiplab.simulate`), or
-an object with the SB3-shaped ``predict(observation, state=None, episode_start=None,
-deterministic=False) -> (action, agent_state)``, called with the :class:`SimState` as observation."""
+"""Either a *policy*: a plain function ``f(state) -> Controls | packed array | None`` over all the
+ships (as ``policy=`` of :func:`shiplab.simulate`; it overrides the ships' agents), or a *ship
+agent*: a registered agent name (``"colreg"``) or an agent object with ``predict`` (the
+:mod:`shiplab.agents` protocol), which replaces the ``agent:`` of the ships it is given to and is
+run by the :class:`~shiplab.agents.loop.AgentLoop`."""
+
+
+def is_ship_agent(agent: Agent) -> bool:
+    """Whether ``agent`` is a ship agent (a name or an object with ``predict``), not a policy."""
+    return isinstance(agent, str) or callable(getattr(agent, "predict", None))
 
 
 @dataclass(frozen=True, eq=False, kw_only=True)
@@ -192,11 +209,8 @@ def frames_from_records(
 
 
 def _agent_orders(agent: Agent, state: SimState) -> np.ndarray | None:
-    """The packed orders an agent gives in ``state`` (None: no new orders)."""
-    if hasattr(agent, "predict"):
-        action, _ = agent.predict(state)
-    else:
-        action = agent(state)
+    """The packed orders a policy gives in ``state`` (None: no new orders)."""
+    action = agent(state)
     if action is None:
         return None
     if isinstance(action, Controls):
@@ -219,7 +233,11 @@ class Timeline:
         static: the :class:`StaticInfo` of the ships.
         live: whether frames past the last one are made by stepping the simulation.
         max_steps: the step horizon of a live run.
-        agent: the agent or policy of live steps (None: autopilots and standing orders).
+        agent: the policy of live steps over all ships (None: the ships' agents, autopilots and
+            standing orders).
+        agents: the caller's allowed agents ``{name: factory or agent}`` for the ships'
+            ``agent:`` fields (as ``agents=`` of :func:`shiplab.simulate`).
+        overrides: ``{ship index: agent name or object}`` replacing ships' ``agent:`` fields.
     """
 
     def __init__(
@@ -233,6 +251,7 @@ class Timeline:
         live: bool = False,
         max_steps: int = 0,
         agent: Agent = None,
+        agents: Mapping[str, Any] | None = None,
     ) -> None:
         self.static = static
         self.scenarios = tuple(scenarios)
@@ -244,10 +263,13 @@ class Timeline:
         self._actions: list[np.ndarray | None] = [None] * n
         self.live = live
         self.max_steps = max(int(max_steps), n - 1)
-        self.agent = agent
+        self.agents = dict(agents or {})
+        self.overrides: dict[int, Any] = {}
+        self.agent: Agent = None
+        self._set_agent(agent, None)
         self._manual: np.ndarray | None = None
         self._schedule: OrderSchedule | None = None
-        self._schedule_at = -1
+        self._loop: AgentLoop | None = None
         if live:
             self._start_schedule(n - 1)
 
@@ -259,8 +281,12 @@ class Timeline:
         *,
         scenario: Scenario | None = None,
         agent: Agent = None,
+        agents: Mapping[str, Any] | None = None,
     ) -> Timeline:
-        """A live timeline of a scenario, or a replay of a trajectory or records (file or table)."""
+        """A live timeline of a scenario, or a replay of a trajectory or records (file or table).
+
+        ``agent``: a policy over all ships, or a ship agent for every ship (see :data:`Agent`);
+        ``agents``: the allowed agents of the ships' ``agent:`` fields."""
         if isinstance(source, Scenario):
             s0 = make_state(source)
             static = StaticInfo.from_params(s0.params, (source,))
@@ -273,18 +299,28 @@ class Timeline:
                 live=True,
                 max_steps=source.simulation.max_steps,
                 agent=agent,
+                agents=agents,
             )
         if isinstance(source, Trajectory):
             scs = source.scenarios or ((scenario,) if scenario is not None else ())
             static = StaticInfo.from_params(source.params, scs)
             max_steps = max((s.simulation.max_steps for s in scs), default=len(source) - 1)
-            tl = cls(static, source.stack, source.times, list(source.states), scs, agent=agent)
+            tl = cls(
+                static,
+                source.stack,
+                source.times,
+                list(source.states),
+                scs,
+                agent=agent,
+                agents=agents,
+            )
             tl.max_steps = max(max_steps, len(source) - 1)
             return tl
         df = source if isinstance(source, pd.DataFrame) else load_records(source)
         stack, times, _, keys = frames_from_records(df)
         static = _static_from_records(stack, keys, times, scenario)
-        return cls(static, stack, times, None, (scenario,) if scenario is not None else ())
+        scs = (scenario,) if scenario is not None else ()
+        return cls(static, stack, times, None, scs, agent=agent, agents=agents)
 
     # --- frames ------------------------------------------------------------------------------
     @property
@@ -353,17 +389,36 @@ class Timeline:
         return (not sailing) or self._n - 1 >= self.max_steps
 
     # --- live stepping -----------------------------------------------------------------------
+    def _set_agent(self, agent: Agent, ship: int | None) -> None:
+        """A policy replaces :attr:`agent`; a ship agent replaces the agent of ship ``ship``
+        (None: of every ship) in :attr:`overrides`."""
+        if agent is None:
+            return
+        if not is_ship_agent(agent):
+            self.agent = agent
+            return
+        ships = range(self.static.n_ships) if ship is None else (int(ship),)
+        for i in ships:
+            self.overrides[i] = agent
+
     def _start_schedule(self, k: int) -> None:
-        """Scheduled orders whose progress matches frame ``k`` (re-run on the recorded states)."""
+        """Scheduled orders and the agents' memories as they were at frame ``k``: both are re-run
+        on the recorded states ``0 .. k - 1`` (the agents' orders there are discarded)."""
         self._schedule = None
+        self._loop = None
         if not self.scenarios or self._states is None:
             return
         schedule = OrderSchedule(self.scenarios, self._states[0])
-        if schedule.empty:
-            return
+        p = self._states[0].params
+        over = {(p.scenario_names[p.scenario[i]], p.ids[i]): a for i, a in self.overrides.items()}
+        loop = AgentLoop(self.scenarios, self.agents, over)
         for j in range(k):
-            schedule(self._states[j])
-        self._schedule = schedule
+            if not loop.empty:
+                loop(self._states[j])
+            if not schedule.empty:
+                schedule(self._states[j])
+        self._schedule = None if schedule.empty else schedule
+        self._loop = None if loop.empty else loop
 
     def set_manual(
         self, ship: int, *, rudder: float | None = None, engine: float | None = None
@@ -391,6 +446,8 @@ class Timeline:
             return False
         s = self.state(self._n - 1)
         orders = _agent_orders(self.agent, s) if self.agent is not None else None
+        if self._loop is not None:
+            orders = _merge(self._loop(s), orders)
         if self._schedule is not None:
             orders = _merge(self._schedule(s), orders)
         if self._manual is not None:
@@ -419,9 +476,18 @@ class Timeline:
         self._actions.append(None)
         self._n += 1
 
-    def branch(self, k: int, agent: Agent = None) -> None:
-        """Continue live from frame ``k`` with ``agent`` (None: the current one): frames after
-        ``k`` are dropped and later steps start from the recorded state of frame ``k``."""
+    def branch(self, k: int, agent: Agent = None, ship: int | None = None) -> None:
+        """Continue live from frame ``k``: frames after ``k`` are dropped and later steps start
+        from the recorded state of frame ``k``, with the same scheduled orders and agents.
+
+        Args:
+            k: the frame to continue from.
+            agent: None keeps the current agents and policy; a policy replaces the policy; a ship
+                agent replaces the agent of ship ``ship`` only (None: of every ship).  The agents'
+                memories are rebuilt by replaying them over frames ``0 .. k - 1``, so a branch
+                with the same agents is bit for bit the original run.
+            ship: the ship index whose agent a ship agent replaces.
+        """
         state = self.state(k)
         assert self._states is not None
         del self._states[k + 1 :]
@@ -429,8 +495,7 @@ class Timeline:
         self._actions.append(None)
         self._n = k + 1
         self._manual = None
-        if agent is not None:
-            self.agent = agent
+        self._set_agent(agent, ship)
         self.live = True
         self.max_steps = max(self.max_steps, state.step_index + 1)
         self._start_schedule(k)
