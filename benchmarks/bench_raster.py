@@ -22,6 +22,7 @@ import numpy as np
 import shapely
 
 from shiplab.world import land_mask, make_archipelago_image, mask_to_polygons
+from shiplab.world.raster import DEFAULT_PALETTE, _land_mask_counting
 
 SCALE = 1.0  # pixels per metre: one pixel is one metre (thesis 4.5.1)
 
@@ -48,8 +49,15 @@ def main() -> None:
     image = make_archipelago_image(width, height, seed=args.seed)
     print(f"map {width} x {height} px drawn in {time.perf_counter() - t:.2f} s")
 
+    land_mask(image[:2048, :1024])  # loads the compiled kernel once
     t_mask, mask = _best(lambda: land_mask(image), args.repeat)
-    print(f"land_mask (colour classification): {t_mask:.3f} s, land {mask.mean():.1%}")
+    t_ref, ref = _best(lambda: _land_mask_counting(image, DEFAULT_PALETTE), args.repeat)
+    assert np.array_equal(mask, ref)
+    print(
+        f"land_mask (colour classification): {t_mask:.3f} s, land {mask.mean():.1%}; "
+        f"counting the distinct colours (previous method, same result) {t_ref:.3f} s: "
+        f"{t_ref / t_mask:.1f}x"
+    )
 
     t_poly, polys = _best(lambda: mask_to_polygons(mask, SCALE, (0.0, 0.0)), args.repeat)
     n_vertices = int(shapely.get_num_coordinates(np.asarray(polys)).sum())

@@ -101,10 +101,18 @@ def table_for(n: int, rng: np.random.Generator) -> np.ndarray:
 def bench_maps(sizes: list[tuple[int, int]], min_time: float) -> None:
     from PIL import Image
 
-    from shiplab.world.raster import load_map_image, make_archipelago_image
+    from shiplab.world.raster import (
+        DEFAULT_PALETTE,
+        land_mask,
+        load_map_image,
+        make_archipelago_image,
+    )
 
     t0 = time.perf_counter()
     World.from_polygons([[(0, 0), (0, 10), (10, 10)]])  # loads the compiled kernels once
+    blank = np.full((2048, 1024, 3), DEFAULT_PALETTE.water[0], dtype=np.uint8)
+    blank.setflags(write=False)  # as images read by Pillow
+    land_mask(blank)  # the one-pass colour classification of large maps
     print(
         f"\nloading the compiled world kernels (once per process): {time.perf_counter() - t0:.3f} s"
     )

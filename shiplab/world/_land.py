@@ -100,6 +100,35 @@ def _seg_seg(
     return min(m, _point_segment(dx, dy, ax, ay, bx, by))
 
 
+@njit(cache=True, inline="always")
+def _box_point(ha: float, hb: float, a: float, b: float) -> float:
+    """Distance [m] from point (a, b) to the box [-ha, ha] x [-hb, hb]."""
+    da = max(abs(a) - ha, 0.0)
+    db = max(abs(b) - hb, 0.0)
+    return math.sqrt(da * da + db * db)
+
+
+@njit(cache=True, inline="always")
+def _box_segment(ha: float, hb: float, a0: float, b0: float, a1: float, b1: float) -> float:
+    """Exact distance [m] from the segment (a0, b0)-(a1, b1) to the box [-ha, ha] x [-hb, hb]
+    (0 where they meet).
+
+    Disjoint convex polygons are nearest at a corner of one of them: the segment's two ends
+    against the box, or the box's four corners against the segment.
+    """
+    # separating axes: the box's two and the segment's normal
+    if min(a0, a1) <= ha and max(a0, a1) >= -ha and min(b0, b1) <= hb and max(b0, b1) >= -hb:
+        na = b1 - b0
+        nb = a0 - a1
+        if abs(na * a0 + nb * b0) <= ha * abs(na) + hb * abs(nb):
+            return 0.0
+    m = min(_box_point(ha, hb, a0, b0), _box_point(ha, hb, a1, b1))
+    m = min(m, _point_segment(ha, hb, a0, b0, a1, b1))
+    m = min(m, _point_segment(ha, -hb, a0, b0, a1, b1))
+    m = min(m, _point_segment(-ha, hb, a0, b0, a1, b1))
+    return min(m, _point_segment(-ha, -hb, a0, b0, a1, b1))
+
+
 @njit(cache=True)
 def _in_quad(px: float, py: float, q: np.ndarray) -> bool:
     """Whether point p lies inside (or on) the convex quadrilateral ``q`` ``(4, 2)``."""
@@ -238,10 +267,35 @@ def build_bvh(segs: np.ndarray, leaf: int) -> tuple[np.ndarray, np.ndarray, np.n
 
 @njit(cache=True, inline="always")
 def _box_gap(box: np.ndarray, k: int, x0: float, y0: float, x1: float, y1: float) -> float:
-    """Distance [m] between node ``k``'s box and the box ``[x0, x1] x [y0, y1]``."""
+    """Squared distance [m2] between node ``k``'s box and the box ``[x0, x1] x [y0, y1]``."""
     gx = max(box[k, 0] - x1, x0 - box[k, 2], 0.0)
     gy = max(box[k, 1] - y1, y0 - box[k, 3], 0.0)
-    return math.sqrt(gx * gx + gy * gy)
+    return gx * gx + gy * gy
+
+
+@njit(cache=True, inline="always")
+def _frame_gap(
+    box: np.ndarray,
+    k: int,
+    cx: float,
+    cy: float,
+    ux: float,
+    uy: float,
+    vx: float,
+    vy: float,
+    ha: float,
+    hb: float,
+) -> float:
+    """Lower bound [m2] of the squared distance between node ``k``'s box and the rectangle of centre
+    (cx, cy), unit axes u, v and half sides ha, hb: the gap between the rectangle and the box's
+    bounding box in the rectangle's own frame."""
+    mx = 0.5 * (box[k, 0] + box[k, 2]) - cx
+    my = 0.5 * (box[k, 1] + box[k, 3]) - cy
+    wx = 0.5 * (box[k, 2] - box[k, 0])
+    wy = 0.5 * (box[k, 3] - box[k, 1])
+    gu = max(abs(mx * ux + my * uy) - ha - wx * abs(ux) - wy * abs(uy), 0.0)
+    gv = max(abs(mx * vx + my * vy) - hb - wx * abs(vx) - wy * abs(vy), 0.0)
+    return gu * gu + gv * gv
 
 
 @njit(cache=True)
@@ -254,6 +308,7 @@ def _nearest_segment(
     span: np.ndarray,
     perm: np.ndarray,
     todo: np.ndarray,
+    tgap: np.ndarray,
 ) -> tuple[float, int]:
     """Exact distance [m] from hull ``q`` ``(4, 2)`` to the nearest segment within ``limit``, by
     branch and bound over the hierarchy (nearer child first); ``(inf, -1)`` when none."""
@@ -291,13 +346,16 @@ def _nearest_segment(
         vy /= 2.0 * hb
     best = math.inf
     best_seg = -1
+    # the hierarchy is walked on squared gaps [m2]
+    limit2 = limit * limit if limit >= 0.0 else -1.0
     top = 1
     todo[0] = 0
+    tgap[0] = _box_gap(box, 0, x0, y0, x1, y1)
     while top > 0:
         top -= 1
         node = todo[top]
-        gap = _box_gap(box, node, x0, y0, x1, y1)
-        if gap > limit or gap >= best:
+        gap = tgap[top]
+        if gap > limit2 or gap >= best * best:
             continue
         left = child[node, 0]
         if left < 0:
@@ -307,7 +365,7 @@ def _nearest_segment(
                 sy0 = segs[sg, 1]
                 sx1 = segs[sg, 2]
                 sy1 = segs[sg, 3]
-                if gap == 0.0 and _in_quad(sx0, sy0, q):
+                if not rect and gap == 0.0 and _in_quad(sx0, sy0, q):
                     return 0.0, sg  # land inside the hull
                 if rect:
                     a0 = (sx0 - cx) * ux + (sy0 - cy) * uy
@@ -318,6 +376,15 @@ def _nearest_segment(
                     gv = max(min(b0, b1) - hb, -hb - max(b0, b1), 0.0)
                     if gu * gu + gv * gv >= best * best:
                         continue
+                    # exact, in the hull's own frame: the segment against the box [-ha, ha] x
+                    # [-hb, hb] (the frame's rotation changes no distance)
+                    dist = _box_segment(ha, hb, a0, b0, a1, b1)
+                    if dist < best:
+                        best = dist
+                        best_seg = sg
+                        if best == 0.0:
+                            return 0.0, sg
+                    continue
                 elif _point_segment(cx, cy, sx0, sy0, sx1, sy1) - rad >= best:
                     continue
                 for e in range(4):
@@ -332,13 +399,28 @@ def _nearest_segment(
         right = child[node, 1]
         gl = _box_gap(box, left, x0, y0, x1, y1)
         gr = _box_gap(box, right, x0, y0, x1, y1)
+        if rect:  # the tighter of the two lower bounds
+            gl = max(gl, _frame_gap(box, left, cx, cy, ux, uy, vx, vy, ha, hb))
+            gr = max(gr, _frame_gap(box, right, cx, cy, ux, uy, vx, vy, ha, hb))
+        best2 = best * best
         if gl <= gr:  # the nearer child is popped first
-            todo[top] = right
-            todo[top + 1] = left
+            if gr <= limit2 and gr < best2:
+                todo[top] = right
+                tgap[top] = gr
+                top += 1
+            if gl <= limit2 and gl < best2:
+                todo[top] = left
+                tgap[top] = gl
+                top += 1
         else:
-            todo[top] = left
-            todo[top + 1] = right
-        top += 2
+            if gl <= limit2 and gl < best2:
+                todo[top] = left
+                tgap[top] = gl
+                top += 1
+            if gr <= limit2 and gr < best2:
+                todo[top] = right
+                tgap[top] = gr
+                top += 1
     if best > limit:
         return math.inf, -1
     return best, best_seg
@@ -361,6 +443,7 @@ def _hull_to_land(
     span: np.ndarray,
     perm: np.ndarray,
     todo: np.ndarray,
+    tgap: np.ndarray,
 ) -> tuple[float, int]:
     """Exact distance [m] from the convex hull ``q`` ``(4, 2)`` to land and the nearest segment,
     or ``(inf, -1)`` when the land is farther than ``limit``; ``(0, -1)`` for a hull on land.
@@ -385,7 +468,7 @@ def _hull_to_land(
         bound = lb[ix, iy] - rad
     if bound > limit:
         return math.inf, -1
-    return _nearest_segment(q, limit, segs, box, child, span, perm, todo)
+    return _nearest_segment(q, limit, segs, box, child, span, perm, todo, tgap)
 
 
 @njit(cache=True)
@@ -411,10 +494,15 @@ def hull_land_distance(
     out = np.empty(n)
     seg = np.empty(n, dtype=np.int64)
     todo = np.empty(2 * box.shape[0] + 64, dtype=np.int64)
+    tgap = np.empty(2 * box.shape[0] + 64)
+    q = np.empty((4, 2))
     for i in range(n):
+        for k in range(4):  # a copy, not a view: no reference counting per hull
+            q[k, 0] = corners[i, k, 0]
+            q[k, 1] = corners[i, k, 1]
         out[i], seg[i] = _hull_to_land(
-            corners[i], limit[i], gx, gy, h, cell_start, cell_seg, segs, lb, inside,
-            box, child, span, perm, todo,
+            q, limit[i], gx, gy, h, cell_start, cell_seg, segs, lb, inside,
+            box, child, span, perm, todo, tgap,
         )  # fmt: skip
     return out, seg
 
@@ -475,13 +563,14 @@ def land_collisions(
     [m] of land (0: on touch), in place on the step's fresh array ``d``."""
     q = np.empty((4, 2))
     todo = np.empty(2 * box.shape[0] + 64, dtype=np.int64)
+    tgap = np.empty(2 * box.shape[0] + 64)
     for i in index:
         if d[STATUS, i] != SAILING:
             continue
         _corners(d, tb, i, q)
         dist, _ = _hull_to_land(
             q, threshold[i], gx, gy, h, cell_start, cell_seg, segs, lb, inside,
-            box, child, span, perm, todo,
+            box, child, span, perm, todo, tgap,
         )  # fmt: skip
         if dist <= threshold[i]:
             d[STATUS, i] = COLLIDED

@@ -45,12 +45,14 @@ Examples:
 
 from __future__ import annotations
 
+import math
 import os
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
 import shapely
+from numba import njit
 from shapely.geometry.polygon import orient
 
 __all__ = [
@@ -156,13 +158,67 @@ class Palette:
 DEFAULT_PALETTE = Palette()
 """Default palette: blues are water; greens, browns and greys are land; tolerance 60."""
 
-_LUT_MIN_PIXELS = 1 << 21  # from this many pixels a 2**24-entry colour table beats np.unique
+_LUT_MIN_PIXELS = 1 << 21  # from this many pixels a one-pass compiled classification pays off
+
+
+@njit(cache=True)
+def _classify_pixels(
+    rgb: np.ndarray, land: np.ndarray, water: np.ndarray, tolerance: float
+) -> tuple[np.ndarray, int]:
+    """One pass over the pixels of ``rgb`` ``(H, W, >= 3)`` uint8: ``(H, W)`` land flags and the
+    number of pixels that match no reference colour within ``tolerance``.
+
+    Each distinct colour is classified once, as :meth:`Palette.classify` does (the same float
+    arithmetic, exact on integers), and remembered in a 2**24-entry table (0: not seen yet,
+    1: water, 2: land, 3: unmatched); runs of one colour cost one comparison per pixel.
+    """
+    h, w = rgb.shape[0], rgb.shape[1]
+    out = np.empty((h, w), dtype=np.bool_)
+    table = np.zeros(1 << 24, dtype=np.uint8)
+    n_bad = 0
+    last = -1
+    state = 0
+    for r in range(h):
+        for c in range(w):
+            red = int(rgb[r, c, 0])
+            green = int(rgb[r, c, 1])
+            blue = int(rgb[r, c, 2])
+            code = (red << 16) | (green << 8) | blue
+            if code != last:
+                state = table[code]
+                if state == 0:
+                    d_land = math.inf
+                    for k in range(land.shape[0]):
+                        e0 = red - land[k, 0]
+                        e1 = green - land[k, 1]
+                        e2 = blue - land[k, 2]
+                        d_land = min(d_land, e0 * e0 + e1 * e1 + e2 * e2)
+                    d_water = math.inf
+                    for k in range(water.shape[0]):
+                        e0 = red - water[k, 0]
+                        e1 = green - water[k, 1]
+                        e2 = blue - water[k, 2]
+                        d_water = min(d_water, e0 * e0 + e1 * e1 + e2 * e2)
+                    if math.sqrt(min(d_land, d_water)) > tolerance:
+                        state = 3
+                    elif d_land <= d_water:
+                        state = 2
+                    else:
+                        state = 1
+                    table[code] = state
+                last = code
+            if state == 3:
+                n_bad += 1
+            out[r, c] = state == 2
+    return out, n_bad
 
 
 def land_mask(image: np.ndarray, palette: Palette = DEFAULT_PALETTE) -> np.ndarray:
     """Classify every pixel of an image as land (True) or water (False).
 
-    Vectorised: the distinct colours are classified once and mapped back to the pixels.
+    Each distinct colour is classified once: for large images (``_LUT_MIN_PIXELS`` pixels and
+    more) in one compiled pass over the pixels with a per-colour table, for small ones by
+    counting the distinct colours.
 
     Args:
         image: ``(H, W, 3)`` RGB or ``(H, W, 4)`` RGBA image, ``uint8`` (a floating image with
@@ -186,6 +242,19 @@ def land_mask(image: np.ndarray, palette: Palette = DEFAULT_PALETTE) -> np.ndarr
         else:
             raise ValueError(f"map image must be uint8 (or float in 0..1), got {img.dtype}")
     rgb = img[..., :3]
+    if rgb.shape[0] * rgb.shape[1] >= _LUT_MIN_PIXELS:
+        land = np.asarray(palette.land, dtype=np.float64)
+        water = np.asarray(palette.water, dtype=np.float64)
+        mask, n_bad = _classify_pixels(img, land, water, float(palette.tolerance))
+        if n_bad == 0:
+            return mask
+        # unmatched colours: the counting path names them in the error
+    return _land_mask_counting(rgb, palette)
+
+
+def _land_mask_counting(rgb: np.ndarray, palette: Palette) -> np.ndarray:
+    """:func:`land_mask` of ``rgb`` ``(H, W, 3)`` uint8 by counting the distinct colours (and
+    the error naming the unmatched ones); the reference for the one-pass kernel."""
     codes = (
         (rgb[..., 0].astype(np.uint32) << 16)
         | (rgb[..., 1].astype(np.uint32) << 8)
