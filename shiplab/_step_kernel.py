@@ -12,19 +12,38 @@ kernel in another module (``_kernels.py``, ``models/*.py``), touch this file or 
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
 from shiplab._kernels import begin_step, end_step
 from shiplab._layout import MODEL_KIND, SAILING, STATUS
 from shiplab.models import mmg, nomoto, thesis
 
-__all__ = ["advance_compiled", "step_kernel"]
+__all__ = ["advance_compiled", "advance_compiled_parallel", "step_kernel"]
 
 
 @njit(cache=True)
 def advance_compiled(d: np.ndarray, tb: np.ndarray, dt: float) -> None:
     """Advance every sailing ship of a built-in model (in place on the fresh array ``d``)."""
     for i in range(d.shape[1]):
+        if d[STATUS, i] != SAILING:
+            continue
+        kind = tb[MODEL_KIND, i]
+        if kind == thesis.KIND:
+            thesis.advance_ship(d, tb, i, dt)
+        elif kind == mmg.KIND:
+            mmg.advance_ship(d, tb, i, dt)
+        elif kind == nomoto.KIND:
+            nomoto.advance_ship(d, tb, i, dt)
+
+
+@njit(cache=True, parallel=True)
+def advance_compiled_parallel(d: np.ndarray, tb: np.ndarray, dt: float) -> None:
+    """:func:`advance_compiled` with the ships spread over the CPU cores (for large fleets).
+
+    Every ship's update reads and writes only its own column, so the result is bit-identical to
+    the serial kernel whatever the number of threads.
+    """
+    for i in prange(d.shape[1]):
         if d[STATUS, i] != SAILING:
             continue
         kind = tb[MODEL_KIND, i]

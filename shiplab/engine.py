@@ -24,7 +24,7 @@ import numpy as np
 
 from shiplab._kernels import begin_step, end_step
 from shiplab._layout import C, F, K
-from shiplab._step_kernel import advance_compiled, step_kernel
+from shiplab._step_kernel import advance_compiled, advance_compiled_parallel, step_kernel
 from shiplab.controls import Controls
 from shiplab.models import DynamicsModel, get_model
 from shiplab.scenario.resolve import resolve_ship
@@ -34,6 +34,7 @@ from shiplab.units import KNOT, TONNE
 
 __all__ = ["make_params", "make_state", "step"]
 
+PARALLEL_MIN_SHIPS = 4096  # from this fleet size the ships are advanced on all cores
 _NO_CONTROLS = np.empty((K.COUNT, 0))
 _NO_CONTROLS.setflags(write=False)
 
@@ -208,12 +209,15 @@ def step(
     if not (h > 0.0 and math.isfinite(h)):
         raise ValueError(f"dt must be a positive finite number of seconds, got {h}")
     slow = _python_models(p)
-    if not slow:
+    if not slow and p.n_ships < PARALLEL_MIN_SHIPS:
         d = step_kernel(state.data, packed, p.table, p.route, h)
     else:
         d = state.data.copy()
         begin_step(d, packed, p.table, p.route)
-        advance_compiled(d, p.table, h)
+        if p.n_ships >= PARALLEL_MIN_SHIPS:
+            advance_compiled_parallel(d, p.table, h)
+        else:
+            advance_compiled(d, p.table, h)
         for model, index in slow:
             model.advance(d, p.table, index, h)
         end_step(d, p.table, p.route)

@@ -407,3 +407,32 @@ def test_speed_set_point_converges(preset, target_kn):
         s = shiplab.step(s, None)
     assert s.u[0] == pytest.approx(target, rel=SPEED_REL_TOL)
     assert s.data[F.SPEED_ORDER, 0] == target
+
+
+def test_large_fleet_parallel_kernel_is_bit_identical_to_the_serial_one():
+    from shiplab import engine
+    from shiplab.scenario.schema import Scenario, ShipSpec
+
+    ships = tuple(
+        ShipSpec(
+            id=f"s{k}", preset=("lifeboat", "oil_tanker")[k % 2], position=(0.0, 0.0), speed_kn=8
+        )
+        for k in range(2)
+    )
+    batch = [Scenario(name=f"sc{j}", ships=ships) for j in range(engine.PARALLEL_MIN_SHIPS // 2)]
+    s = shiplab.make_state(batch)
+    assert s.n_ships >= engine.PARALLEL_MIN_SHIPS
+    orders = shiplab.Controls.from_degrees(rudder_deg=25.0)
+    par = shiplab.step(shiplab.step(s, orders), None)
+    d = s.data
+    for _ in range(2):
+        d = engine.step_kernel(
+            d,
+            orders.pack(s.n_ships, s.params.table[C.N_MAX], s.params.table[C.N_MIN])
+            if d is s.data
+            else engine._NO_CONTROLS,
+            s.params.table,
+            s.params.route,
+            1.0,
+        )
+    assert np.array_equal(par.data, d, equal_nan=True)
