@@ -25,6 +25,7 @@ scenarios:
       - [4556.3, 7316.5]
       destination: [1716.1, 6491.0]
       autopilot: true
+      agent: colreg              # avoids the tanker, which keeps to its autopilot
       sensors:
         ais: {range_m: 5000, noise_position_m: 5.0}
 map: {image: archipelago.png, scale: 0.1}

@@ -48,10 +48,8 @@ def plot_trajectory(
     ax.set_facecolor(WATER_COLOUR)
     stack = traj.stack
     p = traj.params
-    for sc in traj.scenarios[:1]:
-        for poly in sc.land:
-            pts = np.array(poly)
-            ax.fill(pts[:, 1], pts[:, 0], color=LAND_COLOUR, edgecolor="#7a6a40", zorder=1)
+    for poly in _land_outlines(traj):
+        ax.fill(poly[:, 1], poly[:, 0], color=LAND_COLOUR, edgecolor="#7a6a40", zorder=1)
     t_total = traj.times[-1] - traj.times[0]
     every = outline_every_s or max(t_total / 10.0, p.dt)
     marks = np.unique(
@@ -89,6 +87,17 @@ def plot_trajectory(
     ax.legend(loc="best", fontsize=8)
     ax.grid(True, lw=0.3)
     return fig
+
+
+def _land_outlines(traj: Trajectory) -> list[np.ndarray]:
+    """Exterior outlines ``(k, 2)`` [m] of the first scenario's land: the World's polygons (map
+    image, obstacles, GeoJSON files) when there is one, else the scenario's ``land:`` polygons."""
+    from shiplab.world.environment import world_of
+
+    world = world_of(traj.params, 0)
+    if world is not None and len(world.polygons):
+        return [np.asarray(p.exterior.coords) for p in world.polygons]
+    return [np.array(poly) for sc in traj.scenarios[:1] for poly in sc.land]
 
 
 def save_trajectory_plot(traj: Trajectory, path: str | Path, **kwargs: Any) -> Path:

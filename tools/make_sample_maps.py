@@ -110,6 +110,7 @@ def main() -> int:
             "waypoints": [list(b1)],
             "destination": list(b2),
             "autopilot": True,
+            "agent": "colreg",  # avoids the tanker, which keeps to its autopilot
             "sensors": {"ais": {"range_m": 5000, "noise_position_m": 5.0}},
         },
     ]
