@@ -109,8 +109,7 @@ def test_unknown_scenario_name_lists_the_available_ones() -> None:
 def test_the_shipped_example_scenarios_load_and_round_trip() -> None:
     folder = Path(__file__).parent.parent / "scenarios"
     files = sorted(folder.glob("*.yaml"))
-    if not files:
-        pytest.skip("no example scenarios in this checkout")
+    assert files, "the repository ships example scenarios in scenarios/"
     for path in files:
         scenarios = load_scenarios(path)
         assert scenarios
