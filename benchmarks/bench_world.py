@@ -39,10 +39,10 @@ import shiplab
 from shiplab.geometry import hull_corners
 from shiplab.scenario.schema import MapSpec, Scenario, ShipSpec
 from shiplab.sensors import lidar
-from shiplab.state import C, F
+from shiplab.state import C, F, ShipStatus
 from shiplab.world import _land
 from shiplab.world.build import build_world
-from shiplab.world.world import World
+from shiplab.world.world import PARALLEL_MIN_HULLS, World
 
 COAST_VERTICES = 10_000
 OFFSHORE_M = 500.0
@@ -154,8 +154,15 @@ def bench_checks(min_time: float) -> None:
         f"off the coast line, threshold {THRESHOLD_M:g} m, range {OFFSHORE_M:g} m"
     )
     print(
-        f"{'ships':>6} | {'collision':>10} {'distance':>10} {'full':>10} {'per ship':>9} | "
-        f"{'shapely full':>12} {'per ship':>9} | speed-up"
+        "columns: collision = the step's check alone (touch or within the threshold); distance = "
+        "World.hull_distance from the hulls' corners;\n"
+        "full = World.check, both in one pass over the hulls from the state (all cores from "
+        f"{PARALLEL_MIN_HULLS} ships); 1 core = the same kernel on one core;\n"
+        "shapely = STRtree.query_nearest ship by ship (the thesis's way, with exact distances)"
+    )
+    print(
+        f"{'ships':>6} | {'collision':>10} {'distance':>10} | {'full':>9} {'per ship':>9} "
+        f"{'1 core':>9} | {'shapely':>10} {'per ship':>9} | speed-up"
     )
     grid = world._grid_args()
     results = {}
@@ -167,23 +174,29 @@ def bench_checks(min_time: float) -> None:
         limit = np.full(n, OFFSHORE_M)
 
         def collide(
-            d0: np.ndarray = d0,
-            tb: np.ndarray = tb,
-            index: np.ndarray = index,
+            d0: np.ndarray = d0, tb: np.ndarray = tb, index: np.ndarray = index,
             thr: np.ndarray = thr,
-        ) -> None:
-            d = d0.copy()
-            _land.land_collisions(d, tb, index, thr, *grid)
+        ) -> None:  # fmt: skip
+            world.check(d0.copy(), tb, index, thr)
 
         def corners(d0: np.ndarray = d0, tb: np.ndarray = tb) -> np.ndarray:
             return hull_corners(d0[F.X], d0[F.Y], d0[F.PSI], tb[C.LENGTH], tb[C.WIDTH], tb[C.BOW])
 
-        def distance(limit: np.ndarray = limit) -> None:
-            _land.hull_land_distance(np.ascontiguousarray(corners()), limit, *grid)
+        def distance() -> None:
+            world.hull_distance(corners(), OFFSHORE_M)
 
-        def full() -> None:
-            collide()
-            distance()
+        def full(
+            d0: np.ndarray = d0, tb: np.ndarray = tb, index: np.ndarray = index,
+            thr: np.ndarray = thr,
+        ) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
+            d = d0.copy()
+            return d, world.check(d, tb, index, thr, OFFSHORE_M)[0]
+
+        def full_one_core(
+            d0: np.ndarray = d0, tb: np.ndarray = tb, index: np.ndarray = index,
+            thr: np.ndarray = thr, limit: np.ndarray = limit,
+        ) -> None:  # fmt: skip
+            _land.land_check(d0.copy(), tb, index, thr, limit, *grid)
 
         polys_ref = shapely.polygons(corners())
 
@@ -192,20 +205,26 @@ def bench_checks(min_time: float) -> None:
             for hp in hulls:  # ship by ship, as the thesis's simulator queried its rtree
                 world.tree.query_nearest(hp, max_distance=OFFSHORE_M, return_distance=True)
 
-        got = world.hull_distance(corners(), OFFSHORE_M)
+        # the compiled answers are shapely's: distances to 1e-6 m, collisions the same ships
         ref = shapely.distance(polys_ref, poly)
-        ref = np.where(ref <= OFFSHORE_M, ref, np.nan)
-        ok = np.array_equal(np.isnan(got), np.isnan(ref)) and np.nanmax(np.abs(got - ref)) < 1e-6
+        d_after, got = full()
+        ref_in = np.where(ref <= OFFSHORE_M, ref, np.nan)
+        ok = np.array_equal(np.isnan(got), np.isnan(ref_in))
+        ok = ok and bool(np.nanmax(np.abs(got - ref_in), initial=0.0) < 1e-6)
+        ok = ok and np.array_equal(d_after[F.STATUS] == ShipStatus.COLLIDED, ref <= THRESHOLD_M)
+        ok = ok and np.allclose(world.hull_distance(corners(), OFFSHORE_M), got, equal_nan=True)
         if not ok:
-            raise RuntimeError("compiled distances differ from shapely's")
+            raise RuntimeError("compiled land checks differ from shapely's")
         tc = best_time(collide, min_time)
         td = best_time(distance, min_time)
         tf = best_time(full, min_time)
+        t1 = best_time(full_one_core, min_time)
         ts = best_time(shapely_full, min_time, repeats=1 if n >= 1000 else 3)
         results[n] = tf
         print(
-            f"{n:>6} | {tc * 1e3:>8.3f}ms {td * 1e3:>8.3f}ms {tf * 1e3:>8.3f}ms {tf / n * 1e6:>7.2f}us"
-            f" | {ts * 1e3:>10.3f}ms {ts / n * 1e6:>7.2f}us | {ts / tf:>6.1f}x"
+            f"{n:>6} | {tc * 1e3:>8.3f}ms {td * 1e3:>8.3f}ms | {tf * 1e3:>7.3f}ms "
+            f"{tf / n * 1e6:>7.2f}us {t1 * 1e3:>7.3f}ms | {ts * 1e3:>8.2f}ms {ts / n * 1e6:>7.2f}us"
+            f" | {ts / tf:>6.0f}x"
         )
     v = results[1000] * 1e3
     print(

@@ -228,3 +228,32 @@ def test_bad_sensor_settings_are_located(tmp_path: Path, sensors: str, expected:
     with pytest.raises(ScenarioError) as exc:
         load_scenario(path)
     assert f"{path}:6: scenario 's', ship 'a', {expected}" in str(exc.value)
+
+
+def test_lidar_sees_only_hulls_of_its_own_scenario_and_within_range() -> None:
+    width = float(shiplab.presets.load("lifeboat").ship["width_m"])
+    lid = {"lidar": {"n_beams": 4, "range_m": 300}}
+    a = (
+        shiplab.ScenarioBuilder("a")
+        .ship("eye", preset="lifeboat", position=(0, 0), sensors=lid)
+        .ship("far", preset="lifeboat", position=(0, 400), heading_deg=0)  # east, beyond range
+        .build()
+    )
+    b = (
+        shiplab.ScenarioBuilder("b")  # a ship of another scenario dead ahead of "eye"
+        .ship("ghost", preset="lifeboat", position=(100, 0), heading_deg=90)
+        .ship("near", preset="lifeboat", position=(0, 800), heading_deg=0)
+        .build()
+    )
+    r = lidar(shiplab.make_state([a, b]))
+    assert np.isnan(r.distance[0]).all()  # "ghost" is in scenario b, "far" out of range
+    a2 = (
+        shiplab.ScenarioBuilder("a")
+        .ship("eye", preset="lifeboat", position=(0, 0), sensors=lid)
+        .ship("far", preset="lifeboat", position=(0, 250), heading_deg=0)
+        .build()
+    )
+    r = lidar(shiplab.make_state([a2, b]))
+    # beam 1 points east (bearing 90 deg): the target's hull is 6 m wide around y = 250
+    assert r.distance[0, 1] == pytest.approx(250 - width / 2, abs=EXACT_M)
+    assert r.what[0, 1] == 1 and np.isnan(r.distance[0, [0, 2, 3]]).all()

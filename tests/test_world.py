@@ -324,3 +324,70 @@ def test_zero_area_obstacle_is_accepted() -> None:
         warnings.simplefilter("error")
         w = build_world(land=[[(0, 0), (10, 10), (20, 20)]])
     assert w is not None and w.hull_distance(_hull(10, 30, 0))[0] > 0
+
+
+def _fleet_near_land(n: int, seed: int = 3) -> tuple[World, np.ndarray, np.ndarray]:
+    """An archipelago world and ``(F.COUNT, n)`` / ``(C.COUNT, n)`` arrays of hulls on, near and
+    far from its land, lifeboats and tankers, all sailing."""
+    from shiplab.state import C, F
+    from shiplab.world.raster import land_mask, make_archipelago_image, mask_to_polygons
+
+    polys = mask_to_polygons(land_mask(make_archipelago_image(200, 150, seed=1)), scale=0.25)
+    w = World.from_polygons(polys)
+    rng = np.random.default_rng(seed)
+    d = np.zeros((F.COUNT, n))
+    d[F.X], d[F.Y] = rng.uniform(-100, 700, n), rng.uniform(-100, 900, n)
+    d[F.PSI] = rng.uniform(0, 2 * np.pi, n)
+    tb = np.zeros((C.COUNT, n))
+    tb[C.LENGTH] = rng.choice([16.0, 235.0], n)
+    tb[C.WIDTH] = tb[C.LENGTH] / 6
+    tb[C.BOW] = tb[C.LENGTH] / 3
+    return w, d, tb
+
+
+def test_land_check_measures_and_marks_collisions_in_one_pass() -> None:
+    from shiplab.state import C, F, ShipStatus
+
+    w, d, tb = _fleet_near_land(600)
+    q = hull_corners(d[F.X], d[F.Y], d[F.PSI], tb[C.LENGTH], tb[C.WIDTH], tb[C.BOW])
+    ref = shapely.distance(shapely.polygons(q), w.union)
+    d[F.STATUS, :50] = ShipStatus.ARRIVED  # out of play: measured, never marked
+    d[F.U] = 3.0
+    thr = np.full(600, 5.0)
+    got, owner = w.check(d, tb, np.arange(600), thr, 300.0)
+    ref_in = np.where(ref <= 300.0, ref, np.nan)
+    assert np.array_equal(np.isnan(got), np.isnan(ref_in))
+    assert np.nanmax(np.abs(got - ref_in)) < EXACT_M
+    assert np.all((owner >= 0) == ~np.isnan(got))
+    hit = (ref <= 5.0) & (np.arange(600) >= 50)
+    assert hit.sum() > 20 and (~hit).sum() > 20
+    assert np.array_equal(d[F.STATUS] == ShipStatus.COLLIDED, hit)
+    assert np.all(d[F.U, hit] == 0.0) and np.all(d[F.U, ~hit] == 3.0)  # collided ships stop
+    # collisions only (the step's call): no distances, the same ships marked
+    d2 = d.copy()
+    d2[F.STATUS, 50:] = ShipStatus.SAILING
+    got2, _ = w.check(d2, tb, np.arange(600), thr)
+    assert np.isnan(got2).all()
+    assert np.array_equal(d2[F.STATUS] == ShipStatus.COLLIDED, hit)
+
+
+def test_parallel_land_kernels_are_bit_identical_to_serial() -> None:
+    from shiplab.state import C, F
+    from shiplab.world import _land
+
+    w, d, tb = _fleet_near_land(1000, seed=4)
+    q = np.ascontiguousarray(
+        hull_corners(d[F.X], d[F.Y], d[F.PSI], tb[C.LENGTH], tb[C.WIDTH], tb[C.BOW])
+    )
+    limit = np.full(1000, 250.0)
+    a = _land.hull_land_distance(q, limit, *w._grid_args())
+    b = _land.hull_land_distance_parallel(q, limit, *w._grid_args())
+    assert np.array_equal(a[0], b[0]) and np.array_equal(a[1], b[1])
+    index = np.arange(1000, dtype=np.int64)
+    thr = np.full(1000, 2.0)
+    d1, d2 = d.copy(), d.copy()
+    c = _land.land_check(d1, tb, index, thr, limit, *w._grid_args())
+    e = _land.land_check_parallel(d2, tb, index, thr, limit, *w._grid_args())
+    assert np.array_equal(c[0], e[0]) and np.array_equal(c[1], e[1])
+    assert np.array_equal(d1, d2, equal_nan=True)
+    assert np.array_equal(c[0], a[0])  # the fused check measures what the distance query does

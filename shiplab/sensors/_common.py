@@ -13,7 +13,7 @@ from shiplab.scenario.schema import SensorsSpec
 from shiplab.state import SimState
 from shiplab.world.environment import Environment
 
-__all__ = ["environment", "hulls", "ray_hulls", "rng_for", "same_scenario", "sensor_specs"]
+__all__ = ["environment", "hulls", "rng_for", "same_scenario", "sensor_specs"]
 
 STREAM_AIS = 1
 STREAM_LIDAR = 2
@@ -55,37 +55,6 @@ def same_scenario(state: SimState) -> np.ndarray:
     m = sc[:, None] == sc[None, :]
     np.fill_diagonal(m, False)
     return m
-
-
-def ray_hulls(
-    ox: np.ndarray, oy: np.ndarray, angle: np.ndarray, corners: np.ndarray, max_range: float
-) -> tuple[np.ndarray, np.ndarray]:
-    """``(n_rays,)`` distance [m] along each ray to the first hull edge of ``corners``
-    ``(m, 4, 2)`` (NaN: none within ``max_range``) and ``(n_rays,)`` the hull met (-1: none);
-    rays start at ``(ox, oy)`` [m], bearing ``angle`` [rad] clockwise from north.  Vectorised
-    over rays and edges."""
-    n = np.size(angle)
-    if corners.shape[0] == 0 or n == 0:
-        return np.full(n, np.nan), np.full(n, -1, dtype=np.int64)
-    a = corners.reshape(-1, 4, 2)
-    p0 = a.reshape(-1, 2)
-    p1 = np.roll(a, -1, axis=1).reshape(-1, 2)
-    dx = np.cos(angle).reshape(-1, 1)
-    dy = np.sin(angle).reshape(-1, 1)
-    ex = (p1[:, 0] - p0[:, 0])[None]
-    ey = (p1[:, 1] - p0[:, 1])[None]
-    qx = p0[:, 0][None] - np.reshape(ox, (-1, 1))
-    qy = p0[:, 1][None] - np.reshape(oy, (-1, 1))
-    den = dx * ey - dy * ex
-    with np.errstate(divide="ignore", invalid="ignore"):
-        t = (qx * ey - qy * ex) / den
-        u = (qx * dy - qy * dx) / den
-    ok = (np.abs(den) > 1e-12) & (t >= 0) & (t <= max_range) & (u >= 0) & (u <= 1)
-    tt = np.where(ok, t, np.inf)
-    edge = np.argmin(tt, axis=1)
-    dist = tt[np.arange(n), edge]
-    found = np.isfinite(dist)
-    return np.where(found, dist, np.nan), np.where(found, edge // 4, -1)
 
 
 def wrap_deg(a: Any) -> Any:

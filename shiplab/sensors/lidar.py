@@ -21,14 +21,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from shiplab.sensors._common import (
-    STREAM_LIDAR,
-    environment,
-    hulls,
-    ray_hulls,
-    rng_for,
-)
+from shiplab.sensors._common import STREAM_LIDAR, environment, hulls, rng_for
 from shiplab.state import SimState
+from shiplab.world import _land
 
 __all__ = ["LidarReading", "lidar"]
 
@@ -61,6 +56,9 @@ class LidarReading:
 def lidar(state: SimState, rng: np.random.Generator | None = None) -> LidarReading:
     """The lidar readings of every ship with a lidar in ``state``.
 
+    Every beam of every lidar is cast in two compiled calls: one per world against its land,
+    one against the other hulls of each ship's scenario.
+
     Args:
         state: the state.
         rng: generator of the noise; default one derived from the scenario seed and step.
@@ -68,53 +66,46 @@ def lidar(state: SimState, rng: np.random.Generator | None = None) -> LidarReadi
     env = environment(state)
     specs = env.sensors
     n = state.n_ships
-    on = [i for i in range(n) if specs[i].lidar.enabled]
-    width = max([specs[i].lidar.n_beams for i in on] + [1])
+    on = np.array([i for i in range(n) if specs[i].lidar.enabled], dtype=np.int64)
+    beams = np.array([specs[i].lidar.n_beams for i in on], dtype=np.int64)
+    width = int(beams.max()) if on.size else 1
     dist = np.full((n, width), np.nan)
     rel = np.full((n, width), np.nan)
     what = np.full((n, width), -2, dtype=np.int64)
-    if not on:
+    if not on.size:
         return LidarReading(dist, rel, what)
-    corners = hulls(state)
     scen = state.params.scenario
-    x, y, psi = state.x, state.y, state.psi
-    # land: every ray of every lidar of one world in one compiled call
-    land_d = np.full((n, width), np.nan)
+    x, y, psi = state.x[on], state.y[on], state.psi[on]
+    rng_m = np.array([specs[i].lidar.range_m for i in on])
+    col = np.arange(width)
+    valid = col[None, :] < beams[:, None]  # beam k of a lidar with fewer beams does not exist
+    bearing = np.where(valid, 2.0 * np.pi * col[None, :] / beams[:, None], np.nan)
+    ang = np.ascontiguousarray(psi[:, None] + np.where(valid, bearing, 0.0))
+    # other hulls of the same scenario, then the land of each world
+    best, hit = _land.ray_hull_cast(
+        x, y, ang, rng_m, on, scen[on].astype(np.int64), np.ascontiguousarray(hulls(state)),
+        scen.astype(np.int64),
+    )  # fmt: skip
     for k_scen in np.unique(scen[on]):
         w = env.world_of(int(k_scen))
         if w is None or w.empty:
             continue
-        rows = [i for i in on if scen[i] == k_scen]
-        ang = np.full((len(rows), width), 0.0)
-        rng_m = np.array([specs[i].lidar.range_m for i in rows])
-        for r, i in enumerate(rows):
-            kb = specs[i].lidar.n_beams
-            ang[r, :] = psi[i] + 2.0 * np.pi * np.arange(width) / kb
-        land_d[rows] = w.ray_distance(x[rows], y[rows], ang, rng_m)
-    for i in on:
+        rows = np.nonzero(scen[on] == k_scen)[0]
+        land_d = w.ray_distance(x[rows], y[rows], ang[rows], rng_m[rows])
+        closer = land_d < best[rows]  # NaN (nothing) compares False
+        best[rows] = np.where(closer, land_d, best[rows])
+        hit[rows] = np.where(closer, -1, hit[rows])
+    seen = valid & np.isfinite(best) & (best <= rng_m[:, None])
+    reading = np.where(seen, best, np.nan)
+    for r, i in enumerate(on):
         spec = specs[i].lidar
-        k = spec.n_beams
-        b = 2.0 * np.pi * np.arange(k) / k
-        ang = psi[i] + b
-        rel[i, :k] = b
-        others = np.nonzero((scen == scen[i]) & (np.arange(n) != i))[0]
-        best = np.full(k, np.inf)
-        hit = np.full(k, -2, dtype=np.int64)
-        if others.size:
-            dj, which = ray_hulls(
-                np.full(k, x[i]), np.full(k, y[i]), ang, corners[others], spec.range_m
-            )
-            found = np.isfinite(dj)
-            best[found] = dj[found]
-            hit[found] = others[which[found]]
-        dl = land_d[i, :k]
-        closer = np.isfinite(dl) & (dl < best)
-        best[closer] = dl[closer]
-        hit[closer] = -1
-        reading = np.where(np.isfinite(best) & (best <= spec.range_m), best, np.nan)
         if spec.noise_m > 0:
-            g = rng_for(state, STREAM_LIDAR * 1_000_003 + i, rng)
-            reading = np.clip(reading + spec.noise_m * g.standard_normal(k), 0.0, spec.range_m)
-        dist[i, :k] = reading
-        what[i, :k] = np.where(np.isfinite(reading), hit, -2)
+            k = spec.n_beams
+            g = rng_for(state, STREAM_LIDAR * 1_000_003 + int(i), rng)
+            reading[r, :k] = np.clip(
+                reading[r, :k] + spec.noise_m * g.standard_normal(k), 0.0, spec.range_m
+            )
+    dist[on] = reading
+    rel[on] = bearing
+    what[on] = np.where(np.isfinite(reading), hit, -2)
     return LidarReading(dist, rel, what)

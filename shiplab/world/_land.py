@@ -22,7 +22,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
 from shiplab._layout import (
     AUTOPILOT,
@@ -54,8 +54,11 @@ __all__ = [
     "REF_Y",
     "build_bvh",
     "hull_land_distance",
-    "land_collisions",
+    "hull_land_distance_parallel",
+    "land_check",
+    "land_check_parallel",
     "ray_cast",
+    "ray_hull_cast",
     "rect_distance",
     "ship_threshold_collisions",
 ]
@@ -320,11 +323,14 @@ def _nearest_segment(
     y0 = q[0, 1]
     y1 = q[0, 1]
     for k in range(4):
-        rad = max(rad, math.hypot(q[k, 0] - cx, q[k, 1] - cy))
+        ex = q[k, 0] - cx
+        ey = q[k, 1] - cy
+        rad = max(rad, ex * ex + ey * ey)
         x0 = min(x0, q[k, 0])
         x1 = max(x1, q[k, 0])
         y0 = min(y0, q[k, 1])
         y1 = max(y1, q[k, 1])
+    rad = math.sqrt(rad) * (1.0 + 1e-12)  # rounded up: it enters lower bounds only
     # the hull's own frame (bow axis u, starboard axis v) when it is a rectangle: the box of a
     # segment in that frame bounds its distance from below far more tightly than the circle
     ux = q[0, 0] - q[3, 0]
@@ -455,7 +461,10 @@ def _hull_to_land(
     cy = 0.25 * (q[0, 1] + q[1, 1] + q[2, 1] + q[3, 1])
     rad = 0.0
     for k in range(4):
-        rad = max(rad, math.hypot(q[k, 0] - cx, q[k, 1] - cy))
+        ex = q[k, 0] - cx
+        ey = q[k, 1] - cy
+        rad = max(rad, ex * ex + ey * ey)
+    rad = math.sqrt(rad) * (1.0 + 1e-12)  # rounded up: it enters lower bounds only
     ix = math.floor((cx - gx) / h)
     iy = math.floor((cy - gy) / h)
     if ix < 0 or iy < 0 or ix >= nx or iy >= ny:
@@ -469,6 +478,46 @@ def _hull_to_land(
     if bound > limit:
         return math.inf, -1
     return _nearest_segment(q, limit, segs, box, child, span, perm, todo, tgap)
+
+
+# Hulls per chunk of the parallel drivers: each chunk has its own scratch arrays, so that the
+# threads share nothing they write but the distinct output entries (and ships) of their chunks.
+CHUNK = 32
+
+
+@njit(cache=True)
+def _hulls_span(
+    corners: np.ndarray,
+    limit: np.ndarray,
+    lo: int,
+    hi: int,
+    out: np.ndarray,
+    seg: np.ndarray,
+    gx: float,
+    gy: float,
+    h: float,
+    cell_start: np.ndarray,
+    cell_seg: np.ndarray,
+    segs: np.ndarray,
+    lb: np.ndarray,
+    inside: np.ndarray,
+    box: np.ndarray,
+    child: np.ndarray,
+    span: np.ndarray,
+    perm: np.ndarray,
+) -> None:
+    """Distances of hulls ``lo:hi`` into ``out`` and ``seg`` (see :func:`hull_land_distance`)."""
+    todo = np.empty(2 * box.shape[0] + 64, dtype=np.int64)
+    tgap = np.empty(2 * box.shape[0] + 64)
+    q = np.empty((4, 2))
+    for i in range(lo, hi):
+        for k in range(4):  # a copy, not a view: no reference counting per hull
+            q[k, 0] = corners[i, k, 0]
+            q[k, 1] = corners[i, k, 1]
+        out[i], seg[i] = _hull_to_land(
+            q, limit[i], gx, gy, h, cell_start, cell_seg, segs, lb, inside,
+            box, child, span, perm, todo, tgap,
+        )  # fmt: skip
 
 
 @njit(cache=True)
@@ -493,16 +542,40 @@ def hull_land_distance(
     n = corners.shape[0]
     out = np.empty(n)
     seg = np.empty(n, dtype=np.int64)
-    todo = np.empty(2 * box.shape[0] + 64, dtype=np.int64)
-    tgap = np.empty(2 * box.shape[0] + 64)
-    q = np.empty((4, 2))
-    for i in range(n):
-        for k in range(4):  # a copy, not a view: no reference counting per hull
-            q[k, 0] = corners[i, k, 0]
-            q[k, 1] = corners[i, k, 1]
-        out[i], seg[i] = _hull_to_land(
-            q, limit[i], gx, gy, h, cell_start, cell_seg, segs, lb, inside,
-            box, child, span, perm, todo, tgap,
+    _hulls_span(
+        corners, limit, 0, n, out, seg, gx, gy, h, cell_start, cell_seg, segs, lb, inside,
+        box, child, span, perm,
+    )  # fmt: skip
+    return out, seg
+
+
+@njit(cache=True, parallel=True)
+def hull_land_distance_parallel(
+    corners: np.ndarray,
+    limit: np.ndarray,
+    gx: float,
+    gy: float,
+    h: float,
+    cell_start: np.ndarray,
+    cell_seg: np.ndarray,
+    segs: np.ndarray,
+    lb: np.ndarray,
+    inside: np.ndarray,
+    box: np.ndarray,
+    child: np.ndarray,
+    span: np.ndarray,
+    perm: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`hull_land_distance` on all cores, chunk by chunk (bit-identical: every hull's
+    answer is computed by the same code from the same inputs, whichever thread runs it)."""
+    n = corners.shape[0]
+    out = np.empty(n)
+    seg = np.empty(n, dtype=np.int64)
+    n_chunks = (n + CHUNK - 1) // CHUNK
+    for c in prange(n_chunks):
+        _hulls_span(
+            corners, limit, c * CHUNK, min(n, (c + 1) * CHUNK), out, seg, gx, gy, h,
+            cell_start, cell_seg, segs, lb, inside, box, child, span, perm,
         )  # fmt: skip
     return out, seg
 
@@ -541,11 +614,16 @@ def _freeze(d: np.ndarray, i: int) -> None:
 
 
 @njit(cache=True)
-def land_collisions(
+def _check_span(
     d: np.ndarray,
     tb: np.ndarray,
     index: np.ndarray,
     threshold: np.ndarray,
+    limit: np.ndarray,
+    lo: int,
+    hi: int,
+    out: np.ndarray,
+    seg: np.ndarray,
     gx: float,
     gy: float,
     h: float,
@@ -559,22 +637,102 @@ def land_collisions(
     span: np.ndarray,
     perm: np.ndarray,
 ) -> None:
-    """Mark COLLIDED and stop the sailing ships ``index`` whose hull is within ``threshold[i]``
-    [m] of land (0: on touch), in place on the step's fresh array ``d``."""
+    """The land check of entries ``lo:hi`` of ``index`` (see :func:`land_check`)."""
     q = np.empty((4, 2))
     todo = np.empty(2 * box.shape[0] + 64, dtype=np.int64)
     tgap = np.empty(2 * box.shape[0] + 64)
-    for i in index:
-        if d[STATUS, i] != SAILING:
+    for k in range(lo, hi):
+        i = index[k]
+        thr = threshold[i] if d[STATUS, i] == SAILING else -1.0
+        reach = max(limit[k], thr)
+        if reach < 0.0:  # a ship out of play, and no distance asked for
+            out[k] = math.inf
+            seg[k] = -1
             continue
         _corners(d, tb, i, q)
-        dist, _ = _hull_to_land(
-            q, threshold[i], gx, gy, h, cell_start, cell_seg, segs, lb, inside,
+        dist, sg = _hull_to_land(
+            q, reach, gx, gy, h, cell_start, cell_seg, segs, lb, inside,
             box, child, span, perm, todo, tgap,
         )  # fmt: skip
-        if dist <= threshold[i]:
+        if dist <= thr:
             d[STATUS, i] = COLLIDED
             _freeze(d, i)
+        if dist > limit[k]:
+            dist = math.inf
+            sg = -1
+        out[k] = dist
+        seg[k] = sg
+
+
+@njit(cache=True)
+def land_check(
+    d: np.ndarray,
+    tb: np.ndarray,
+    index: np.ndarray,
+    threshold: np.ndarray,
+    limit: np.ndarray,
+    gx: float,
+    gy: float,
+    h: float,
+    cell_start: np.ndarray,
+    cell_seg: np.ndarray,
+    segs: np.ndarray,
+    lb: np.ndarray,
+    inside: np.ndarray,
+    box: np.ndarray,
+    child: np.ndarray,
+    span: np.ndarray,
+    perm: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray]:
+    """The whole land check of the ships ``index`` in one pass over their hulls, from the state.
+
+    Marks COLLIDED and stops, in place on the step's fresh array ``d``, every sailing ship whose
+    hull is within ``threshold[i]`` [m] of land (0: on touch), and returns ``(len(index),)`` the
+    exact distance [m] from each hull to land up to ``limit[k]`` [m] (inf beyond; a negative
+    limit asks for the collisions only) and ``(len(index),)`` the nearest segment (-1: none).
+    """
+    m = index.shape[0]
+    out = np.empty(m)
+    seg = np.empty(m, dtype=np.int64)
+    _check_span(
+        d, tb, index, threshold, limit, 0, m, out, seg, gx, gy, h, cell_start, cell_seg,
+        segs, lb, inside, box, child, span, perm,
+    )  # fmt: skip
+    return out, seg
+
+
+@njit(cache=True, parallel=True)
+def land_check_parallel(
+    d: np.ndarray,
+    tb: np.ndarray,
+    index: np.ndarray,
+    threshold: np.ndarray,
+    limit: np.ndarray,
+    gx: float,
+    gy: float,
+    h: float,
+    cell_start: np.ndarray,
+    cell_seg: np.ndarray,
+    segs: np.ndarray,
+    lb: np.ndarray,
+    inside: np.ndarray,
+    box: np.ndarray,
+    child: np.ndarray,
+    span: np.ndarray,
+    perm: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`land_check` on all cores, chunk by chunk (bit-identical; each ship's column of
+    ``d`` is written by one thread only, and ``index`` holds no ship twice)."""
+    m = index.shape[0]
+    out = np.empty(m)
+    seg = np.empty(m, dtype=np.int64)
+    n_chunks = (m + CHUNK - 1) // CHUNK
+    for c in prange(n_chunks):
+        _check_span(
+            d, tb, index, threshold, limit, c * CHUNK, min(m, (c + 1) * CHUNK), out, seg,
+            gx, gy, h, cell_start, cell_seg, segs, lb, inside, box, child, span, perm,
+        )  # fmt: skip
+    return out, seg
 
 
 @njit(cache=True)
@@ -771,3 +929,67 @@ def _ray_segment(
     if t < 0.0 or t > 1.0 or u < 0.0 or u > 1.0:
         return math.inf
     return t
+
+
+@njit(cache=True)
+def ray_hull_cast(
+    ox: np.ndarray,
+    oy: np.ndarray,
+    angle: np.ndarray,
+    max_range: np.ndarray,
+    own: np.ndarray,
+    ray_group: np.ndarray,
+    corners: np.ndarray,
+    hull_group: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray]:
+    """``(n, k)`` distance [m] along each ray to the first edge of another hull (inf: none within
+    range) and ``(n, k)`` that hull's index (-1: none).
+
+    Rays start at ``(ox[i], oy[i])`` [m] with bearing ``angle[i, j]`` [rad] clockwise from north,
+    up to ``max_range[i]`` [m]; they see the hulls ``corners`` ``(m, 4, 2)`` of their own group
+    (``hull_group[h] == ray_group[i]``) except hull ``own[i]`` (the ray's own ship; -1: none).
+    A hull whose bounding circle lies beyond the range is skipped in one test.
+    """
+    n, k = angle.shape
+    m = corners.shape[0]
+    out = np.full((n, k), math.inf)
+    hit = np.full((n, k), -1, dtype=np.int64)
+    hx = np.empty(m)
+    hy = np.empty(m)
+    hr = np.empty(m)
+    for h in range(m):
+        hx[h] = 0.25 * (corners[h, 0, 0] + corners[h, 1, 0] + corners[h, 2, 0] + corners[h, 3, 0])
+        hy[h] = 0.25 * (corners[h, 0, 1] + corners[h, 1, 1] + corners[h, 2, 1] + corners[h, 3, 1])
+        r = 0.0
+        for c in range(4):
+            r = max(r, math.hypot(corners[h, c, 0] - hx[h], corners[h, c, 1] - hy[h]))
+        hr[h] = r * (1.0 + 1e-12)
+    cs = np.empty(k)
+    sn = np.empty(k)
+    for i in range(n):
+        for j in range(k):
+            cs[j] = math.cos(angle[i, j])
+            sn[j] = math.sin(angle[i, j])
+        for h in range(m):
+            if h == own[i] or hull_group[h] != ray_group[i]:
+                continue
+            if math.hypot(hx[h] - ox[i], hy[h] - oy[i]) - hr[h] > max_range[i]:
+                continue
+            for j in range(k):
+                dx = cs[j]
+                dy = sn[j]
+                for e in range(4):
+                    f = (e + 1) % 4
+                    ex = corners[h, f, 0] - corners[h, e, 0]
+                    ey = corners[h, f, 1] - corners[h, e, 1]
+                    qx = corners[h, e, 0] - ox[i]
+                    qy = corners[h, e, 1] - oy[i]
+                    den = dx * ey - dy * ex
+                    if abs(den) <= 1e-12:
+                        continue
+                    t = (qx * ey - qy * ex) / den
+                    u = (qx * dy - qy * dx) / den
+                    if 0.0 <= t <= max_range[i] and 0.0 <= u <= 1.0 and t < out[i, j]:
+                        out[i, j] = t
+                        hit[i, j] = h
+    return out, hit

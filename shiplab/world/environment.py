@@ -16,7 +16,7 @@ import numpy as np
 
 from shiplab.scenario.schema import SensorsSpec
 from shiplab.world import _land
-from shiplab.world.world import World
+from shiplab.world.world import PARALLEL_MIN_HULLS, World
 
 __all__ = ["Environment", "world_of"]
 
@@ -45,6 +45,7 @@ class Environment:
     ship_threshold: np.ndarray = field(init=False, repr=False)
     active: bool = field(init=False)
     any_threshold: bool = field(init=False, repr=False)
+    _no_range: tuple[np.ndarray, ...] = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         scen = np.asarray(self.scenario, dtype=np.int64)
@@ -68,6 +69,8 @@ class Environment:
             "groups",
             tuple((w, np.array(sorted(idx), dtype=np.int64)) for w, idx in groups.values()),
         )
+        # the step asks for collisions only: no distance range (-1) for any ship
+        set_(self, "_no_range", tuple(np.full(idx.size, -1.0) for _, idx in self.groups))
         set_(self, "any_threshold", bool(thr.size > 1 and np.any(thr > 0)))
         set_(self, "active", bool(self.groups) or self.any_threshold)
         for a in (self.scenario, self.collision_distance, self.land_range, self.ship_threshold):
@@ -97,8 +100,11 @@ class Environment:
 
     def apply(self, d: np.ndarray, table: np.ndarray) -> None:
         """Land and threshold collisions, in place on the step's fresh array ``d``."""
-        for w, index in self.groups:
-            _land.land_collisions(d, table, index, self.ship_threshold, *w._grid_args())
+        for (w, index), no_range in zip(self.groups, self._no_range, strict=True):
+            kernel = (
+                _land.land_check_parallel if index.size >= PARALLEL_MIN_HULLS else _land.land_check
+            )
+            kernel(d, table, index, self.ship_threshold, no_range, *w._grid_args())
         if self.any_threshold:
             _land.ship_threshold_collisions(d, table, self.scenario, self.ship_threshold)
 

@@ -34,6 +34,7 @@ import numpy as np
 import shapely
 from shapely import STRtree
 
+from shiplab._layout import C, F
 from shiplab.world import _land
 
 __all__ = ["World"]
@@ -41,6 +42,7 @@ __all__ = ["World"]
 MAX_CELLS = 512  # cells along the longer side of the grid, at most
 BVH_LEAF = 4  # segments per leaf of the bounding-volume hierarchy
 MIN_CELL_M = 20.0  # smallest automatic cell side [m]: a hull's box spans few cells
+PARALLEL_MIN_HULLS = 128  # queries of this many hulls or more run on all cores (same answers)
 
 
 def _as_polygon(item: Any) -> Any:
@@ -96,6 +98,7 @@ class World:
     lower_bound: np.ndarray = field(init=False, repr=False)
     inside: np.ndarray = field(init=False, repr=False)
     bvh: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] = field(init=False, repr=False)
+    _kernel_args: tuple[Any, ...] = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         polys = np.array([_as_polygon(p) for p in self.polygons] or [], dtype=object)
@@ -147,6 +150,14 @@ class World:
             getattr(self, name).setflags(write=False)
         self.lower_bound.setflags(write=False)
         self.inside.setflags(write=False)
+        setattr_(
+            self,
+            "_kernel_args",
+            (
+                float(self.origin[0]), float(self.origin[1]), self.cell, self.cell_start,
+                self.cell_seg, self.segs, self.lower_bound, self.inside, *self.bvh,
+            ),
+        )  # fmt: skip
 
     # -- construction ------------------------------------------------------------------------
     @classmethod
@@ -263,17 +274,8 @@ class World:
         return len(self.segs) == 0
 
     def _grid_args(self) -> tuple[Any, ...]:
-        return (
-            float(self.origin[0]),
-            float(self.origin[1]),
-            self.cell,
-            self.cell_start,
-            self.cell_seg,
-            self.segs,
-            self.lower_bound,
-            self.inside,
-            *self.bvh,
-        )
+        """The arguments of the compiled kernels that describe the land (built once)."""
+        return self._kernel_args
 
     def hull_distance(
         self, corners: np.ndarray, max_distance: float | np.ndarray = math.inf
@@ -297,17 +299,66 @@ class World:
         if self.empty or n == 0:
             return np.full(n, np.nan), np.full(n, -1, dtype=np.int64)
         limit = np.broadcast_to(np.asarray(max_distance, dtype=np.float64), (n,)).copy()
-        dist, seg = _land.hull_land_distance(q, limit, *self._grid_args())
+        kernel = (
+            _land.hull_land_distance_parallel
+            if n >= PARALLEL_MIN_HULLS
+            else _land.hull_land_distance
+        )
+        dist, seg = kernel(q, limit, *self._grid_args())
+        return self._answers(dist, seg, lambda on_land: q[on_land].mean(axis=1))
+
+    def _answers(
+        self, dist: np.ndarray, seg: np.ndarray, centres: Any
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """The kernels' ``(dist, seg)`` as ``(distance with NaN beyond range, land piece)``;
+        ``centres(mask)`` gives the centres ``(k, 2)`` of the hulls that lie on land, whose
+        piece is the one under the centre."""
         owner = np.where(seg >= 0, self.seg_owner[np.maximum(seg, 0)], -1)
         on_land = (dist == 0.0) & (seg < 0)
-        if on_land.any():  # a hull on land: the piece under its centre
-            centre = q[on_land].mean(axis=1)
+        if on_land.any():
+            centre = np.asarray(centres(on_land))
             pts = shapely.points(centre[:, 0], centre[:, 1])
             hit = self.tree.query_nearest(pts, all_matches=False)
             idx = np.nonzero(on_land)[0]
             owner[idx[hit[0]]] = hit[1]
-        dist = np.where(np.isfinite(dist), dist, np.nan)
-        return dist, owner
+        return np.where(np.isfinite(dist), dist, np.nan), owner
+
+    def check(
+        self,
+        d: np.ndarray,
+        table: np.ndarray,
+        index: np.ndarray,
+        threshold: np.ndarray,
+        max_distance: float | np.ndarray = -1.0,
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """The step's land check of ships ``index``, in one pass over their hulls.
+
+        Marks COLLIDED and stops (in place on the step's fresh state array ``d`` ``(F.COUNT,
+        n)``, with the static ``table`` ``(C.COUNT, n)``) every sailing ship whose hull is within
+        ``threshold[i]`` [m] of land (0: on touch), and returns ``(len(index),)`` the exact
+        distance [m] from each hull to land up to ``max_distance`` [m] (NaN beyond; the default
+        -1 asks for the collisions only) and the index of the nearest land piece (-1: none).
+        Fleets of ``PARALLEL_MIN_HULLS`` ships or more are checked on all cores.
+        """
+        index = np.ascontiguousarray(index, dtype=np.int64)
+        m = index.size
+        if self.empty or m == 0:
+            return np.full(m, np.nan), np.full(m, -1, dtype=np.int64)
+        limit = np.broadcast_to(np.asarray(max_distance, dtype=np.float64), (m,)).copy()
+        kernel = _land.land_check_parallel if m >= PARALLEL_MIN_HULLS else _land.land_check
+        dist, seg = kernel(d, table, index, threshold, limit, *self._grid_args())
+
+        def centres(on_land: np.ndarray) -> np.ndarray:
+            from shiplab.geometry import hull_corners
+
+            i = index[on_land]
+            q = hull_corners(
+                d[F.X, i], d[F.Y, i], d[F.PSI, i], table[C.LENGTH, i], table[C.WIDTH, i],
+                table[C.BOW, i],
+            )  # fmt: skip
+            return q.mean(axis=1)
+
+        return self._answers(dist, seg, centres)
 
     def distance(self, geoms: Any, max_distance: float = math.inf) -> np.ndarray:
         """``(n,)`` exact shapely distance [m] from each geometry to the nearest land (NaN beyond
