@@ -164,7 +164,7 @@ def bench_checks(min_time: float) -> None:
         f"{'ships':>6} | {'collision':>10} {'distance':>10} | {'full':>9} {'per ship':>9} "
         f"{'1 core':>9} | {'shapely':>10} {'per ship':>9} | speed-up"
     )
-    grid = world._grid_args()
+    grid = world.kernel_land
     results = {}
     for n in SIZES:
         d0 = ships_near(poly, n, rng)
@@ -196,7 +196,7 @@ def bench_checks(min_time: float) -> None:
             d0: np.ndarray = d0, tb: np.ndarray = tb, index: np.ndarray = index,
             thr: np.ndarray = thr, limit: np.ndarray = limit,
         ) -> None:  # fmt: skip
-            _land.land_check(d0.copy(), tb, index, thr, limit, *grid)
+            _land.land_check(d0.copy(), tb, index, thr, limit, grid)
 
         polys_ref = shapely.polygons(corners())
 

@@ -20,6 +20,7 @@ numba's cache keys on this file only; the kernels here import nothing that is co
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 from numba import njit, prange
@@ -46,6 +47,11 @@ from shiplab._layout import (
 
 # Reference point of each cell, as fractions of its side: off the lattice of pixel maps and round
 # coordinates, so that the segment from it to a query point meets no boundary vertex by accident.
+# The land as the kernels take it, one tuple: (gx, gy, h, cell_start, cell_seg, segs, lb,
+# inside, box, child, span, perm): the grid's origin and cell side [m], its CSR segment lists, the
+# boundary segments, the per-cell lower bound and on-land flag, and the hierarchy (build_bvh).
+Land = tuple[Any, ...]
+
 REF_X = 0.5 + 0.0123456789
 REF_Y = 0.5 - 0.0098765432
 
@@ -164,21 +170,11 @@ def _crosses(
 
 
 @njit(cache=True)
-def _on_land(
-    px: float,
-    py: float,
-    gx: float,
-    gy: float,
-    h: float,
-    nx: int,
-    ny: int,
-    cell_start: np.ndarray,
-    cell_seg: np.ndarray,
-    segs: np.ndarray,
-    inside: np.ndarray,
-) -> bool:
+def _on_land(px: float, py: float, land: Land) -> bool:
     """Whether point p is on land: the side of the cell's reference point, flipped at each
     boundary crossing between it and p (all such crossings are registered in the cell)."""
+    gx, gy, h, cell_start, cell_seg, segs, _, inside = land[:8]
+    nx, ny = inside.shape
     ix = math.floor((px - gx) / h)
     iy = math.floor((py - gy) / h)
     if ix < 0 or iy < 0 or ix >= nx or iy >= ny:
@@ -436,18 +432,7 @@ def _nearest_segment(
 def _hull_to_land(
     q: np.ndarray,
     limit: float,
-    gx: float,
-    gy: float,
-    h: float,
-    cell_start: np.ndarray,
-    cell_seg: np.ndarray,
-    segs: np.ndarray,
-    lb: np.ndarray,
-    inside: np.ndarray,
-    box: np.ndarray,
-    child: np.ndarray,
-    span: np.ndarray,
-    perm: np.ndarray,
+    land: Land,
     todo: np.ndarray,
     tgap: np.ndarray,
 ) -> tuple[float, int]:
@@ -456,6 +441,7 @@ def _hull_to_land(
 
     The grid's lower bound rejects far hulls in one lookup; the hierarchy finds the exact
     nearest segment of the others."""
+    gx, gy, h, _, _, segs, lb, _, box, child, span, perm = land
     nx, ny = lb.shape
     cx = 0.25 * (q[0, 0] + q[1, 0] + q[2, 0] + q[3, 0])
     cy = 0.25 * (q[0, 1] + q[1, 1] + q[2, 1] + q[3, 1])
@@ -472,12 +458,19 @@ def _hull_to_land(
         oy = max(gy - cy, 0.0, cy - (gy + ny * h))
         bound = math.hypot(ox, oy) - rad
     else:
-        if _on_land(cx, cy, gx, gy, h, nx, ny, cell_start, cell_seg, segs, inside):
+        if _on_land(cx, cy, land):
             return 0.0, -1
         bound = lb[ix, iy] - rad
     if bound > limit:
         return math.inf, -1
     return _nearest_segment(q, limit, segs, box, child, span, perm, todo, tgap)
+
+
+@njit(cache=True)
+def _scratch(land: Land) -> tuple[np.ndarray, np.ndarray]:
+    """The traversal stack of one thread: node indices and their gaps (two per tree node)."""
+    m = 2 * land[8].shape[0] + 64
+    return np.empty(m, dtype=np.int64), np.empty(m)
 
 
 # Hulls per chunk of the parallel drivers: each chunk has its own scratch arrays, so that the
@@ -493,59 +486,30 @@ def _hulls_span(
     hi: int,
     out: np.ndarray,
     seg: np.ndarray,
-    gx: float,
-    gy: float,
-    h: float,
-    cell_start: np.ndarray,
-    cell_seg: np.ndarray,
-    segs: np.ndarray,
-    lb: np.ndarray,
-    inside: np.ndarray,
-    box: np.ndarray,
-    child: np.ndarray,
-    span: np.ndarray,
-    perm: np.ndarray,
+    land: Land,
 ) -> None:
     """Distances of hulls ``lo:hi`` into ``out`` and ``seg`` (see :func:`hull_land_distance`)."""
-    todo = np.empty(2 * box.shape[0] + 64, dtype=np.int64)
-    tgap = np.empty(2 * box.shape[0] + 64)
+    todo, tgap = _scratch(land)
     q = np.empty((4, 2))
     for i in range(lo, hi):
         for k in range(4):  # a copy, not a view: no reference counting per hull
             q[k, 0] = corners[i, k, 0]
             q[k, 1] = corners[i, k, 1]
-        out[i], seg[i] = _hull_to_land(
-            q, limit[i], gx, gy, h, cell_start, cell_seg, segs, lb, inside,
-            box, child, span, perm, todo, tgap,
-        )  # fmt: skip
+        out[i], seg[i] = _hull_to_land(q, limit[i], land, todo, tgap)
 
 
 @njit(cache=True)
 def hull_land_distance(
     corners: np.ndarray,
     limit: np.ndarray,
-    gx: float,
-    gy: float,
-    h: float,
-    cell_start: np.ndarray,
-    cell_seg: np.ndarray,
-    segs: np.ndarray,
-    lb: np.ndarray,
-    inside: np.ndarray,
-    box: np.ndarray,
-    child: np.ndarray,
-    span: np.ndarray,
-    perm: np.ndarray,
+    land: Land,
 ) -> tuple[np.ndarray, np.ndarray]:
     """``(n,)`` exact distances [m] from the hulls ``corners`` ``(n, 4, 2)`` to land (inf beyond
     ``limit`` ``(n,)`` [m]) and ``(n,)`` the nearest segment (-1: none, or the hull is on land)."""
     n = corners.shape[0]
     out = np.empty(n)
     seg = np.empty(n, dtype=np.int64)
-    _hulls_span(
-        corners, limit, 0, n, out, seg, gx, gy, h, cell_start, cell_seg, segs, lb, inside,
-        box, child, span, perm,
-    )  # fmt: skip
+    _hulls_span(corners, limit, 0, n, out, seg, land)
     return out, seg
 
 
@@ -553,18 +517,7 @@ def hull_land_distance(
 def hull_land_distance_parallel(
     corners: np.ndarray,
     limit: np.ndarray,
-    gx: float,
-    gy: float,
-    h: float,
-    cell_start: np.ndarray,
-    cell_seg: np.ndarray,
-    segs: np.ndarray,
-    lb: np.ndarray,
-    inside: np.ndarray,
-    box: np.ndarray,
-    child: np.ndarray,
-    span: np.ndarray,
-    perm: np.ndarray,
+    land: Land,
 ) -> tuple[np.ndarray, np.ndarray]:
     """:func:`hull_land_distance` on all cores, chunk by chunk (bit-identical: every hull's
     answer is computed by the same code from the same inputs, whichever thread runs it)."""
@@ -573,10 +526,7 @@ def hull_land_distance_parallel(
     seg = np.empty(n, dtype=np.int64)
     n_chunks = (n + CHUNK - 1) // CHUNK
     for c in prange(n_chunks):
-        _hulls_span(
-            corners, limit, c * CHUNK, min(n, (c + 1) * CHUNK), out, seg, gx, gy, h,
-            cell_start, cell_seg, segs, lb, inside, box, child, span, perm,
-        )  # fmt: skip
+        _hulls_span(corners, limit, c * CHUNK, min(n, (c + 1) * CHUNK), out, seg, land)
     return out, seg
 
 
@@ -624,23 +574,11 @@ def _check_span(
     hi: int,
     out: np.ndarray,
     seg: np.ndarray,
-    gx: float,
-    gy: float,
-    h: float,
-    cell_start: np.ndarray,
-    cell_seg: np.ndarray,
-    segs: np.ndarray,
-    lb: np.ndarray,
-    inside: np.ndarray,
-    box: np.ndarray,
-    child: np.ndarray,
-    span: np.ndarray,
-    perm: np.ndarray,
+    land: Land,
 ) -> None:
     """The land check of entries ``lo:hi`` of ``index`` (see :func:`land_check`)."""
     q = np.empty((4, 2))
-    todo = np.empty(2 * box.shape[0] + 64, dtype=np.int64)
-    tgap = np.empty(2 * box.shape[0] + 64)
+    todo, tgap = _scratch(land)
     for k in range(lo, hi):
         i = index[k]
         thr = threshold[i] if d[STATUS, i] == SAILING else -1.0
@@ -650,10 +588,7 @@ def _check_span(
             seg[k] = -1
             continue
         _corners(d, tb, i, q)
-        dist, sg = _hull_to_land(
-            q, reach, gx, gy, h, cell_start, cell_seg, segs, lb, inside,
-            box, child, span, perm, todo, tgap,
-        )  # fmt: skip
+        dist, sg = _hull_to_land(q, reach, land, todo, tgap)
         if dist <= thr:
             d[STATUS, i] = COLLIDED
             _freeze(d, i)
@@ -671,18 +606,7 @@ def land_check(
     index: np.ndarray,
     threshold: np.ndarray,
     limit: np.ndarray,
-    gx: float,
-    gy: float,
-    h: float,
-    cell_start: np.ndarray,
-    cell_seg: np.ndarray,
-    segs: np.ndarray,
-    lb: np.ndarray,
-    inside: np.ndarray,
-    box: np.ndarray,
-    child: np.ndarray,
-    span: np.ndarray,
-    perm: np.ndarray,
+    land: Land,
 ) -> tuple[np.ndarray, np.ndarray]:
     """The whole land check of the ships ``index`` in one pass over their hulls, from the state.
 
@@ -694,10 +618,7 @@ def land_check(
     m = index.shape[0]
     out = np.empty(m)
     seg = np.empty(m, dtype=np.int64)
-    _check_span(
-        d, tb, index, threshold, limit, 0, m, out, seg, gx, gy, h, cell_start, cell_seg,
-        segs, lb, inside, box, child, span, perm,
-    )  # fmt: skip
+    _check_span(d, tb, index, threshold, limit, 0, m, out, seg, land)
     return out, seg
 
 
@@ -708,18 +629,7 @@ def land_check_parallel(
     index: np.ndarray,
     threshold: np.ndarray,
     limit: np.ndarray,
-    gx: float,
-    gy: float,
-    h: float,
-    cell_start: np.ndarray,
-    cell_seg: np.ndarray,
-    segs: np.ndarray,
-    lb: np.ndarray,
-    inside: np.ndarray,
-    box: np.ndarray,
-    child: np.ndarray,
-    span: np.ndarray,
-    perm: np.ndarray,
+    land: Land,
 ) -> tuple[np.ndarray, np.ndarray]:
     """:func:`land_check` on all cores, chunk by chunk (bit-identical; each ship's column of
     ``d`` is written by one thread only, and ``index`` holds no ship twice)."""
@@ -729,9 +639,8 @@ def land_check_parallel(
     n_chunks = (m + CHUNK - 1) // CHUNK
     for c in prange(n_chunks):
         _check_span(
-            d, tb, index, threshold, limit, c * CHUNK, min(m, (c + 1) * CHUNK), out, seg,
-            gx, gy, h, cell_start, cell_seg, segs, lb, inside, box, child, span, perm,
-        )  # fmt: skip
+            d, tb, index, threshold, limit, c * CHUNK, min(m, (c + 1) * CHUNK), out, seg, land
+        )
     return out, seg
 
 
@@ -800,14 +709,7 @@ def ray_cast(
     oy: np.ndarray,
     angle: np.ndarray,
     max_range: np.ndarray,
-    gx: float,
-    gy: float,
-    h: float,
-    cell_start: np.ndarray,
-    cell_seg: np.ndarray,
-    segs: np.ndarray,
-    nx: int,
-    ny: int,
+    land: Land,
 ) -> tuple[np.ndarray, np.ndarray]:
     """``(n, k)`` distance [m] along each ray to the first land segment (inf: none within range)
     and ``(n, k)`` that segment's index (-1: none).
@@ -815,6 +717,8 @@ def ray_cast(
     Rays start at ``(ox[i], oy[i])`` [m] with direction ``angle[i, j]`` [rad] clockwise from north
     and length ``max_range[i]`` [m]; cells are walked in order along the ray (Amanatides-Woo).
     """
+    gx, gy, h, cell_start, cell_seg, segs, lb = land[:7]
+    nx, ny = lb.shape
     n, k = angle.shape
     out = np.full((n, k), math.inf)
     hit = np.full((n, k), -1, dtype=np.int64)

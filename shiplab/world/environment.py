@@ -104,7 +104,7 @@ class Environment:
             kernel = (
                 _land.land_check_parallel if index.size >= PARALLEL_MIN_HULLS else _land.land_check
             )
-            kernel(d, table, index, self.ship_threshold, no_range, *w._grid_args())
+            kernel(d, table, index, self.ship_threshold, no_range, w.kernel_land)
         if self.any_threshold:
             _land.ship_threshold_collisions(d, table, self.scenario, self.ship_threshold)
 

@@ -273,8 +273,10 @@ class World:
         """True when the world has no land."""
         return len(self.segs) == 0
 
-    def _grid_args(self) -> tuple[Any, ...]:
-        """The arguments of the compiled kernels that describe the land (built once)."""
+    @property
+    def kernel_land(self) -> tuple[Any, ...]:
+        """The land as the compiled kernels of :mod:`shiplab.world._land` take it (one tuple,
+        built once)."""
         return self._kernel_args
 
     def hull_distance(
@@ -304,7 +306,7 @@ class World:
             if n >= PARALLEL_MIN_HULLS
             else _land.hull_land_distance
         )
-        dist, seg = kernel(q, limit, *self._grid_args())
+        dist, seg = kernel(q, limit, self._kernel_args)
         return self._answers(dist, seg, lambda on_land: q[on_land].mean(axis=1))
 
     def _answers(
@@ -346,7 +348,7 @@ class World:
             return np.full(m, np.nan), np.full(m, -1, dtype=np.int64)
         limit = np.broadcast_to(np.asarray(max_distance, dtype=np.float64), (m,)).copy()
         kernel = _land.land_check_parallel if m >= PARALLEL_MIN_HULLS else _land.land_check
-        dist, seg = kernel(d, table, index, threshold, limit, *self._grid_args())
+        dist, seg = kernel(d, table, index, threshold, limit, self._kernel_args)
 
         def centres(on_land: np.ndarray) -> np.ndarray:
             from shiplab.geometry import hull_corners
@@ -392,11 +394,7 @@ class World:
         oy = np.ascontiguousarray(y, dtype=np.float64).reshape(-1)
         ang = np.ascontiguousarray(np.asarray(angle, dtype=np.float64).reshape(ox.size, -1))
         rng = np.broadcast_to(np.asarray(max_range, dtype=np.float64), ox.shape).copy()
-        nx, ny = self.lower_bound.shape
-        out, seg = _land.ray_cast(
-            ox, oy, ang, rng, float(self.origin[0]), float(self.origin[1]), self.cell,
-            self.cell_start, self.cell_seg, self.segs, nx, ny,
-        )  # fmt: skip
+        out, seg = _land.ray_cast(ox, oy, ang, rng, self._kernel_args)
         owner = np.where(seg >= 0, self.seg_owner[np.maximum(seg, 0)], -1)
         return np.where(np.isfinite(out), out, np.nan), owner
 
