@@ -34,12 +34,14 @@ from shiplab._layout import (
     N_MIN,
     N_ORDER,
     N_PER_U,
+    N_RATE,
     N_ROUTE,
     NOMOTO_K,
     NOMOTO_T,
     PSI,
     RUDDER_MAX,
     RUDDER_ORDER,
+    RUDDER_RATE,
     SAILING,
     SCENARIO,
     SPEED_ORDER,
@@ -120,6 +122,89 @@ def speed_control(u: float, order: float, tb: np.ndarray, i: int) -> float:
     """Revolutions command [rev/s] for a speed set-point: steady-state feed-forward plus a P term."""
     n_c = tb[N_PER_U, i] * (order + SPEED_GAIN * (order - u))
     return min(max(n_c, tb[N_MIN, i]), tb[N_MAX, i])
+
+
+# -- what every model's sub-step loop shares ---------------------------------------------------
+# A model's ``advance_ship`` reads ship i with ``load_ship``, runs ``bridge_substep`` then its own
+# forces and RK4 each sub-step, and writes the ship back with ``store_ship``.
+
+
+@njit(cache=True, inline="always")
+def load_ship(d: np.ndarray, i: int) -> tuple[float, ...]:
+    """Ship ``i``'s ``(x, y, psi, u, v, r, delta, n, integral, rudder_order, n_order,
+    heading_order, speed_order)`` from the state array ``d``."""
+    return (
+        d[X, i], d[Y, i], d[PSI, i], d[U, i], d[V, i], d[R, i], d[DELTA, i], d[N, i],
+        d[HEADING_INT, i], d[RUDDER_ORDER, i], d[N_ORDER, i], d[HEADING_ORDER, i],
+        d[SPEED_ORDER, i],
+    )  # fmt: skip
+
+
+@njit(cache=True, inline="always")
+def store_ship(
+    d: np.ndarray,
+    i: int,
+    x: float,
+    y: float,
+    psi: float,
+    u: float,
+    v: float,
+    r: float,
+    delta: float,
+    n: float,
+    integral: float,
+    rudder_order: float,
+    n_order: float,
+) -> None:
+    """Write ship ``i``'s advanced motion, actuators and controller state back into ``d``."""
+    d[X, i] = x
+    d[Y, i] = y
+    d[PSI, i] = psi
+    d[U, i] = u
+    d[V, i] = v
+    d[R, i] = r
+    d[DELTA, i] = delta
+    d[N, i] = n
+    d[HEADING_INT, i] = integral
+    d[RUDDER_ORDER, i] = rudder_order
+    d[N_ORDER, i] = n_order
+
+
+@njit(cache=True, inline="always")
+def bridge_substep(
+    psi: float,
+    r: float,
+    u: float,
+    delta: float,
+    n: float,
+    integral: float,
+    rudder_order: float,
+    n_order: float,
+    heading_order: float,
+    n_command: float,
+    h: float,
+    tb: np.ndarray,
+    i: int,
+) -> tuple[float, float, float, float, float, float, float]:
+    """One sub-step of ``h`` seconds of the bridge and the actuators of ship ``i``.
+
+    The heading set-point (when set) commands the rudder, ``n_command`` [rev/s] (the model's
+    speed controller's answer, NaN: no speed set-point) the engine; the rudder and the
+    revolutions then move toward their orders at their rate limits, within their ranges.
+
+    Returns ``(delta, n, delta_mid, n_mid, integral, rudder_order, n_order)``: the actuators at
+    the end and at the middle of the sub-step (where the forces take them) [rad, rev/s], and
+    the updated controller integral and standing orders.
+    """
+    cmd, integral = heading_control(psi, r, u, heading_order, integral, h, tb, i)
+    if not math.isnan(cmd):
+        rudder_order = cmd
+    if not math.isnan(n_command):
+        n_order = n_command
+    lim = tb[RUDDER_MAX, i]
+    delta1 = min(max(move_toward(delta, rudder_order, tb[RUDDER_RATE, i], h), -lim), lim)
+    n1 = min(max(move_toward(n, n_order, tb[N_RATE, i], h), tb[N_MIN, i]), tb[N_MAX, i])
+    return delta1, n1, 0.5 * (delta + delta1), 0.5 * (n + n1), integral, rudder_order, n_order
 
 
 @njit(cache=True)

@@ -99,34 +99,18 @@ from typing import Any
 import numpy as np
 from numba import njit
 
-from shiplab._kernels import heading_control, move_toward, speed_control
+from shiplab._kernels import bridge_substep, load_ship, speed_control, store_ship
 from shiplab._layout import (
     COEF0,
-    DELTA,
-    HEADING_INT,
-    HEADING_ORDER,
     LENGTH,
     MASS,
     MAX_SUBSTEP,
     N_MAX,
     N_MIN,
-    N_ORDER,
-    N_RATE,
-    PSI,
-    RUDDER_MAX,
-    RUDDER_ORDER,
-    RUDDER_RATE,
     SAILING,
-    SPEED_ORDER,
     STATUS,
     U_MAX,
     U_MIN,
-    N,
-    R,
-    U,
-    V,
-    X,
-    Y,
 )
 from shiplab.units import KNOT
 
@@ -254,32 +238,16 @@ def advance_ship(d: np.ndarray, tb: np.ndarray, i: int, dt: float) -> None:
     """Advance sailing ship ``i`` of the fresh array ``d`` by ``dt`` seconds (in place)."""
     n_sub = max(1, int(math.ceil(dt / tb[MAX_SUBSTEP, i] - 1e-9)))  # noqa: RUF046
     h = dt / n_sub
-    x = d[X, i]
-    y = d[Y, i]
-    psi = d[PSI, i]
-    u = d[U, i]
-    v = d[V, i] if tb[CV, i] != 0.0 else 0.0
-    r = d[R, i]
-    delta = d[DELTA, i]
-    n = d[N, i]
-    integ = d[HEADING_INT, i]
-    rudder_order = d[RUDDER_ORDER, i]
-    n_order = d[N_ORDER, i]
-    heading_order = d[HEADING_ORDER, i]
-    speed_order = d[SPEED_ORDER, i]
-    lim = tb[RUDDER_MAX, i]
+    x, y, psi, u, v, r, delta, n, integ, rudder_order, n_order, heading_order, speed_order = (
+        load_ship(d, i)
+    )
+    if tb[CV, i] == 0.0:
+        v = 0.0
     for _ in range(n_sub):
-        cmd, integ = heading_control(psi, r, u, heading_order, integ, h, tb, i)
-        if not math.isnan(cmd):
-            rudder_order = cmd
-        if not math.isnan(speed_order):
-            n_order = _speed_control(u, speed_order, tb, i)
-        delta0 = delta
-        n0 = n
-        delta = min(max(move_toward(delta, rudder_order, tb[RUDDER_RATE, i], h), -lim), lim)
-        n = min(max(move_toward(n, n_order, tb[N_RATE, i], h), tb[N_MIN, i]), tb[N_MAX, i])
-        dm = 0.5 * (delta0 + delta)  # actuators at the sub-step's midpoint
-        nm = 0.5 * (n0 + n)
+        n_cmd = math.nan if math.isnan(speed_order) else _speed_control(u, speed_order, tb, i)
+        delta, n, dm, nm, integ, rudder_order, n_order = bridge_substep(
+            psi, r, u, delta, n, integ, rudder_order, n_order, heading_order, n_cmd, h, tb, i
+        )
         dp = tb[DP, i]
         thrust0 = tb[KPT, i] * _tau(nm, tb, i) * nm * abs(nm) * dp**4
         slope = tb[CA, i] / (abs(nm) * dp) if nm != 0.0 else 0.0
@@ -324,17 +292,7 @@ def advance_ship(d: np.ndarray, tb: np.ndarray, i: int, dt: float) -> None:
         v += h / 6.0 * (k1[4] + 2.0 * k2[4] + 2.0 * k3[4] + k4[4])
         r += h / 6.0 * (k1[5] + 2.0 * k2[5] + 2.0 * k3[5] + k4[5])
         u = min(max(u, tb[U_MIN, i]), tb[U_MAX, i])
-    d[X, i] = x
-    d[Y, i] = y
-    d[PSI, i] = psi
-    d[U, i] = u
-    d[V, i] = v
-    d[R, i] = r
-    d[DELTA, i] = delta
-    d[N, i] = n
-    d[HEADING_INT, i] = integ
-    d[RUDDER_ORDER, i] = rudder_order
-    d[N_ORDER, i] = n_order
+    store_ship(d, i, x, y, psi, u, v, r, delta, n, integ, rudder_order, n_order)
 
 
 @njit(cache=True)
