@@ -27,7 +27,7 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 CHROMIUM = os.environ.get("CHROMIUM", "/usr/bin/chromium")
-CHROMIUM_ARGS = [
+CHROMIUM_ARGS = [  # ../shared/ecosystem.md; never --disable-software-rasterizer (no WebGL then)
     "--headless",
     "--no-sandbox",
     "--disable-gpu",
@@ -122,6 +122,14 @@ def lab_url(tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
         except subprocess.TimeoutExpired:
             proc.kill()
         log.close()
+
+
+@pytest.fixture(scope="session")
+def chromium() -> tuple[str, list[str]]:
+    """Debian's Chromium and the flags it runs headless with: ``(executable, args)``."""
+    if not Path(CHROMIUM).exists():
+        pytest.fail(f"Chromium not found at {CHROMIUM} (apt-get install chromium)")
+    return CHROMIUM, list(CHROMIUM_ARGS)
 
 
 @pytest.fixture(scope="module")

@@ -24,19 +24,6 @@ import shiplab
 from shiplab.viewer import serve, to_viewer_xyz
 from shiplab.viewer.scene import WATER_RGB
 
-CHROMIUM = os.environ.get("CHROMIUM", "/usr/bin/chromium")
-CHROMIUM_ARGS = [  # ../shared/ecosystem.md; never --disable-software-rasterizer (no WebGL then)
-    "--headless",
-    "--no-sandbox",
-    "--disable-gpu",
-    "--disable-quic",
-    "--no-first-run",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-    "--disable-dev-shm-usage",
-    "--enable-unsafe-swiftshader",
-]
 MIN_CHANGED_FRACTION = 0.001  # of the canvas pixels that differ between the two screenshots
 MIN_SHIP_PIXELS = 100  # ship-coloured pixels in a screenshot (two 235 m tankers: ~ 2 x 500)
 RED_OVER_BLUE = 20  # ship pixels: red - blue above this (lit salmon ~ 224/187; water 219/246)
@@ -90,10 +77,10 @@ def _in_own_thread(fn, timeout: float = 120.0) -> None:
         raise errors[0]
 
 
-def _browse(viewer, traj, artefacts: Path) -> None:
+def _browse(viewer, traj, artefacts: Path, chromium: tuple[str, list[str]]) -> None:
     """Open the viewer in Chromium, drag the slider, check the screenshots."""
     with sync_playwright() as pw:
-        browser = pw.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
+        browser = pw.chromium.launch(executable_path=chromium[0], args=chromium[1])
         try:
             # wide enough that the ships stay clear of the GUI panel on the right
             page = browser.new_page(viewport={"width": 1280, "height": 720})
@@ -160,7 +147,9 @@ def _browse(viewer, traj, artefacts: Path) -> None:
             browser.close()
 
 
-def test_viewer_draws_ships_and_the_time_slider_moves_them(artefacts: Path):
+def test_viewer_draws_ships_and_the_time_slider_moves_them(
+    artefacts: Path, chromium: tuple[str, list[str]]
+):
     sc = (
         shiplab.ScenarioBuilder("browser")
         .ship("north", preset="oil_tanker", position=(0, 0), heading_deg=0, speed_kn=14)
@@ -170,6 +159,6 @@ def test_viewer_draws_ships_and_the_time_slider_moves_them(artefacts: Path):
     traj = shiplab.simulate(sc, steps=300)
     viewer = serve(traj, speed="1x")
     try:
-        _in_own_thread(lambda: _browse(viewer, traj, artefacts))
+        _in_own_thread(lambda: _browse(viewer, traj, artefacts, chromium))
     finally:
         viewer.stop()
