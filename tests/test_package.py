@@ -41,3 +41,17 @@ def test_presets_ship_inside_the_package_as_data_files():
     assert (data / "lifeboat.yaml").is_file()
     card = shiplab.presets.load("oil_tanker").pilot_card
     assert card, "the tanker preset keeps its pilot-card figures beside the ship fields"
+
+
+def test_packaged_encounters_are_the_repository_files():
+    """The environments' installed copy of the four encounters (``shiplab/envs/scenarios``) is
+    byte for byte the repository's ``scenarios/`` files, so the two cannot drift apart."""
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    packaged = sorted((root / "shiplab" / "envs" / "scenarios").glob("*.yaml"))
+    assert [p.name for p in packaged] == [
+        "crossing_left.yaml", "crossing_right.yaml", "head_on.yaml", "overtaking.yaml",
+    ]  # fmt: skip
+    for p in packaged:
+        assert p.read_bytes() == (root / "scenarios" / p.name).read_bytes(), p.name
