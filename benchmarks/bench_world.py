@@ -47,6 +47,7 @@ from shiplab.world.world import PARALLEL_MIN_HULLS, World
 COAST_VERTICES = 10_000
 OFFSHORE_M = 500.0
 THRESHOLD_M = 10.0
+STEP_M = 8.0  # how far each ship moved in the step before the check [m] (swept-area test)
 SIZES = (1, 10, 100, 1000)
 TARGET_FULL_1000_MS = 2.0
 TARGET_MAP_S = 2.0
@@ -172,12 +173,15 @@ def bench_checks(min_time: float) -> None:
         index = np.arange(n, dtype=np.int64)
         thr = np.full(n, THRESHOLD_M)
         limit = np.full(n, OFFSHORE_M)
+        prev = d0.copy()  # the poses a step earlier: 8 m back along the heading (15.5 kn, 1 s)
+        prev[F.X] -= STEP_M * np.cos(d0[F.PSI])
+        prev[F.Y] -= STEP_M * np.sin(d0[F.PSI])
 
         def collide(
             d0: np.ndarray = d0, tb: np.ndarray = tb, index: np.ndarray = index,
-            thr: np.ndarray = thr,
+            thr: np.ndarray = thr, prev: np.ndarray = prev,
         ) -> None:  # fmt: skip
-            world.check(d0.copy(), tb, index, thr)
+            world.check(d0.copy(), tb, index, thr, prev=prev)
 
         def corners(d0: np.ndarray = d0, tb: np.ndarray = tb) -> np.ndarray:
             return hull_corners(d0[F.X], d0[F.Y], d0[F.PSI], tb[C.LENGTH], tb[C.WIDTH], tb[C.BOW])
@@ -187,16 +191,16 @@ def bench_checks(min_time: float) -> None:
 
         def full(
             d0: np.ndarray = d0, tb: np.ndarray = tb, index: np.ndarray = index,
-            thr: np.ndarray = thr,
+            thr: np.ndarray = thr, prev: np.ndarray = prev,
         ) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
             d = d0.copy()
-            return d, world.check(d, tb, index, thr, OFFSHORE_M)[0]
+            return d, world.check(d, tb, index, thr, OFFSHORE_M, prev=prev)[0]
 
         def full_one_core(
             d0: np.ndarray = d0, tb: np.ndarray = tb, index: np.ndarray = index,
-            thr: np.ndarray = thr, limit: np.ndarray = limit,
+            thr: np.ndarray = thr, limit: np.ndarray = limit, prev: np.ndarray = prev,
         ) -> None:  # fmt: skip
-            _land.land_check(d0.copy(), tb, index, thr, limit, grid)
+            _land.land_check(d0.copy(), prev, tb, index, thr, limit, grid)
 
         polys_ref = shapely.polygons(corners())
 
@@ -206,13 +210,24 @@ def bench_checks(min_time: float) -> None:
                 world.tree.query_nearest(hp, max_distance=OFFSHORE_M, return_distance=True)
 
         # the compiled answers are shapely's: distances to 1e-6 m, collisions the same ships
+        # (the end hull, or the convex hull of the old and new corners, within the threshold);
+        # ships stopped by the swept test stand where they first touched, within the threshold
         ref = shapely.distance(polys_ref, poly)
+        old = hull_corners(
+            prev[F.X], prev[F.Y], prev[F.PSI], tb[C.LENGTH], tb[C.WIDTH], tb[C.BOW]
+        )  # fmt: skip
+        swept = shapely.convex_hull(shapely.multipoints(np.concatenate([corners(), old], 1)))
+        ref_hit = (ref <= THRESHOLD_M) | (shapely.distance(swept, poly) <= THRESHOLD_M)
         d_after, got = full()
+        moved = np.any(d_after[[F.X, F.Y]] != d0[[F.X, F.Y]], axis=0)
         ref_in = np.where(ref <= OFFSHORE_M, ref, np.nan)
-        ok = np.array_equal(np.isnan(got), np.isnan(ref_in))
-        ok = ok and bool(np.nanmax(np.abs(got - ref_in), initial=0.0) < 1e-6)
-        ok = ok and np.array_equal(d_after[F.STATUS] == ShipStatus.COLLIDED, ref <= THRESHOLD_M)
-        ok = ok and np.allclose(world.hull_distance(corners(), OFFSHORE_M), got, equal_nan=True)
+        ok = np.array_equal(np.isnan(got[~moved]), np.isnan(ref_in[~moved]))
+        ok = ok and bool(np.nanmax(np.abs(got - ref_in)[~moved], initial=0.0) < 1e-6)
+        ok = ok and bool(np.all(got[moved] <= THRESHOLD_M))
+        ok = ok and np.array_equal(d_after[F.STATUS] == ShipStatus.COLLIDED, ref_hit)
+        ok = ok and np.allclose(
+            world.hull_distance(corners(), OFFSHORE_M)[~moved], got[~moved], equal_nan=True
+        )
         if not ok:
             raise RuntimeError("compiled land checks differ from shapely's")
         tc = best_time(collide, min_time)

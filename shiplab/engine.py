@@ -223,7 +223,7 @@ def step(
         end_step(d, p.table, p.route)
     env = p.world
     if env is not None and getattr(env, "active", False):  # land, threshold (shiplab.world)
-        env.apply(d, p.table)
+        env.apply(d, p.table, state.data)
     return SimState._trusted(d, state.t + h, state.step_index + 1, p)
 
 

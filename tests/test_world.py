@@ -385,9 +385,74 @@ def test_parallel_land_kernels_are_bit_identical_to_serial() -> None:
     assert np.array_equal(a[0], b[0]) and np.array_equal(a[1], b[1])
     index = np.arange(1000, dtype=np.int64)
     thr = np.full(1000, 2.0)
+    prev = d.copy()  # 12 m back along the heading: the swept test runs too
+    prev[F.X] -= 12.0 * np.cos(d[F.PSI])
+    prev[F.Y] -= 12.0 * np.sin(d[F.PSI])
     d1, d2 = d.copy(), d.copy()
-    c = _land.land_check(d1, tb, index, thr, limit, w.kernel_land)
-    e = _land.land_check_parallel(d2, tb, index, thr, limit, w.kernel_land)
+    c = _land.land_check(d1, prev, tb, index, thr, limit, w.kernel_land)
+    e = _land.land_check_parallel(d2, prev, tb, index, thr, limit, w.kernel_land)
     assert np.array_equal(c[0], e[0]) and np.array_equal(c[1], e[1])
     assert np.array_equal(d1, d2, equal_nan=True)
-    assert np.array_equal(c[0], a[0])  # the fused check measures what the distance query does
+    # the fused check measures what the distance query does, but for the ships that it put
+    # back along their path to where they first touched land
+    moved = np.any(d1[[F.X, F.Y, F.PSI]] != d[[F.X, F.Y, F.PSI]], axis=0)
+    assert 0 < moved.sum() < 100
+    assert np.array_equal(c[0][~moved], a[0][~moved])
+    assert np.all(c[0][moved] <= 2.0)  # within the 2 m threshold, where they stopped
+
+
+def test_a_step_cannot_carry_a_hull_over_land() -> None:
+    from shiplab.state import C, F, ShipStatus
+
+    # a 2 m rock at the origin; a 30 m x 6 m hull heading north jumps from 40 m south of it to
+    # 40 m north in one step: neither end pose touches it, the swept area does
+    w = World.from_polygons([[(-1, -1), (-1, 1), (1, 1), (1, -1)]])
+    tb = np.zeros((C.COUNT, 3))
+    tb[C.LENGTH], tb[C.WIDTH], tb[C.BOW] = 30.0, 6.0, 10.0
+    prev = np.zeros((F.COUNT, 3))
+    prev[F.X] = -50.0  # bows 10 m ahead of the pivot: hulls from x = -70 to -40
+    prev[F.Y] = [0.0, 5.0, 5.5]  # hulls 6 m wide: over the rock, 1 m and 1.5 m beside it
+    d = prev.copy()
+    d[F.X] = 60.0  # hulls from x = 40 to 70
+    index = np.arange(3)
+    # one step: the first hull swept over the rock, the second passed 5 - 3 - 1 = 1 m from it
+    got, _ = w.check(d.copy(), tb, index, np.zeros(3), 100.0)
+    # by hand: 40 m from the hulls' sterns to the rock's north face, and 0, 1, 1.5 m aside
+    assert np.allclose(
+        got, [39.0, math.hypot(39.0, 1.0), math.hypot(39.0, 1.5)], rtol=0, atol=EXACT_M
+    )
+    d1 = d.copy()
+    w.check(d1, tb, index, np.zeros(3), prev=prev)
+    assert d1[F.STATUS].tolist() == [ShipStatus.COLLIDED, ShipStatus.SAILING, ShipStatus.SAILING]
+    # within a 1.2 m threshold the second (1 m off) collides too, the third (1.5 m) does not
+    d2 = d.copy()
+    w.check(d2, tb, index, np.full(3, 1.2), prev=prev)
+    assert d2[F.STATUS].tolist() == [ShipStatus.COLLIDED, ShipStatus.COLLIDED, ShipStatus.SAILING]
+    # without the old poses only the end poses count: nobody touched
+    d3 = d.copy()
+    w.check(d3, tb, index, np.full(3, 1.2))
+    assert (d3[F.STATUS] == ShipStatus.SAILING).all()
+
+
+def test_long_steps_do_not_jump_a_pier() -> None:
+    from shiplab.state import C
+
+    # a lifeboat at full speed with 30 s steps covers ~90 m a step, far more than its length,
+    # toward a 1 m wide pier across its track; it must stop at the pier, not pass it
+    sc = (
+        shiplab.ScenarioBuilder("pier")
+        .simulation(dt_s=30.0)
+        .ship("boat", preset="lifeboat", position=(0, 0), heading_deg=0, speed_kn=6)
+        .land([(200, -100), (200, 100), (201, 100), (201, -100)])
+        .build()
+    )
+    traj = shiplab.simulate(sc, steps=12)
+    final = traj.final
+    assert final.status[0] == shiplab.ShipStatus.COLLIDED
+    # it stopped where its bow met the pier's south face (x = 200 m), not beyond the pier
+    bow = float(final.params.table[C.BOW, 0])
+    assert final.x[0] + bow == pytest.approx(200.0, abs=EXACT_M)
+    assert final.psi[0] == 0.0 and final.y[0] == 0.0
+    ev = traj.events
+    assert list(ev["event"]) == ["collided"] and list(ev["land"]) == ["land obstacle #1"]
+    assert traj.to_dataframe()["dist_land"].iloc[-1] == pytest.approx(0.0, abs=EXACT_M)

@@ -139,13 +139,14 @@ def _box_segment(ha: float, hb: float, a0: float, b0: float, a1: float, b1: floa
 
 
 @njit(cache=True)
-def _in_quad(px: float, py: float, q: np.ndarray) -> bool:
-    """Whether point p lies inside (or on) the convex quadrilateral ``q`` ``(4, 2)``."""
+def _in_convex(px: float, py: float, q: np.ndarray) -> bool:
+    """Whether point p lies inside (or on) the convex polygon ``q`` ``(k, 2)`` (either winding)."""
     pos = False
     neg = False
-    for k in range(4):
+    m = q.shape[0]
+    for k in range(m):
         a = q[k]
-        b = q[(k + 1) % 4]
+        b = q[(k + 1) % m]
         c = _cross(a[0], a[1], b[0], b[1], px, py)
         if c > 0.0:
             pos = True
@@ -297,6 +298,17 @@ def _frame_gap(
     return gu * gu + gv * gv
 
 
+@njit(cache=True, inline="always")
+def _centre(q: np.ndarray) -> tuple[float, float]:
+    """Mean [m] of the vertices ``q`` ``(k, 2)``."""
+    sx = 0.0
+    sy = 0.0
+    for k in range(q.shape[0]):
+        sx += q[k, 0]
+        sy += q[k, 1]
+    return sx / q.shape[0], sy / q.shape[0]
+
+
 @njit(cache=True)
 def _nearest_segment(
     q: np.ndarray,
@@ -309,16 +321,17 @@ def _nearest_segment(
     todo: np.ndarray,
     tgap: np.ndarray,
 ) -> tuple[float, int]:
-    """Exact distance [m] from hull ``q`` ``(4, 2)`` to the nearest segment within ``limit``, by
-    branch and bound over the hierarchy (nearer child first); ``(inf, -1)`` when none."""
-    cx = 0.25 * (q[0, 0] + q[1, 0] + q[2, 0] + q[3, 0])
-    cy = 0.25 * (q[0, 1] + q[1, 1] + q[2, 1] + q[3, 1])
+    """Exact distance [m] from the convex polygon ``q`` ``(k, 2)`` (a hull: k = 4) to the nearest
+    segment within ``limit``, by branch and bound over the hierarchy (nearer child first);
+    ``(inf, -1)`` when none."""
+    m = q.shape[0]
+    cx, cy = _centre(q)
     rad = 0.0
     x0 = q[0, 0]
     x1 = q[0, 0]
     y0 = q[0, 1]
     y1 = q[0, 1]
-    for k in range(4):
+    for k in range(m):
         ex = q[k, 0] - cx
         ey = q[k, 1] - cy
         rad = max(rad, ex * ex + ey * ey)
@@ -336,7 +349,8 @@ def _nearest_segment(
     ha = 0.5 * math.hypot(ux, uy)
     hb = 0.5 * math.hypot(vx, vy)
     rect = (
-        ha > 0.0
+        m == 4
+        and ha > 0.0
         and hb > 0.0
         and abs(ux * vx + uy * vy) <= 1e-9 * (ha * hb + 1.0)
         and abs(q[1, 0] - q[2, 0] - ux) + abs(q[1, 1] - q[2, 1] - uy) <= 1e-9 * (ha + hb + 1.0)
@@ -367,7 +381,7 @@ def _nearest_segment(
                 sy0 = segs[sg, 1]
                 sx1 = segs[sg, 2]
                 sy1 = segs[sg, 3]
-                if not rect and gap == 0.0 and _in_quad(sx0, sy0, q):
+                if not rect and gap == 0.0 and _in_convex(sx0, sy0, q):
                     return 0.0, sg  # land inside the hull
                 if rect:
                     a0 = (sx0 - cx) * ux + (sy0 - cy) * uy
@@ -389,8 +403,8 @@ def _nearest_segment(
                     continue
                 elif _point_segment(cx, cy, sx0, sy0, sx1, sy1) - rad >= best:
                     continue
-                for e in range(4):
-                    f = (e + 1) % 4
+                for e in range(m):
+                    f = (e + 1) % m
                     dist = _seg_seg(q[e, 0], q[e, 1], q[f, 0], q[f, 1], sx0, sy0, sx1, sy1)
                     if dist < best:
                         best = dist
@@ -436,17 +450,16 @@ def _hull_to_land(
     todo: np.ndarray,
     tgap: np.ndarray,
 ) -> tuple[float, int]:
-    """Exact distance [m] from the convex hull ``q`` ``(4, 2)`` to land and the nearest segment,
+    """Exact distance [m] from the convex polygon ``q`` ``(k, 2)`` (a hull: k = 4) to land and the nearest segment,
     or ``(inf, -1)`` when the land is farther than ``limit``; ``(0, -1)`` for a hull on land.
 
     The grid's lower bound rejects far hulls in one lookup; the hierarchy finds the exact
     nearest segment of the others."""
     gx, gy, h, _, _, segs, lb, _, box, child, span, perm = land
     nx, ny = lb.shape
-    cx = 0.25 * (q[0, 0] + q[1, 0] + q[2, 0] + q[3, 0])
-    cy = 0.25 * (q[0, 1] + q[1, 1] + q[2, 1] + q[3, 1])
+    cx, cy = _centre(q)
     rad = 0.0
-    for k in range(4):
+    for k in range(q.shape[0]):
         ex = q[k, 0] - cx
         ey = q[k, 1] - cy
         rad = max(rad, ex * ex + ey * ey)
@@ -533,13 +546,18 @@ def hull_land_distance_parallel(
 @njit(cache=True, inline="always")
 def _corners(d: np.ndarray, tb: np.ndarray, i: int, q: np.ndarray) -> None:
     """Hull corners of ship ``i`` into ``q`` ``(4, 2)`` (bow-port, bow-stbd, stern-stbd, stern-port)."""
-    c = math.cos(d[PSI, i])
-    s = math.sin(d[PSI, i])
+    _hull_at(d[X, i], d[Y, i], d[PSI, i], tb, i, q)
+
+
+@njit(cache=True, inline="always")
+def _hull_at(x: float, y: float, psi: float, tb: np.ndarray, i: int, q: np.ndarray) -> None:
+    """Hull corners into ``q`` ``(4, 2)`` of ship ``i`` with its pivot at ``(x, y)`` [m] and
+    heading ``psi`` [rad]."""
+    c = math.cos(psi)
+    s = math.sin(psi)
     bow = tb[BOW, i]
     stern = bow - tb[LENGTH, i]
     hw = 0.5 * tb[WIDTH, i]
-    x = d[X, i]
-    y = d[Y, i]
     q[0, 0] = x + bow * c + hw * s
     q[0, 1] = y + bow * s - hw * c
     q[1, 0] = x + bow * c - hw * s
@@ -548,6 +566,61 @@ def _corners(d: np.ndarray, tb: np.ndarray, i: int, q: np.ndarray) -> None:
     q[2, 1] = y + stern * s + hw * c
     q[3, 0] = x + stern * c + hw * s
     q[3, 1] = y + stern * s - hw * c
+
+
+CONTACT_ITERATIONS = 40  # bisection halvings of the path to the first contact
+
+
+@njit(cache=True)
+def _first_contact(
+    prev: np.ndarray,
+    d: np.ndarray,
+    tb: np.ndarray,
+    i: int,
+    thr: float,
+    move: float,
+    land: Land,
+    todo: np.ndarray,
+    tgap: np.ndarray,
+    q: np.ndarray,
+) -> None:
+    """Put ship ``i`` at the first pose within ``thr`` [m] of land on the straight path (in x, y
+    and heading) from its pose before the step to its pose after it, in place on ``d``.
+
+    Poses along the path are tried at spacings of half the hull's smaller side (so that none
+    steps over what the hull would touch), then the first touching one is bisected down to
+    the moment of contact.  When only the slivers by which the convex hull of the two poses
+    exceeds the swept area reach land, the ship keeps its new pose.
+    """
+    x0 = prev[X, i]
+    y0 = prev[Y, i]
+    p0 = prev[PSI, i]
+    dx = d[X, i] - x0
+    dy = d[Y, i] - y0
+    dp = (d[PSI, i] - p0 + math.pi) % (2.0 * math.pi) - math.pi
+    size = min(tb[LENGTH, i], tb[WIDTH, i])
+    n_try = max(1, math.ceil(2.0 * move / size)) if size > 0.0 else 1
+    lo = 0.0
+    hi = -1.0
+    for k in range(1, n_try + 1):
+        lam = k / n_try
+        _hull_at(x0 + lam * dx, y0 + lam * dy, p0 + lam * dp, tb, i, q)
+        if _hull_to_land(q, thr, land, todo, tgap)[0] <= thr:
+            hi = lam
+            break
+        lo = lam
+    if hi < 0.0:
+        return
+    for _ in range(CONTACT_ITERATIONS):
+        mid = 0.5 * (lo + hi)
+        _hull_at(x0 + mid * dx, y0 + mid * dy, p0 + mid * dp, tb, i, q)
+        if _hull_to_land(q, thr, land, todo, tgap)[0] <= thr:
+            hi = mid
+        else:
+            lo = mid
+    d[X, i] = x0 + hi * dx
+    d[Y, i] = y0 + hi * dy
+    d[PSI, i] = (p0 + hi * dp) % (2.0 * math.pi)
 
 
 @njit(cache=True, inline="always")
@@ -564,8 +637,41 @@ def _freeze(d: np.ndarray, i: int) -> None:
 
 
 @njit(cache=True)
+def _convex_hull(pts: np.ndarray, out: np.ndarray) -> int:
+    """Vertices of the convex hull of ``pts`` ``(k, 2)`` into ``out`` ``(k + 1, 2)``, counter-
+    clockwise without repeats (Andrew's monotone chain; collinear points dropped); their count."""
+    k = pts.shape[0]
+    idx = np.arange(k)
+    for a in range(1, k):  # by x, then y: an insertion sort of the few points
+        b = a
+        while b > 0 and (
+            pts[idx[b - 1], 0] > pts[idx[b], 0]
+            or (pts[idx[b - 1], 0] == pts[idx[b], 0] and pts[idx[b - 1], 1] > pts[idx[b], 1])
+        ):
+            idx[b - 1], idx[b] = idx[b], idx[b - 1]
+            b -= 1
+    m = 0
+    for half in range(2):
+        start = m
+        for a in range(k):
+            j = idx[a] if half == 0 else idx[k - 1 - a]
+            px = pts[j, 0]
+            py = pts[j, 1]
+            while m - start >= 2 and (
+                _cross(out[m - 2, 0], out[m - 2, 1], out[m - 1, 0], out[m - 1, 1], px, py) <= 0.0
+            ):
+                m -= 1
+            out[m, 0] = px
+            out[m, 1] = py
+            m += 1
+        m -= 1  # the last point of each half is the first of the other
+    return max(m, 1)
+
+
+@njit(cache=True)
 def _check_span(
     d: np.ndarray,
+    prev: np.ndarray,
     tb: np.ndarray,
     index: np.ndarray,
     threshold: np.ndarray,
@@ -578,18 +684,41 @@ def _check_span(
 ) -> None:
     """The land check of entries ``lo:hi`` of ``index`` (see :func:`land_check`)."""
     q = np.empty((4, 2))
+    both = np.empty((8, 2))
+    swept = np.empty((9, 2))
     todo, tgap = _scratch(land)
     for k in range(lo, hi):
         i = index[k]
-        thr = threshold[i] if d[STATUS, i] == SAILING else -1.0
+        sailing = d[STATUS, i] == SAILING
+        thr = threshold[i] if sailing else -1.0
         reach = max(limit[k], thr)
         if reach < 0.0:  # a ship out of play, and no distance asked for
             out[k] = math.inf
             seg[k] = -1
             continue
         _corners(d, tb, i, q)
+        move = 0.0  # how far a hull corner moved in the step [m]
+        if sailing:
+            _corners(prev, tb, i, both[4:])
+            for c in range(4):
+                both[c, 0] = q[c, 0]
+                both[c, 1] = q[c, 1]
+                move = max(move, math.hypot(q[c, 0] - both[4 + c, 0], q[c, 1] - both[4 + c, 1]))
+            # the swept area lies within `move` of the new hull: look that much farther
+            reach = max(reach, thr + move * (1.0 + 1e-12))
         dist, sg = _hull_to_land(q, reach, land, todo, tgap)
-        if dist <= thr:
+        hit = dist <= thr
+        if not hit and move > 0.0 and dist <= thr + move * (1.0 + 1e-12):
+            # land near the path: test the area the hull swept (the convex hull of its old and
+            # new corners), so that no step carries a ship over land it would have touched
+            m = _convex_hull(both, swept)
+            dist_swept, _ = _hull_to_land(swept[:m], thr, land, todo, tgap)
+            if dist_swept <= thr:  # it stops where it first touched
+                hit = True
+                _first_contact(prev, d, tb, i, thr, move, land, todo, tgap, both[:4])
+                _corners(d, tb, i, q)
+                dist, sg = _hull_to_land(q, reach, land, todo, tgap)
+        if hit:
             d[STATUS, i] = COLLIDED
             _freeze(d, i)
         if dist > limit[k]:
@@ -602,6 +731,7 @@ def _check_span(
 @njit(cache=True)
 def land_check(
     d: np.ndarray,
+    prev: np.ndarray,
     tb: np.ndarray,
     index: np.ndarray,
     threshold: np.ndarray,
@@ -618,13 +748,14 @@ def land_check(
     m = index.shape[0]
     out = np.empty(m)
     seg = np.empty(m, dtype=np.int64)
-    _check_span(d, tb, index, threshold, limit, 0, m, out, seg, land)
+    _check_span(d, prev, tb, index, threshold, limit, 0, m, out, seg, land)
     return out, seg
 
 
 @njit(cache=True, parallel=True)
 def land_check_parallel(
     d: np.ndarray,
+    prev: np.ndarray,
     tb: np.ndarray,
     index: np.ndarray,
     threshold: np.ndarray,
@@ -639,7 +770,7 @@ def land_check_parallel(
     n_chunks = (m + CHUNK - 1) // CHUNK
     for c in prange(n_chunks):
         _check_span(
-            d, tb, index, threshold, limit, c * CHUNK, min(m, (c + 1) * CHUNK), out, seg, land
+            d, prev, tb, index, threshold, limit, c * CHUNK, min(m, (c + 1) * CHUNK), out, seg, land
         )
     return out, seg
 
@@ -647,7 +778,7 @@ def land_check_parallel(
 @njit(cache=True)
 def rect_distance(q: np.ndarray, p: np.ndarray) -> float:
     """Exact distance [m] between two convex quadrilaterals ``(4, 2)`` (0 when they overlap)."""
-    if _in_quad(q[0, 0], q[0, 1], p) or _in_quad(p[0, 0], p[0, 1], q):
+    if _in_convex(q[0, 0], q[0, 1], p) or _in_convex(p[0, 0], p[0, 1], q):
         return 0.0
     best = math.inf
     for e in range(4):

@@ -98,13 +98,14 @@ class Environment:
         """The world of scenario index ``scenario``."""
         return self.worlds[scenario]
 
-    def apply(self, d: np.ndarray, table: np.ndarray) -> None:
-        """Land and threshold collisions, in place on the step's fresh array ``d``."""
+    def apply(self, d: np.ndarray, table: np.ndarray, prev: np.ndarray) -> None:
+        """Land and threshold collisions, in place on the step's fresh array ``d``; ``prev`` is
+        the state array before the step (for the area each hull swept on its way)."""
         for (w, index), no_range in zip(self.groups, self._no_range, strict=True):
             kernel = (
                 _land.land_check_parallel if index.size >= PARALLEL_MIN_HULLS else _land.land_check
             )
-            kernel(d, table, index, self.ship_threshold, no_range, w.kernel_land)
+            kernel(d, prev, table, index, self.ship_threshold, no_range, w.kernel_land)
         if self.any_threshold:
             _land.ship_threshold_collisions(d, table, self.scenario, self.ship_threshold)
 

@@ -332,6 +332,7 @@ class World:
         index: np.ndarray,
         threshold: np.ndarray,
         max_distance: float | np.ndarray = -1.0,
+        prev: np.ndarray | None = None,
     ) -> tuple[np.ndarray, np.ndarray]:
         """The step's land check of ships ``index``, in one pass over their hulls.
 
@@ -340,6 +341,10 @@ class World:
         ``threshold[i]`` [m] of land (0: on touch), and returns ``(len(index),)`` the exact
         distance [m] from each hull to land up to ``max_distance`` [m] (NaN beyond; the default
         -1 asks for the collisions only) and the index of the nearest land piece (-1: none).
+
+        With ``prev``, the state array before the step, a ship also collides when the area its
+        hull swept during the step (the convex hull of its old and new corners) comes within the
+        threshold of land: no step, however long, carries a ship over a pier or a rock.
         Fleets of ``PARALLEL_MIN_HULLS`` ships or more are checked on all cores.
         """
         index = np.ascontiguousarray(index, dtype=np.int64)
@@ -348,7 +353,8 @@ class World:
             return np.full(m, np.nan), np.full(m, -1, dtype=np.int64)
         limit = np.broadcast_to(np.asarray(max_distance, dtype=np.float64), (m,)).copy()
         kernel = _land.land_check_parallel if m >= PARALLEL_MIN_HULLS else _land.land_check
-        dist, seg = kernel(d, table, index, threshold, limit, self._kernel_args)
+        before = d if prev is None else np.ascontiguousarray(prev, dtype=np.float64)
+        dist, seg = kernel(d, before, table, index, threshold, limit, self._kernel_args)
 
         def centres(on_land: np.ndarray) -> np.ndarray:
             from shiplab.geometry import hull_corners
