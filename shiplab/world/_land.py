@@ -14,6 +14,11 @@ hierarchy over the segments (``build_bvh``) cannot rule out, nearest boxes first
 answers "is this point on land" (parity of the boundary crossings between the point and its cell's
 centre, whose side is stored) and carries the rays of the lidar and camera cell by cell.
 
+The step's land check (``land_check``) also tests the area each sailing hull swept during the
+step: the convex hull of its old and new corners, which lies within the largest corner
+displacement of the new hull, so only ships that near land pay for it.  A ship whose swept area
+touches land is put back along its path to the first touching pose (bisection) and stops there.
+
 numba's cache keys on this file only; the kernels here import nothing that is compiled elsewhere.
 """
 
