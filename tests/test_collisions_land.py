@@ -55,10 +55,12 @@ def test_threshold_distance_to_land() -> None:
             500.0 - (traj.stack[k - 1, 0, 0] + bow)
         )
 
+    # the ship stops where its bow first comes within the threshold of the island (it is put
+    # back along its last step to that point), so the gap is the threshold itself
     gap_at, gap_before = run(50.0)
-    assert gap_at <= 50.0 < gap_before  # first step within 50 m of the island
+    assert gap_at == pytest.approx(50.0, abs=1e-6) and gap_before > 50.0
     gap_at, gap_before = run(0.0)
-    assert gap_at <= 0.0 < gap_before
+    assert gap_at == pytest.approx(0.0, abs=1e-6) and gap_before > 0.0
 
 
 def test_bow_to_bow() -> None:

@@ -372,7 +372,7 @@ def test_land_check_measures_and_marks_collisions_in_one_pass() -> None:
 
 
 def test_parallel_land_kernels_are_bit_identical_to_serial() -> None:
-    from shiplab.state import C, F
+    from shiplab.state import C, F, ShipStatus
     from shiplab.world import _land
 
     w, d, tb = _fleet_near_land(1000, seed=4)
@@ -396,7 +396,7 @@ def test_parallel_land_kernels_are_bit_identical_to_serial() -> None:
     # the fused check measures what the distance query does, but for the ships that it put
     # back along their path to where they first touched land
     moved = np.any(d1[[F.X, F.Y, F.PSI]] != d[[F.X, F.Y, F.PSI]], axis=0)
-    assert 0 < moved.sum() < 100
+    assert moved.sum() > 0 and np.all(d1[F.STATUS, moved] == ShipStatus.COLLIDED)
     assert np.array_equal(c[0][~moved], a[0][~moved])
     assert np.all(c[0][moved] <= 2.0)  # within the 2 m threshold, where they stopped
 

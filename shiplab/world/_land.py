@@ -17,7 +17,8 @@ centre, whose side is stored) and carries the rays of the lidar and camera cell 
 The step's land check (``land_check``) also tests the area each sailing hull swept during the
 step: the convex hull of its old and new corners, which lies within the largest corner
 displacement of the new hull, so only ships that near land pay for it.  A ship whose swept area
-touches land is put back along its path to the first touching pose (bisection) and stops there.
+touches land (or whose new hull does) is put back along its path to the first touching pose
+(bisection) and stops there: at the collision distance from land, not inside it.
 
 numba's cache keys on this file only; the kernels here import nothing that is compiled elsewhere.
 """
@@ -717,12 +718,11 @@ def _check_span(
             # land near the path: test the area the hull swept (the convex hull of its old and
             # new corners), so that no step carries a ship over land it would have touched
             m = _convex_hull(both, swept)
-            dist_swept, _ = _hull_to_land(swept[:m], thr, land, todo, tgap)
-            if dist_swept <= thr:  # it stops where it first touched
-                hit = True
-                _first_contact(prev, d, tb, i, thr, move, land, todo, tgap, both[:4])
-                _corners(d, tb, i, q)
-                dist, sg = _hull_to_land(q, reach, land, todo, tgap)
+            hit = _hull_to_land(swept[:m], thr, land, todo, tgap)[0] <= thr
+        if hit and move > 0.0:  # it stops where it first touched, not inside the land
+            _first_contact(prev, d, tb, i, thr, move, land, todo, tgap, both[:4])
+            _corners(d, tb, i, q)
+            dist, sg = _hull_to_land(q, reach, land, todo, tgap)
         if hit:
             d[STATUS, i] = COLLIDED
             _freeze(d, i)
