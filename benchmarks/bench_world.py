@@ -47,7 +47,7 @@ from shiplab.world.world import PARALLEL_MIN_HULLS, World
 COAST_VERTICES = 10_000
 OFFSHORE_M = 500.0
 THRESHOLD_M = 10.0
-STEP_M = 8.0  # how far each ship moved in the step before the check [m] (swept-area test)
+STEP_M = 8.0  # how far each ship moved in the step before the check [m]: 15.5 kn for 1 s
 SIZES = (1, 10, 100, 1000)
 TARGET_FULL_1000_MS = 2.0
 TARGET_MAP_S = 2.0
@@ -88,6 +88,30 @@ def ships_near(poly: shapely.Polygon, n: int, rng: np.random.Generator) -> np.nd
     d[F.Y] = y
     d[F.PSI] = rng.uniform(0.0, 2.0 * np.pi, n)
     return d
+
+
+def sailing_fleet(
+    poly: shapely.Polygon, n: int, rng: np.random.Generator
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """A fleet as the step sees it: ``(state after the step, table, state before)``, every hull
+    clear of land by more than the threshold before the step (a hull that touched would have
+    stopped already) and moved STEP_M along its heading since (some now hit the coast)."""
+    keep_d, keep_tb = [], []
+    while sum(a.shape[1] for a in keep_d) < n:
+        d = ships_near(poly, 2 * n, rng)
+        tb = table_for(2 * n, rng)
+        d[F.X] -= STEP_M * np.cos(d[F.PSI])  # the poses before the step
+        d[F.Y] -= STEP_M * np.sin(d[F.PSI])
+        q = hull_corners(d[F.X], d[F.Y], d[F.PSI], tb[C.LENGTH], tb[C.WIDTH], tb[C.BOW])
+        clear = shapely.distance(shapely.polygons(q), poly) > THRESHOLD_M
+        keep_d.append(d[:, clear])
+        keep_tb.append(tb[:, clear])
+    prev = np.ascontiguousarray(np.concatenate(keep_d, axis=1)[:, :n])
+    tb = np.ascontiguousarray(np.concatenate(keep_tb, axis=1)[:, :n])
+    d0 = prev.copy()
+    d0[F.X] += STEP_M * np.cos(prev[F.PSI])
+    d0[F.Y] += STEP_M * np.sin(prev[F.PSI])
+    return d0, tb, prev
 
 
 def table_for(n: int, rng: np.random.Generator) -> np.ndarray:
@@ -152,7 +176,8 @@ def bench_checks(min_time: float) -> None:
     print(
         f"\nland checks near a coastline of {len(shapely.get_coordinates(poly)) - 1} vertices "
         f"(World built in {t_build * 1e3:.0f} ms; {len(world.segs)} segments); ships 130..630 m "
-        f"off the coast line, threshold {THRESHOLD_M:g} m, range {OFFSHORE_M:g} m"
+        f"off the coast line, threshold {THRESHOLD_M:g} m, range {OFFSHORE_M:g} m; each hull clear "
+        f"of land before the step and {STEP_M:g} m on since (hits: ships that touch in this step)"
     )
     print(
         "columns: collision = the step's check alone (touch or within the threshold); distance = "
@@ -162,20 +187,16 @@ def bench_checks(min_time: float) -> None:
         "shapely = STRtree.query_nearest ship by ship (the thesis's way, with exact distances)"
     )
     print(
-        f"{'ships':>6} | {'collision':>10} {'distance':>10} | {'full':>9} {'per ship':>9} "
+        f"{'ships':>6} {'hits':>4} | {'collision':>10} {'distance':>10} | {'full':>9} {'per ship':>9} "
         f"{'1 core':>9} | {'shapely':>10} {'per ship':>9} | speed-up"
     )
     grid = world.kernel_land
     results = {}
     for n in SIZES:
-        d0 = ships_near(poly, n, rng)
-        tb = table_for(n, rng)
+        d0, tb, prev = sailing_fleet(poly, n, rng)
         index = np.arange(n, dtype=np.int64)
         thr = np.full(n, THRESHOLD_M)
         limit = np.full(n, OFFSHORE_M)
-        prev = d0.copy()  # the poses a step earlier: 8 m back along the heading (15.5 kn, 1 s)
-        prev[F.X] -= STEP_M * np.cos(d0[F.PSI])
-        prev[F.Y] -= STEP_M * np.sin(d0[F.PSI])
 
         def collide(
             d0: np.ndarray = d0, tb: np.ndarray = tb, index: np.ndarray = index,
@@ -236,8 +257,9 @@ def bench_checks(min_time: float) -> None:
         t1 = best_time(full_one_core, min_time)
         ts = best_time(shapely_full, min_time, repeats=1 if n >= 1000 else 3)
         results[n] = tf
+        hits = int(np.count_nonzero(d_after[F.STATUS] == ShipStatus.COLLIDED))
         print(
-            f"{n:>6} | {tc * 1e3:>8.3f}ms {td * 1e3:>8.3f}ms | {tf * 1e3:>7.3f}ms "
+            f"{n:>6} {hits:>4} | {tc * 1e3:>8.3f}ms {td * 1e3:>8.3f}ms | {tf * 1e3:>7.3f}ms "
             f"{tf / n * 1e6:>7.2f}us {t1 * 1e3:>7.3f}ms | {ts * 1e3:>8.2f}ms {ts / n * 1e6:>7.2f}us"
             f" | {ts / tf:>6.0f}x"
         )

@@ -574,7 +574,7 @@ def _hull_at(x: float, y: float, psi: float, tb: np.ndarray, i: int, q: np.ndarr
     q[3, 1] = y + stern * s - hw * c
 
 
-CONTACT_ITERATIONS = 40  # bisection halvings of the path to the first contact
+CONTACT_TOL_M = 1e-9  # the first contact is found to within this much corner travel [m]
 
 
 @njit(cache=True)
@@ -608,7 +608,10 @@ def _first_contact(
     n_try = max(1, math.ceil(2.0 * move / size)) if size > 0.0 else 1
     lo = 0.0
     hi = -1.0
-    for k in range(1, n_try + 1):
+    _hull_at(x0, y0, p0, tb, i, q)
+    if _hull_to_land(q, thr, land, todo, tgap)[0] <= thr:  # it touched already: it stays
+        hi = 0.0
+    for k in range(1, n_try + 1 if hi < 0.0 else 0):
         lam = k / n_try
         _hull_at(x0 + lam * dx, y0 + lam * dy, p0 + lam * dp, tb, i, q)
         if _hull_to_land(q, thr, land, todo, tgap)[0] <= thr:
@@ -617,7 +620,9 @@ def _first_contact(
         lo = lam
     if hi < 0.0:
         return
-    for _ in range(CONTACT_ITERATIONS):
+    # halve the bracket until the hull's corners move less than CONTACT_TOL_M across it
+    n_half = math.ceil(math.log2(max(move * (hi - lo) / CONTACT_TOL_M, 1.0))) if hi > 0.0 else 0
+    for _ in range(n_half):
         mid = 0.5 * (lo + hi)
         _hull_at(x0 + mid * dx, y0 + mid * dy, p0 + mid * dp, tb, i, q)
         if _hull_to_land(q, thr, land, todo, tgap)[0] <= thr:
