@@ -297,17 +297,39 @@ def _guidance(d: np.ndarray, tb: np.ndarray, route: np.ndarray, i: int) -> float
 @njit(cache=True, inline="always")
 def _hull_axes(d: np.ndarray, tb: np.ndarray, i: int) -> tuple[float, float, float, float]:
     """Centre (x, y) of ship ``i``'s hull rectangle and its heading's cosine and sine."""
-    c = math.cos(d[PSI, i])
-    s = math.sin(d[PSI, i])
+    return _axes_at(d[X, i], d[Y, i], d[PSI, i], tb, i)
+
+
+@njit(cache=True, inline="always")
+def _axes_at(
+    x: float, y: float, psi: float, tb: np.ndarray, i: int
+) -> tuple[float, float, float, float]:
+    """Centre (x, y) of ship ``i``'s hull rectangle with its pivot at ``(x, y)`` and heading
+    ``psi``, and the heading's cosine and sine."""
+    c = math.cos(psi)
+    s = math.sin(psi)
     back = 0.5 * tb[LENGTH, i] - tb[BOW, i]  # centre lies this far behind the reference
-    return d[X, i] - back * c, d[Y, i] - back * s, c, s
+    return x - back * c, y - back * s, c, s
 
 
 @njit(cache=True)
 def hulls_overlap(d: np.ndarray, tb: np.ndarray, i: int, j: int) -> bool:
     """Whether the hull rectangles of ships ``i`` and ``j`` touch (separating-axis test)."""
-    xi, yi, ci, si = _hull_axes(d, tb, i)
-    xj, yj, cj, sj = _hull_axes(d, tb, j)
+    return _rects_overlap(_hull_axes(d, tb, i), _hull_axes(d, tb, j), tb, i, j)
+
+
+@njit(cache=True, inline="always")
+def _rects_overlap(
+    axes_i: tuple[float, float, float, float],
+    axes_j: tuple[float, float, float, float],
+    tb: np.ndarray,
+    i: int,
+    j: int,
+) -> bool:
+    """Separating-axis test of ships ``i`` and ``j``'s hull rectangles at the given axes
+    (:func:`_axes_at`)."""
+    xi, yi, ci, si = axes_i
+    xj, yj, cj, sj = axes_j
     ai = 0.5 * tb[LENGTH, i]
     bi = 0.5 * tb[WIDTH, i]
     aj = 0.5 * tb[LENGTH, j]
@@ -324,9 +346,101 @@ def hulls_overlap(d: np.ndarray, tb: np.ndarray, i: int, j: int) -> bool:
     return True
 
 
+SWEEP_SPACING_M = 0.05  # poses of a pair tried along the step at most this far apart [m]
+CONTACT_TOL_M = 1e-9  # the first contact is found to within this much relative travel [m]
+
+
+@njit(cache=True, inline="always")
+def _pose(prev: np.ndarray, d: np.ndarray, tb: np.ndarray, i: int, lam: float) -> tuple:
+    """Hull axes of ship ``i`` at fraction ``lam`` of the step: pivot and heading on straight
+    lines (the heading the short way round) from its pose in ``prev`` to its pose in ``d``."""
+    x, y, psi = _pose_xy(prev, d, i, lam)
+    return _axes_at(x, y, psi, tb, i)
+
+
+@njit(cache=True, inline="always")
+def _pose_xy(prev: np.ndarray, d: np.ndarray, i: int, lam: float) -> tuple[float, float, float]:
+    """Pivot (x, y) and heading of ship ``i`` at fraction ``lam`` of the step (as :func:`_pose`)."""
+    dp = (d[PSI, i] - prev[PSI, i] + math.pi) % TWO_PI - math.pi
+    return (
+        prev[X, i] + lam * (d[X, i] - prev[X, i]),
+        prev[Y, i] + lam * (d[Y, i] - prev[Y, i]),
+        prev[PSI, i] + lam * dp,
+    )
+
+
+@njit(cache=True, inline="always")
+def _circles_meet(
+    prev: np.ndarray, d: np.ndarray, i: int, j: int, radius: np.ndarray
+) -> tuple[float, float, float]:
+    """``(lo, hi, travel)``: the fractions of the step between which the circles of radius
+    ``radius`` about the pivots of ships ``i`` and ``j`` (which hold their hulls at every pose,
+    the pivots moving on straight lines) overlap (``lo > hi``: never), and how far the pivots
+    move relative to each other in the whole step [m]."""
+    ex = prev[X, j] - prev[X, i]
+    ey = prev[Y, j] - prev[Y, i]
+    fx = (d[X, j] - d[X, i]) - ex
+    fy = (d[Y, j] - d[Y, i]) - ey
+    reach = radius[i] + radius[j]
+    a = fx * fx + fy * fy
+    b = ex * fx + ey * fy
+    c = ex * ex + ey * ey - reach * reach
+    if a == 0.0:
+        return (0.0, 1.0, 0.0) if c <= 0.0 else (1.0, 0.0, 0.0)
+    disc = b * b - a * c
+    if disc < 0.0:
+        return 1.0, 0.0, 0.0
+    root = math.sqrt(disc)
+    return max((-b - root) / a, 0.0), min((-b + root) / a, 1.0), math.sqrt(a)
+
+
 @njit(cache=True)
-def end_step(d: np.ndarray, tb: np.ndarray, route: np.ndarray) -> None:
-    """Wrap headings, advance routes, mark arrivals and hull-to-hull collisions (in place)."""
+def first_contact(
+    prev: np.ndarray, d: np.ndarray, tb: np.ndarray, i: int, j: int, radius: np.ndarray
+) -> float:
+    """The fraction of the step at which the hulls of ships ``i`` and ``j`` first touch as both
+    move from their poses in ``prev`` to those in ``d`` (see :func:`_pose`), or -1 if they never
+    do.
+
+    Only the part of the step in which the circles about the pivots that hold the hulls
+    (radius ``radius``, see :func:`_circles_meet`) overlap is searched: there, poses
+    ``SWEEP_SPACING_M`` of relative travel apart are tried, and the first touching one is
+    bisected down to ``CONTACT_TOL_M``.
+    """
+    lo, hi, pivots = _circles_meet(prev, d, i, j, radius)
+    if lo > hi:
+        return -1.0
+    # relative travel over [lo, hi]: the pivots' and the turning of both hulls about them
+    turn_i = abs((d[PSI, i] - prev[PSI, i] + math.pi) % TWO_PI - math.pi) * radius[i]
+    turn_j = abs((d[PSI, j] - prev[PSI, j] + math.pi) % TWO_PI - math.pi) * radius[j]
+    travel = (pivots + turn_i + turn_j) * (hi - lo)
+    n_try = max(1, math.ceil(travel / SWEEP_SPACING_M))
+    last = -1.0
+    for k in range(n_try + 1):
+        lam = lo + (hi - lo) * k / n_try
+        if _rects_overlap(_pose(prev, d, tb, i, lam), _pose(prev, d, tb, j, lam), tb, i, j):
+            if last < 0.0:
+                return lam
+            n_half = math.ceil(math.log2(max(travel * (lam - last) / CONTACT_TOL_M, 1.0)))
+            top = lam
+            for _ in range(n_half):
+                mid = 0.5 * (last + top)
+                if _rects_overlap(_pose(prev, d, tb, i, mid), _pose(prev, d, tb, j, mid), tb, i, j):
+                    top = mid
+                else:
+                    last = mid
+            return top
+        last = lam
+    return -1.0
+
+
+@njit(cache=True)
+def end_step(d: np.ndarray, tb: np.ndarray, route: np.ndarray, prev: np.ndarray) -> None:
+    """Wrap headings, advance routes, mark arrivals and hull-to-hull collisions (in place).
+
+    ``prev`` is the state array before the step: a pair of hulls that touched at any moment of
+    the step (both moving on straight lines between their poses, see :func:`first_contact`)
+    collides, and both ships are put back to where they first touched."""
     n_ships = d.shape[1]
     for i in range(n_ships):
         d[PSI, i] = d[PSI, i] % TWO_PI
@@ -351,14 +465,18 @@ def end_step(d: np.ndarray, tb: np.ndarray, route: np.ndarray) -> None:
     if n_ships > 1:
         # sweep and prune along x within each scenario: sort by (scenario, x) and test only ships
         # whose circumscribed circles can meet
-        radius = np.empty(n_ships)
+        radius = np.empty(n_ships)  # of the circle about the pivot that holds the hull [m]
         cx = np.empty(n_ships)
+        shift = 0.0  # the farthest a pivot moved along x in the step [m]
         for i in range(n_ships):
-            cx[i] = _hull_axes(d, tb, i)[0]
-            radius[i] = 0.5 * math.hypot(tb[LENGTH, i], tb[WIDTH, i])
+            cx[i] = d[X, i]
+            shift = max(shift, abs(d[X, i] - prev[X, i]))
+            ahead = max(tb[BOW, i], tb[LENGTH, i] - tb[BOW, i])
+            radius[i] = math.hypot(ahead, 0.5 * tb[WIDTH, i])
         order = np.argsort(cx)
         order = order[np.argsort(tb[SCENARIO][order], kind="mergesort")]
-        reach = 2.0 * radius.max()
+        reach = 2.0 * radius.max() + 2.0 * shift
+        contact = np.full(n_ships, 2.0)  # first contact of each ship, as a fraction of the step
         for a in range(n_ships):
             i = order[a]
             for b in range(a + 1, n_ships):
@@ -369,9 +487,23 @@ def end_step(d: np.ndarray, tb: np.ndarray, route: np.ndarray) -> None:
                     continue
                 if d[STATUS, i] == COLLIDED and d[STATUS, j] == COLLIDED:
                     continue
-                if hulls_overlap(d, tb, i, j):
+                if prev[STATUS, i] != SAILING and prev[STATUS, j] != SAILING:
+                    continue  # both had stopped before this step
+                lo, hi, _ = _circles_meet(prev, d, i, j, radius)
+                if lo > hi:  # (inline: most pairs end here, without a call)
+                    continue
+                lam = first_contact(prev, d, tb, i, j, radius)
+                if lam >= 0.0:
                     d[STATUS, i] = COLLIDED
                     d[STATUS, j] = COLLIDED
+                    contact[i] = min(contact[i], lam)
+                    contact[j] = min(contact[j], lam)
+        for i in range(n_ships):
+            if contact[i] <= 1.0 and prev[STATUS, i] == SAILING:  # back to its first contact
+                x, y, psi = _pose_xy(prev, d, i, contact[i])
+                d[X, i] = x
+                d[Y, i] = y
+                d[PSI, i] = psi % TWO_PI
     for i in range(n_ships):
         if d[STATUS, i] != SAILING:
             d[U, i] = 0.0
@@ -388,6 +520,7 @@ __all__ = [
     "DELTA",
     "begin_step",
     "end_step",
+    "first_contact",
     "heading_control",
     "hulls_overlap",
     "move_toward",

@@ -63,5 +63,5 @@ def step_kernel(
     d = data.copy()
     begin_step(d, controls, tb, route)
     advance_compiled(d, tb, dt)
-    end_step(d, tb, route)
+    end_step(d, tb, route, data)
     return d

@@ -220,7 +220,7 @@ def step(
             advance_compiled(d, p.table, h)
         for model, index in slow:
             model.advance(d, p.table, index, h)
-        end_step(d, p.table, p.route)
+        end_step(d, p.table, p.route, state.data)
     env = p.world
     if env is not None and getattr(env, "active", False):  # land, threshold (shiplab.world)
         env.apply(d, p.table, state.data)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 import shapely
@@ -142,3 +144,89 @@ def test_hull_inside_land_collides(heading_deg: float) -> None:
     b = _boat(shiplab.ScenarioBuilder("in"), "a", position=(600, 0), heading_deg=heading_deg)
     s1 = shiplab.step(shiplab.make_state(b.land(ISLAND).build()))
     assert s1.status[0] == ShipStatus.COLLIDED
+
+
+def _pair(a_prev: tuple, a_end: tuple, b_pose: tuple) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(prev, d, table)`` of two 30 m x 6 m hulls (pivot 10 m behind the bow): ship 0 moves
+    from pose ``a_prev`` to ``a_end`` ``(x, y, heading_deg)`` in one step, ship 1 lies still at
+    ``b_pose``; both sailing."""
+    from shiplab.state import C, F
+
+    tb = np.zeros((C.COUNT, 2))
+    tb[C.LENGTH], tb[C.WIDTH], tb[C.BOW] = 30.0, 6.0, 10.0
+    prev = np.zeros((F.COUNT, 2))
+    for k, pose in ((0, a_prev), (1, b_pose)):
+        prev[F.X, k], prev[F.Y, k], prev[F.PSI, k] = pose[0], pose[1], math.radians(pose[2])
+    d = prev.copy()
+    d[F.X, 0], d[F.Y, 0], d[F.PSI, 0] = a_end[0], a_end[1], math.radians(a_end[2])
+    return prev, d, tb
+
+
+def _end_step(prev: np.ndarray, d: np.ndarray, tb: np.ndarray) -> np.ndarray:
+    from shiplab._kernels import end_step
+
+    out = d.copy()
+    end_step(out, tb, np.zeros((2, 1, 2)), prev)
+    return out
+
+
+def test_a_hull_cannot_pass_through_another_in_one_step() -> None:
+    from shiplab.state import F
+
+    # ship 1 heads east: hull x in [-3, 3], y in [-20, 10]. Ship 0 heads east too at x = 4
+    # (hull x in [1, 7]: 2 m into ship 1's) and jumps from y = -45 (hull y in [-65, -35]) to
+    # y = 45 (y in [25, 55]) in one step
+    prev, d, tb = _pair((4.0, -45.0, 90.0), (4.0, 45.0, 90.0), (0.0, 0.0, 90.0))
+    end = _end_step(prev, d, tb)
+    assert end[F.STATUS].tolist() == [ShipStatus.COLLIDED] * 2  # neither end pose overlaps
+    # first contact: ship 0's bow (10 m ahead of its pivot) meets ship 1's stern at y = -20
+    assert end[F.Y, 0] == pytest.approx(-30.0, abs=1e-6)
+    assert end[F.X, 0] == 4.0 and end[F.Y, 1] == 0.0  # the still ship stays where it was
+    assert end[F.U].tolist() == [0.0, 0.0]
+    # the same hulls 0.5 m apart (x in [3.5, 9.5]) pass clear
+    prev, d, tb = _pair((6.5, -45.0, 90.0), (6.5, 45.0, 90.0), (0.0, 0.0, 90.0))
+    assert _end_step(prev, d, tb)[F.STATUS].tolist() == [ShipStatus.SAILING] * 2
+
+
+def test_a_corner_clipped_within_a_step_is_a_collision() -> None:
+    from shiplab.state import F
+
+    # ship 1 heads east: hull x in [-3, 3], y in [-20, 10]. Ship 0 heads north, its bow-
+    # starboard corner at (xA + 10, yA + 3), and moves (+2, -2) m in the step: the corner goes
+    # from (-4, -18.8) to (-2, -20.8), inside ship 1's stern-port corner (-3, -20) while
+    # 0.5 <= t <= 0.6 of the step (0.1 m deep), outside it at both ends
+    prev, d, tb = _pair((-14.0, -21.8, 0.0), (-12.0, -23.8, 0.0), (0.0, 0.0, 90.0))
+    polys = [hull_polygons_of(prev), hull_polygons_of(d)]
+    assert all(not shapely.intersects(p[0], p[1]) for p in polys)  # clear at both ends
+    end = _end_step(prev, d, tb)
+    assert end[F.STATUS].tolist() == [ShipStatus.COLLIDED] * 2
+    # first contact at t = 0.5: x of the corner reaches -3 there (y = -19.8 is inside)
+    assert end[F.X, 0] == pytest.approx(-13.0, abs=1e-6)
+    assert end[F.Y, 0] == pytest.approx(-22.8, abs=1e-6)
+    # 0.3 m further west the corner misses (its path stays outside): no collision
+    prev, d, tb = _pair((-14.3, -21.8, 0.0), (-12.3, -23.8, 0.0), (0.0, 0.0, 90.0))
+    assert _end_step(prev, d, tb)[F.STATUS].tolist() == [ShipStatus.SAILING] * 2
+
+
+def hull_polygons_of(d: np.ndarray) -> np.ndarray:
+    from shiplab.geometry import hull_corners
+    from shiplab.state import F
+
+    q = hull_corners(
+        d[F.X], d[F.Y], d[F.PSI], np.full(2, 30.0), np.full(2, 6.0), np.full(2, 10.0)
+    )  # fmt: skip
+    return shapely.polygons(q)
+
+
+def test_fast_boats_crossing_in_long_steps_collide() -> None:
+    # two lifeboats on crossing courses meet at the origin; with 30 s steps (~90 m a step) both
+    # end poses of the step in which they cross are clear of each other
+    b = shiplab.ScenarioBuilder("cross").simulation(dt_s=30.0)
+    b = _boat(b, "a", position=(-300, 0), heading_deg=0, speed_kn=6)
+    b = _boat(b, "b", position=(0, -300), heading_deg=90, speed_kn=6)
+    traj = shiplab.simulate(b.build(), steps=10)
+    assert traj.final.status.tolist() == [ShipStatus.COLLIDED] * 2
+    polys = hull_polygons(traj.final)
+    assert shapely.distance(polys[0], polys[1]) == pytest.approx(0.0, abs=1e-6)  # touching
+    ev = traj.events
+    assert dict(zip(ev["ship"], ev["with"], strict=True)) == {"a": "b", "b": "a"}

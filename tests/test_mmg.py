@@ -311,7 +311,7 @@ def test_fused_kernel_equals_the_python_advance_path_for_a_fleet() -> None:
         d = manual.copy()
         begin_step(d, ctl, tb, state.params.route)
         model.advance(d, tb, index, 1.0)
-        end_step(d, tb, state.params.route)
+        end_step(d, tb, state.params.route, manual)
         manual = d
     np.testing.assert_array_equal(fused.data, manual)
     # ships are independent: each ship of the fleet moves as it would alone

@@ -131,7 +131,7 @@ def test_nomoto_fused_kernel_equals_the_python_advance_path() -> None:
         d = manual.copy()
         begin_step(d, orders if k == 0 else np.empty((len(orders), 0)), tb, route)
         model.advance(d, tb, np.arange(n), 1.0)
-        end_step(d, tb, route)
+        end_step(d, tb, route, manual)
         manual = d
     np.testing.assert_array_equal(fused.data, manual)
 
