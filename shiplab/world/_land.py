@@ -754,6 +754,8 @@ def land_check(
     hull is within ``threshold[i]`` [m] of land (0: on touch), and returns ``(len(index),)`` the
     exact distance [m] from each hull to land up to ``limit[k]`` [m] (inf beyond; a negative
     limit asks for the collisions only) and ``(len(index),)`` the nearest segment (-1: none).
+    ``prev`` is the state array before the step: the area each hull swept counts too, and a
+    ship that collides is put back to its first contact (pass ``d`` itself for end poses only).
     """
     m = index.shape[0]
     out = np.empty(m)
