@@ -19,6 +19,7 @@ from shiplab._layout import (
     AUTOPILOT,
     BOW,
     COLLIDED,
+    COLLISION_DISTANCE,
     DELTA,
     HEADING_INT,
     HEADING_ORDER,
@@ -359,6 +360,66 @@ def _pose(prev: np.ndarray, d: np.ndarray, tb: np.ndarray, i: int, lam: float) -
 
 
 @njit(cache=True, inline="always")
+def _point_edge(px: float, py: float, ax: float, ay: float, bx: float, by: float) -> float:
+    """Distance [m] from point p to segment ab."""
+    dx = bx - ax
+    dy = by - ay
+    ll = dx * dx + dy * dy
+    t = 0.0 if ll == 0.0 else min(max(((px - ax) * dx + (py - ay) * dy) / ll, 0.0), 1.0)
+    return math.hypot(ax + t * dx - px, ay + t * dy - py)
+
+
+@njit(cache=True)
+def _rect_gap(
+    axes_i: tuple[float, float, float, float],
+    axes_j: tuple[float, float, float, float],
+    tb: np.ndarray,
+    i: int,
+    j: int,
+) -> float:
+    """Distance [m] between the hull rectangles of ships ``i`` and ``j`` at the given axes, for
+    rectangles that do not overlap: two disjoint convex polygons are nearest at a corner of
+    one of them against an edge of the other."""
+    q = np.empty((2, 4, 2))
+    for k in range(2):
+        x, y, c, s = axes_i if k == 0 else axes_j
+        m = i if k == 0 else j
+        a = 0.5 * tb[LENGTH, m]
+        b = 0.5 * tb[WIDTH, m]
+        for v in range(4):
+            sa = 1.0 if v < 2 else -1.0
+            sb = 1.0 if v == 1 or v == 2 else -1.0
+            q[k, v, 0] = x + sa * a * c - sb * b * s
+            q[k, v, 1] = y + sa * a * s + sb * b * c
+    best = math.inf
+    for k in range(2):
+        o = 1 - k
+        for v in range(4):
+            for e in range(4):
+                f = (e + 1) % 4
+                dist = _point_edge(
+                    q[k, v, 0], q[k, v, 1], q[o, e, 0], q[o, e, 1], q[o, f, 0], q[o, f, 1]
+                )
+                best = min(best, dist)
+    return best
+
+
+@njit(cache=True, inline="always")
+def _rects_within(
+    axes_i: tuple[float, float, float, float],
+    axes_j: tuple[float, float, float, float],
+    tb: np.ndarray,
+    i: int,
+    j: int,
+    gap: float,
+) -> bool:
+    """Whether the hull rectangles touch or come within ``gap`` [m] of each other."""
+    if _rects_overlap(axes_i, axes_j, tb, i, j):
+        return True
+    return gap > 0.0 and _rect_gap(axes_i, axes_j, tb, i, j) <= gap
+
+
+@njit(cache=True, inline="always")
 def _pose_xy(prev: np.ndarray, d: np.ndarray, i: int, lam: float) -> tuple[float, float, float]:
     """Pivot (x, y) and heading of ship ``i`` at fraction ``lam`` of the step (as :func:`_pose`)."""
     dp = (d[PSI, i] - prev[PSI, i] + math.pi) % TWO_PI - math.pi
@@ -371,17 +432,18 @@ def _pose_xy(prev: np.ndarray, d: np.ndarray, i: int, lam: float) -> tuple[float
 
 @njit(cache=True, inline="always")
 def _circles_meet(
-    prev: np.ndarray, d: np.ndarray, i: int, j: int, radius: np.ndarray
+    prev: np.ndarray, d: np.ndarray, i: int, j: int, radius: np.ndarray, gap: float
 ) -> tuple[float, float, float]:
     """``(lo, hi, travel)``: the fractions of the step between which the circles of radius
     ``radius`` about the pivots of ships ``i`` and ``j`` (which hold their hulls at every pose,
     the pivots moving on straight lines) overlap (``lo > hi``: never), and how far the pivots
-    move relative to each other in the whole step [m]."""
+    move relative to each other in the whole step [m].  The circles count as meeting within
+    ``gap`` [m] of each other."""
     ex = prev[X, j] - prev[X, i]
     ey = prev[Y, j] - prev[Y, i]
     fx = (d[X, j] - d[X, i]) - ex
     fy = (d[Y, j] - d[Y, i]) - ey
-    reach = radius[i] + radius[j]
+    reach = radius[i] + radius[j] + gap
     a = fx * fx + fy * fy
     b = ex * fx + ey * fy
     c = ex * ex + ey * ey - reach * reach
@@ -396,9 +458,16 @@ def _circles_meet(
 
 @njit(cache=True)
 def first_contact(
-    prev: np.ndarray, d: np.ndarray, tb: np.ndarray, i: int, j: int, radius: np.ndarray
+    prev: np.ndarray,
+    d: np.ndarray,
+    tb: np.ndarray,
+    i: int,
+    j: int,
+    radius: np.ndarray,
+    gap: float,
 ) -> float:
-    """The fraction of the step at which the hulls of ships ``i`` and ``j`` first touch as both
+    """The fraction of the step at which the hulls of ships ``i`` and ``j`` first touch (or come
+    within ``gap`` [m] of each other) as both
     move from their poses in ``prev`` to those in ``d`` (see :func:`_pose`), or -1 if they never
     do.
 
@@ -407,7 +476,7 @@ def first_contact(
     ``SWEEP_SPACING_M`` of relative travel apart are tried, and the first touching one is
     bisected down to ``CONTACT_TOL_M``.
     """
-    lo, hi, pivots = _circles_meet(prev, d, i, j, radius)
+    lo, hi, pivots = _circles_meet(prev, d, i, j, radius, gap)
     if lo > hi:
         return -1.0
     # relative travel over [lo, hi]: the pivots' and the turning of both hulls about them
@@ -418,14 +487,16 @@ def first_contact(
     last = -1.0
     for k in range(n_try + 1):
         lam = lo + (hi - lo) * k / n_try
-        if _rects_overlap(_pose(prev, d, tb, i, lam), _pose(prev, d, tb, j, lam), tb, i, j):
+        if _rects_within(_pose(prev, d, tb, i, lam), _pose(prev, d, tb, j, lam), tb, i, j, gap):
             if last < 0.0:
                 return lam
             n_half = math.ceil(math.log2(max(travel * (lam - last) / CONTACT_TOL_M, 1.0)))
             top = lam
             for _ in range(n_half):
                 mid = 0.5 * (last + top)
-                if _rects_overlap(_pose(prev, d, tb, i, mid), _pose(prev, d, tb, j, mid), tb, i, j):
+                if _rects_within(
+                    _pose(prev, d, tb, i, mid), _pose(prev, d, tb, j, mid), tb, i, j, gap
+                ):
                     top = mid
                 else:
                     last = mid
@@ -438,9 +509,10 @@ def first_contact(
 def end_step(d: np.ndarray, tb: np.ndarray, route: np.ndarray, prev: np.ndarray) -> None:
     """Wrap headings, advance routes, mark arrivals and hull-to-hull collisions (in place).
 
-    ``prev`` is the state array before the step: a pair of hulls that touched at any moment of
-    the step (both moving on straight lines between their poses, see :func:`first_contact`)
-    collides, and both ships are put back to where they first touched."""
+    ``prev`` is the state array before the step: a pair of hulls that touched, or came within
+    their scenario's collision distance (``C.COLLISION_DISTANCE``), at any moment of the step
+    (both moving on straight lines between their poses, see :func:`first_contact`) collides,
+    and both ships are put back to where they first did."""
     n_ships = d.shape[1]
     for i in range(n_ships):
         d[PSI, i] = d[PSI, i] % TWO_PI
@@ -475,7 +547,7 @@ def end_step(d: np.ndarray, tb: np.ndarray, route: np.ndarray, prev: np.ndarray)
             radius[i] = math.hypot(ahead, 0.5 * tb[WIDTH, i])
         order = np.argsort(cx)
         order = order[np.argsort(tb[SCENARIO][order], kind="mergesort")]
-        reach = 2.0 * radius.max() + 2.0 * shift
+        reach = 2.0 * radius.max() + 2.0 * shift + tb[COLLISION_DISTANCE].max()
         contact = np.full(n_ships, 2.0)  # first contact of each ship, as a fraction of the step
         for a in range(n_ships):
             i = order[a]
@@ -489,10 +561,11 @@ def end_step(d: np.ndarray, tb: np.ndarray, route: np.ndarray, prev: np.ndarray)
                     continue
                 if prev[STATUS, i] != SAILING and prev[STATUS, j] != SAILING:
                     continue  # both had stopped before this step
-                lo, hi, _ = _circles_meet(prev, d, i, j, radius)
+                gap = tb[COLLISION_DISTANCE, i]  # the scenario's (i and j share it)
+                lo, hi, _ = _circles_meet(prev, d, i, j, radius, gap)
                 if lo > hi:  # (inline: most pairs end here, without a call)
                     continue
-                lam = first_contact(prev, d, tb, i, j, radius)
+                lam = first_contact(prev, d, tb, i, j, radius, gap)
                 if lam >= 0.0:
                     d[STATUS, i] = COLLIDED
                     d[STATUS, j] = COLLIDED

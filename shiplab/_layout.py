@@ -50,7 +50,8 @@ LOOKAHEAD = 19  # line-of-sight look-ahead distance of the autopilot [m]
 SCENARIO = 20  # scenario index of the ship (float)
 N_ROUTE = 21  # number of valid route points (float); 0 = no destination
 MODEL_KIND = 22  # compiled-model id (see shiplab.models); -1 = a model stepped from Python
-COEF0 = 23  # first row of the model's coefficient block
+COLLISION_DISTANCE = 23  # hulls of the ship's scenario closer than this collide [m] (0: touch)
+COEF0 = 24  # first row of the model's coefficient block
 N_COEF = 48  # rows reserved for model coefficients
 N_COMMON = COEF0 + N_COEF
 
@@ -116,6 +117,7 @@ class C:
     SCENARIO = SCENARIO
     N_ROUTE = N_ROUTE
     MODEL_KIND = MODEL_KIND
+    COLLISION_DISTANCE = COLLISION_DISTANCE
     COEF0 = COEF0
     N_COEF = N_COEF
     COUNT = N_COMMON

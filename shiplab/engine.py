@@ -127,6 +127,7 @@ def make_params(
         col[C.LOOKAHEAD] = 3.0 * length
         col[C.SCENARIO] = k
         col[C.MODEL_KIND] = model.kind
+        col[C.COLLISION_DISTANCE] = float(sc.simulation.collision_distance_m)
         if len(model.coef_names) > C.N_COEF:
             raise ValueError(f"model {model.name!r} has more than {C.N_COEF} coefficients")
         for r, name in enumerate(model.coef_names):
@@ -222,7 +223,7 @@ def step(
             model.advance(d, p.table, index, h)
         end_step(d, p.table, p.route, state.data)
     env = p.world
-    if env is not None and getattr(env, "active", False):  # land, threshold (shiplab.world)
+    if env is not None and getattr(env, "active", False):  # land (shiplab.world)
         env.apply(d, p.table, state.data)
     return SimState._trusted(d, state.t + h, state.step_index + 1, p)
 

@@ -92,8 +92,10 @@ def test_threshold_between_ships() -> None:
         assert shapely.distance(q[0], q[1]) > threshold
         return float(shapely.distance(p[0], p[1]))
 
-    assert first_gap(30.0) <= 30.0
-    assert 0.0 < first_gap(30.0)  # stopped before touching
+    # both boats are put back along their last step to where their hulls first came within
+    # the threshold: the gap is the threshold itself
+    assert first_gap(30.0) == pytest.approx(30.0, abs=1e-6)
+    assert first_gap(5.0) == pytest.approx(5.0, abs=1e-6)
 
 
 def test_ships_passing_clear_do_not_collide_and_land_far_is_ignored() -> None:
@@ -230,3 +232,24 @@ def test_fast_boats_crossing_in_long_steps_collide() -> None:
     assert shapely.distance(polys[0], polys[1]) == pytest.approx(0.0, abs=1e-6)  # touching
     ev = traj.events
     assert dict(zip(ev["ship"], ev["with"], strict=True)) == {"a": "b", "b": "a"}
+
+
+def test_a_near_miss_within_the_threshold_inside_one_step_collides() -> None:
+    from shiplab.state import C, F
+
+    # the corner-clip geometry of the test above moved 0.5 m west: ship 0's hull spans x in
+    # [-34.5 + 2t, -4.5 + 2t], y in [-24.8 - 2t, -18.8 - 2t] at time t of the step, so ship 1's
+    # stern-port corner (-3, -20) is 1.5 - 2t away while t <= 0.6, then hypot(1.5 - 2t,
+    # 2t - 1.2): the gap closes to 0.5 m at t = 0.5 and is smallest, 0.15 sqrt(2) = 0.212 m,
+    # at t = 0.675; it never touches
+    prev, d, tb = _pair((-14.5, -21.8, 0.0), (-12.5, -23.8, 0.0), (0.0, 0.0, 90.0))
+    assert _end_step(prev, d, tb)[F.STATUS].tolist() == [ShipStatus.SAILING] * 2
+    tb[C.COLLISION_DISTANCE] = 0.5  # within 0.5 m counts: both end poses are farther
+    assert all(shapely.distance(*hull_polygons_of(x)) > 0.5 for x in (prev, d))
+    end = _end_step(prev, d, tb)
+    assert end[F.STATUS].tolist() == [ShipStatus.COLLIDED] * 2
+    gap = shapely.distance(*hull_polygons_of(end))
+    assert gap == pytest.approx(0.5, abs=1e-6)  # put back to where the gap first closed to 0.5
+    assert end[F.X, 0] == pytest.approx(-13.5, abs=1e-6)  # at t = 0.5
+    tb[C.COLLISION_DISTANCE] = 0.2  # the path never comes that close (0.212 m)
+    assert _end_step(prev, d, tb)[F.STATUS].tolist() == [ShipStatus.SAILING] * 2

@@ -1,4 +1,4 @@
-"""Compiled geometry of the world: exact hull-to-land distances, ray casts, hull-to-hull distances.
+"""Compiled geometry of the world: exact hull-to-land distances and collisions, ray casts.
 
 The land's boundary is a set of straight segments ``segs`` ``(n_seg, 4)`` [x0, y0, x1, y1] [m],
 registered on a coarse square grid (origin ``(gx, gy)``, cell side ``h`` [m], ``nx`` x ``ny``
@@ -71,8 +71,6 @@ __all__ = [
     "land_check_parallel",
     "ray_cast",
     "ray_hull_cast",
-    "rect_distance",
-    "ship_threshold_collisions",
 ]
 
 
@@ -785,65 +783,6 @@ def land_check_parallel(
             d, prev, tb, index, threshold, limit, c * CHUNK, min(m, (c + 1) * CHUNK), out, seg, land
         )
     return out, seg
-
-
-@njit(cache=True)
-def rect_distance(q: np.ndarray, p: np.ndarray) -> float:
-    """Exact distance [m] between two convex quadrilaterals ``(4, 2)`` (0 when they overlap)."""
-    if _in_convex(q[0, 0], q[0, 1], p) or _in_convex(p[0, 0], p[0, 1], q):
-        return 0.0
-    best = math.inf
-    for e in range(4):
-        f = (e + 1) % 4
-        for g in range(4):
-            k = (g + 1) % 4
-            dist = _seg_seg(q[e, 0], q[e, 1], q[f, 0], q[f, 1], p[g, 0], p[g, 1], p[k, 0], p[k, 1])
-            if dist < best:
-                best = dist
-    return best
-
-
-@njit(cache=True)
-def ship_threshold_collisions(
-    d: np.ndarray, tb: np.ndarray, scenario: np.ndarray, threshold: np.ndarray
-) -> None:
-    """Mark COLLIDED (and stop) pairs of ships of one scenario whose hulls come within the
-    scenario's ``threshold[i]`` [m] of each other; pairs that touch ``end_step`` has marked."""
-    n = d.shape[1]
-    q = np.empty((4, 2))
-    p = np.empty((4, 2))
-    cx = np.empty(n)
-    rad = np.empty(n)
-    for i in range(n):
-        cx[i] = d[X, i]
-        rad[i] = math.hypot(tb[LENGTH, i], 0.5 * tb[WIDTH, i])
-    order = np.argsort(cx)
-    reach = 2.0 * rad.max() + threshold.max()
-    for a in range(n):
-        i = order[a]
-        if threshold[i] <= 0.0:
-            continue
-        for b in range(a + 1, n):
-            j = order[b]
-            if cx[j] - cx[i] > reach:
-                break
-            if scenario[i] != scenario[j]:
-                continue
-            si = d[STATUS, i]
-            sj = d[STATUS, j]
-            if si != SAILING and sj != SAILING:
-                continue
-            if si == 1 or sj == 1:  # an arrived ship is out of play
-                continue
-            if math.hypot(d[X, j] - d[X, i], d[Y, j] - d[Y, i]) > rad[i] + rad[j] + threshold[i]:
-                continue
-            _corners(d, tb, i, q)
-            _corners(d, tb, j, p)
-            if rect_distance(q, p) <= threshold[i]:
-                d[STATUS, i] = COLLIDED
-                d[STATUS, j] = COLLIDED
-                _freeze(d, i)
-                _freeze(d, j)
 
 
 @njit(cache=True)

@@ -44,7 +44,6 @@ class Environment:
     groups: tuple[tuple[World, np.ndarray], ...] = field(init=False, repr=False)
     ship_threshold: np.ndarray = field(init=False, repr=False)
     active: bool = field(init=False)
-    any_threshold: bool = field(init=False, repr=False)
     _no_range: tuple[np.ndarray, ...] = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
@@ -71,8 +70,7 @@ class Environment:
         )
         # the step asks for collisions only: no distance range (-1) for any ship
         set_(self, "_no_range", tuple(np.full(idx.size, -1.0) for _, idx in self.groups))
-        set_(self, "any_threshold", bool(thr.size > 1 and np.any(thr > 0)))
-        set_(self, "active", bool(self.groups) or self.any_threshold)
+        set_(self, "active", bool(self.groups))
         for a in (self.scenario, self.collision_distance, self.land_range, self.ship_threshold):
             a.setflags(write=False)
 
@@ -99,15 +97,14 @@ class Environment:
         return self.worlds[scenario]
 
     def apply(self, d: np.ndarray, table: np.ndarray, prev: np.ndarray) -> None:
-        """Land and threshold collisions, in place on the step's fresh array ``d``; ``prev`` is
-        the state array before the step (for the area each hull swept on its way)."""
+        """Land collisions, in place on the step's fresh array ``d``; ``prev`` is the state array
+        before the step (for the area each hull swept on its way).  Ship-ship collisions, on
+        touch or within the collision distance, are the step kernel's (``end_step``)."""
         for (w, index), no_range in zip(self.groups, self._no_range, strict=True):
             kernel = (
                 _land.land_check_parallel if index.size >= PARALLEL_MIN_HULLS else _land.land_check
             )
             kernel(d, prev, table, index, self.ship_threshold, no_range, w.kernel_land)
-        if self.any_threshold:
-            _land.ship_threshold_collisions(d, table, self.scenario, self.ship_threshold)
 
     def __repr__(self) -> str:
         return f"Environment(worlds={list(self.worlds)}, ships={self.scenario.size})"
