@@ -276,7 +276,6 @@ def _world_subset(world: Any, k: int, idx: np.ndarray) -> Any:
         env,
         worlds=(env.worlds[k],),
         scenario=np.zeros(idx.size, dtype=np.int64),
-        collision_distance=np.asarray(env.collision_distance)[[k]],
         land_range=np.asarray(env.land_range)[[k]],
         seeds=(env.seeds[k],),
         sensors=tuple(env.sensors[i] for i in idx),

@@ -337,41 +337,13 @@ def test_cli_view_serves_prints_the_url_and_stops(tmp_path, capsys, traj):
 
 
 # --- live mode with the scenario's agents; sensor shapes -------------------------------------
-def _head_on(agent: str | None = "colreg") -> shiplab.Scenario:
-    """Two lifeboats head on, 400 m apart at 10 kn each (they collide at about step 38 without
-    an agent); ``a`` has a lidar (500 m) and a camera (30 deg either side, 800 m)."""
-    return (
-        shiplab.ScenarioBuilder("head_on")
-        .ship(
-            "a",
-            preset="lifeboat",
-            position=(0, 0),
-            heading_deg=0,
-            speed_kn=10,
-            destination=(600, 0),
-            autopilot=True,
-            agent=agent,
-            sensors={"lidar": {"range_m": 500.0}, "camera": {"half_angle_deg": 30, "range_m": 800}},
-        )
-        .ship(
-            "b",
-            preset="lifeboat",
-            position=(400, 5),
-            heading_deg=180,
-            speed_kn=10,
-            destination=(-300, 5),
-            autopilot=True,
-        )
-        .simulation(max_steps=300)
-        .build()
-    )
 
 
-def test_live_viewer_steps_the_scenarios_agents_as_simulate():
-    sc = _head_on()
+def test_live_viewer_steps_the_scenarios_agents_as_simulate(head_on):
+    sc = head_on()
     ref = shiplab.simulate(sc, steps=80)
     assert not np.any(ref.stack[:, F.STATUS] == 2.0)  # colreg avoids ...
-    assert len(shiplab.simulate(_head_on(None), steps=80)) < 40  # ... the collision of a plain run
+    assert len(shiplab.simulate(head_on(None), steps=80)) < 40  # ... the collision of a plain run
     with serve(sc) as v:
         v.seek(80.0)
         assert len(v.timeline) == 81
@@ -384,10 +356,10 @@ def test_live_viewer_steps_the_scenarios_agents_as_simulate():
         assert not v.errors
 
 
-def test_sensor_node_has_the_hand_computed_lidar_circle_and_camera_cone(traj):
+def test_sensor_node_has_the_hand_computed_lidar_circle_and_camera_cone(traj, head_on):
     from shiplab.viewer.scene import CONE_ARC_SEGMENTS, LIDAR_SEGMENTS
 
-    sc = _head_on()
+    sc = head_on()
     run = shiplab.simulate(sc, steps=20)
     with serve(run) as v:
         node = v.scene.nodes["sensors"]

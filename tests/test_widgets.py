@@ -453,54 +453,25 @@ def test_analysis_plots_take_and_return_ax(traj: shiplab.Trajectory) -> None:
 
 
 # --- live mode with the scenario's agents (the ships' ``agent:`` fields) ---------------------
-def _head_on(agent_a: str | None = "colreg", agent_b: str | None = None) -> shiplab.Scenario:
-    """Two lifeboats head on, 400 m apart at 10 kn each: without an agent they collide at about
-    step 38; ``a`` has a lidar (500 m) and a camera (30 deg either side, 800 m)."""
-    return (
-        shiplab.ScenarioBuilder("head_on")
-        .ship(
-            "a",
-            preset="lifeboat",
-            position=(0, 0),
-            heading_deg=0,
-            speed_kn=10,
-            destination=(600, 0),
-            autopilot=True,
-            agent=agent_a,
-            sensors={"lidar": {"range_m": 500.0}, "camera": {"half_angle_deg": 30, "range_m": 800}},
-        )
-        .ship(
-            "b",
-            preset="lifeboat",
-            position=(400, 5),
-            heading_deg=180,
-            speed_kn=10,
-            destination=(-300, 5),
-            autopilot=True,
-            agent=agent_b,
-        )
-        .simulation(max_steps=300)
-        .build()
-    )
 
 
 AGENT_STEPS = 80
 
 
 @pytest.fixture(scope="module")
-def colreg_traj() -> shiplab.Trajectory:
-    return shiplab.simulate(_head_on(), steps=AGENT_STEPS)
+def colreg_traj(head_on) -> shiplab.Trajectory:
+    return shiplab.simulate(head_on(), steps=AGENT_STEPS)
 
 
 def test_live_player_steps_the_scenarios_agents_as_simulate(
-    colreg_traj: shiplab.Trajectory,
+    colreg_traj: shiplab.Trajectory, head_on
 ) -> None:
-    p = Player(_head_on())
+    p = Player(head_on())
     p.seek_step(AGENT_STEPS)
     assert p.index == AGENT_STEPS
     assert np.array_equal(p.timeline.frames, colreg_traj.stack, equal_nan=True)
     # the agent mattered: without it the boats collide before step 40
-    plain = shiplab.simulate(_head_on(None), steps=AGENT_STEPS)
+    plain = shiplab.simulate(head_on(None), steps=AGENT_STEPS)
     assert len(plain) < 40 and plain.final.status.tolist() == [2, 2]
     assert not np.any(colreg_traj.stack[:, F.STATUS] == 2.0)
     # the agent's orders are the recorded actions (autopilots alone record none)
@@ -518,7 +489,7 @@ def test_branch_with_the_same_agents_re_steps_bit_identically(
 
 
 def test_branch_with_another_agent_replaces_the_selected_ships_agent_only(
-    colreg_traj: shiplab.Trajectory,
+    colreg_traj: shiplab.Trajectory, head_on
 ) -> None:
     # from step 0, selected ship b gets colreg: ship a keeps its own (colreg) agent
     p = Player(colreg_traj)
@@ -527,7 +498,7 @@ def test_branch_with_another_agent_replaces_the_selected_ships_agent_only(
     p.branch(agent="colreg")
     assert p.timeline.overrides == {1: "colreg"}
     p.seek_step(60)
-    both = shiplab.simulate(_head_on("colreg", "colreg"), steps=60)
+    both = shiplab.simulate(head_on("colreg", "colreg"), steps=60)
     assert np.array_equal(p.timeline.frames, both.stack, equal_nan=True)
     # ship a switched to keep_course at step 20: the history is kept, b still has no agent
     q = Player(colreg_traj)
@@ -539,8 +510,8 @@ def test_branch_with_another_agent_replaces_the_selected_ships_agent_only(
     assert not np.array_equal(q.timeline.frames[60], colreg_traj.stack[60], equal_nan=True)
 
 
-def test_player_sensor_shapes_from_the_scenarios_sensor_settings() -> None:
-    p = Player(_head_on(), width_px=320, height_px=240)
+def test_player_sensor_shapes_from_the_scenarios_sensor_settings(head_on) -> None:
+    p = Player(head_on(), width_px=320, height_px=240)
     st = p.timeline.static
     assert st.lidar_range is not None and st.camera is not None
     assert st.lidar_range[0] == 500.0 and math.isnan(st.lidar_range[1])

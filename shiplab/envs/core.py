@@ -294,7 +294,6 @@ class BatchSim:
         return Environment(
             worlds=tuple(tmpl_worlds[c].worlds[0] for c in cands),
             scenario=self._table[C.SCENARIO].astype(np.int64),
-            collision_distance=np.array([tmpl_worlds[c].collision_distance[0] for c in cands]),
             land_range=np.array([tmpl_worlds[c].land_range[0] for c in cands]),
             seeds=tuple(int(self.scenarios[c].simulation.seed) for c in cands),
             sensors=tuple(sensors),

@@ -137,7 +137,6 @@ class SlotSensing:
         env = Environment(
             worlds=(world_of(tp, 0),),
             scenario=np.zeros(self.m, dtype=np.int64),
-            collision_distance=np.zeros(1),
             land_range=np.full(1, float(sc.simulation.land_range_m)),
             seeds=(int(sc.simulation.seed),),
             sensors=tuple(sensors),

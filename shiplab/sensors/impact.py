@@ -16,6 +16,7 @@ from __future__ import annotations
 import numpy as np
 import shapely
 
+from shiplab._layout import C
 from shiplab.sensors._common import environment, hulls
 from shiplab.state import ShipStatus, SimState
 
@@ -39,7 +40,7 @@ def contacts(state: SimState, slack: float | None = None) -> tuple[tuple[str, ..
     corners = hulls(state)
     polys = shapely.polygons(corners)
     scen = state.params.scenario
-    reach = env.ship_threshold + (TOUCH_M if slack is None else slack)
+    reach = state.params.table[C.COLLISION_DISTANCE] + (TOUCH_M if slack is None else slack)
     out: list[tuple[str, ...]] = []
     for i in range(n):
         names: list[str] = []

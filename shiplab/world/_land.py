@@ -423,7 +423,9 @@ def _nearest_segment(
             gl = max(gl, _frame_gap(box, left, cx, cy, ux, uy, vx, vy, ha, hb))
             gr = max(gr, _frame_gap(box, right, cx, cy, ux, uy, vx, vy, ha, hb))
         best2 = best * best
-        if gl <= gr:  # the nearer child is popped first
+        # the nearer child is popped first; the two branches are written out because the
+        # tuple-swap form of them measured ~5 % slower on the 1 000-ship benchmark
+        if gl <= gr:
             if gr <= limit2 and gr < best2:
                 todo[top] = right
                 tgap[top] = gr

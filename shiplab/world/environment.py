@@ -1,9 +1,9 @@
-"""The static environment of a batch: each scenario's world, collision threshold and sensors.
+"""The static environment of a batch: each scenario's world, land range, seed and sensors.
 
 ``make_state`` builds one :class:`Environment` and puts it in ``ShipParams.world``; ``step``
-reads from it the land each ship can hit and the scenario's collision threshold, and the sensors
-(:mod:`shiplab.sensors`) and records read their settings from it.  Like the state it is built
-once and never changes.
+reads from it the land each ship can hit (the collision distance is the static table's row
+``C.COLLISION_DISTANCE``), and the sensors (:mod:`shiplab.sensors`) and records read their
+settings from it.  Like the state it is built once and never changes.
 """
 
 from __future__ import annotations
@@ -14,6 +14,7 @@ from typing import Any
 
 import numpy as np
 
+from shiplab._layout import C
 from shiplab.scenario.schema import SensorsSpec
 from shiplab.world import _land
 from shiplab.world.world import PARALLEL_MIN_HULLS, World
@@ -28,7 +29,6 @@ class Environment:
     Attributes:
         worlds: the :class:`World` (land) of each scenario, or None for open water.
         scenario: ``(n_ships,)`` scenario index of each ship.
-        collision_distance: ``(n_scenarios,)`` collision threshold [m] (0: on touch).
         land_range: ``(n_scenarios,)`` range of the recorded distance to land [m].
         seeds: ``(n_scenarios,)`` seed of each scenario's random streams.
         sensors: the sensor settings of each ship.
@@ -37,12 +37,10 @@ class Environment:
 
     worlds: tuple[World | None, ...]
     scenario: np.ndarray
-    collision_distance: np.ndarray
     land_range: np.ndarray
     seeds: tuple[int, ...]
     sensors: tuple[SensorsSpec, ...]
     groups: tuple[tuple[World, np.ndarray], ...] = field(init=False, repr=False)
-    ship_threshold: np.ndarray = field(init=False, repr=False)
     active: bool = field(init=False)
     _no_range: tuple[np.ndarray, ...] = field(init=False, repr=False)
 
@@ -50,10 +48,7 @@ class Environment:
         scen = np.asarray(self.scenario, dtype=np.int64)
         set_ = object.__setattr__
         set_(self, "scenario", scen)
-        set_(self, "collision_distance", np.asarray(self.collision_distance, dtype=np.float64))
         set_(self, "land_range", np.asarray(self.land_range, dtype=np.float64))
-        thr = np.ascontiguousarray(self.collision_distance[scen]) if scen.size else np.zeros(0)
-        set_(self, "ship_threshold", thr)
         groups: dict[int, tuple[World, list[int]]] = {}
         for k, w in enumerate(self.worlds):
             if w is None or w.empty:
@@ -71,7 +66,7 @@ class Environment:
         # the step asks for collisions only: no distance range (-1) for any ship
         set_(self, "_no_range", tuple(np.full(idx.size, -1.0) for _, idx in self.groups))
         set_(self, "active", bool(self.groups))
-        for a in (self.scenario, self.collision_distance, self.land_range, self.ship_threshold):
+        for a in (self.scenario, self.land_range):
             a.setflags(write=False)
 
     @classmethod
@@ -80,7 +75,6 @@ class Environment:
         return cls(
             worlds=(world,),
             scenario=np.zeros(n_ships, dtype=np.int64),
-            collision_distance=np.zeros(1),
             land_range=np.full(1, 2000.0),
             seeds=(0,),
             sensors=tuple(SensorsSpec() for _ in range(n_ships)),
@@ -104,7 +98,7 @@ class Environment:
             kernel = (
                 _land.land_check_parallel if index.size >= PARALLEL_MIN_HULLS else _land.land_check
             )
-            kernel(d, prev, table, index, self.ship_threshold, no_range, w.kernel_land)
+            kernel(d, prev, table, index, table[C.COLLISION_DISTANCE], no_range, w.kernel_land)
 
     def __repr__(self) -> str:
         return f"Environment(worlds={list(self.worlds)}, ships={self.scenario.size})"
@@ -141,7 +135,6 @@ def make_environment(
     return Environment(
         worlds=worlds,
         scenario=scenario_of_ship,
-        collision_distance=np.array([s.simulation.collision_distance_m for s in scenarios]),
         land_range=np.array([s.simulation.land_range_m for s in scenarios]),
         seeds=tuple(int(s.simulation.seed) for s in scenarios),
         sensors=tuple(sp.sensors for s in scenarios for sp in s.ships),
