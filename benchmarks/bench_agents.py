@@ -1,6 +1,6 @@
 """COLREG agent on randomised two-ship encounters: success rate and agent-loop speed.
 
-Runs ``N`` seeded two-ship encounters on collision courses (:func:`shiplab.evaluation.
+Runs ``N`` seeded two-ship encounters on collision courses (:func:`shiplab.training.evaluation.
 random_encounters`: any bearing, any course, both ships at random speeds, the target on plain
 autopilot and never giving way) for the lifeboat and the oil tanker, all encounters of one preset
 side by side in one batch, the own ship driven by the rule-based ``colreg`` agent.  An encounter
@@ -23,7 +23,7 @@ import shiplab
 from shiplab.agents import ColregAgent
 from shiplab.agents.loop import AgentLoop
 from shiplab.analysis import ENCOUNTER_NAMES, classify, episode_metrics, relative_bearing
-from shiplab.evaluation import random_encounters
+from shiplab.training.evaluation import random_encounters
 
 
 def run(n: int, preset: str, seed: int = 2026) -> pd.DataFrame:

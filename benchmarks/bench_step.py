@@ -6,13 +6,13 @@ orders (``step(state, None)``, dt = 1 s).  Fleets of up to 100 ships form one sc
 grid spaced ``SPACING_L`` ship lengths apart; larger fleets are several such scenarios side by side
 (10 000 ships = 100 scenarios of 100 ships), so no two ships ever touch.
 
-The baseline (:func:`baseline_step`) implements the same thesis model (``shiplab.models.thesis``)
+The baseline (:func:`baseline_step`) implements the same thesis model (``shiplab.physics.models.thesis``)
 with ``math`` scalars: actuators moved at their rate limits, held at the sub-step's midpoint,
 classical RK4 with the same sub-step count, speed clipped to its limits, heading wrapped to
 [0, 2 pi).  It has no autopilot, no set-point controllers and no arrival or collision checks, which
 only favours it.  ``tests/test_physics.py`` checks that it reproduces ``shiplab.step`` to 1e-9.
 
-The MMG rows (preset ``kvlcc2``, ``shiplab.models.mmg``) use a baseline of the same shape
+The MMG rows (preset ``kvlcc2``, ``shiplab.physics.models.mmg``) use a baseline of the same shape
 (:func:`mmg_baseline_step`): the same RK4 sub-steps in plain Python around the model's force
 function run as Python (``mmg._accel.py_func``); ``tests/test_mmg.py`` checks it against
 ``shiplab.step``.  Issue 3's targets for MMG: one ship >= 50 000 steps/s, 10 000 ships >= 500 000
@@ -36,9 +36,9 @@ from typing import NamedTuple
 import numpy as np
 
 import shiplab
-from shiplab.models import mmg, thesis
+from shiplab.core.state import C, F, ShipStatus, SimState
+from shiplab.physics.models import mmg, thesis
 from shiplab.scenario.schema import Scenario, ShipSpec
-from shiplab.state import C, F, ShipStatus, SimState
 
 SIZES = (1, 10, 100, 1000, 10000)
 SHIPS_PER_SCENARIO = 100

@@ -36,10 +36,10 @@ import numpy as np
 import shapely
 
 import shiplab
-from shiplab.geometry import hull_corners
+from shiplab.core.hull import hull_corners
+from shiplab.core.state import C, F, ShipStatus
 from shiplab.scenario.schema import MapSpec, Scenario, ShipSpec
 from shiplab.sensors import lidar
-from shiplab.state import C, F, ShipStatus
 from shiplab.world import _land
 from shiplab.world.build import build_world
 from shiplab.world.world import PARALLEL_MIN_HULLS, World

@@ -2,6 +2,6 @@
 
 import sys
 
-from shiplab.cli import main
+from shiplab.commands.cli import main
 
 sys.exit(main())

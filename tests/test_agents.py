@@ -12,7 +12,6 @@ import pytest
 
 import shiplab
 from shiplab import agents
-from shiplab._layout import C, F, K
 from shiplab.agents import (
     Action,
     Agent,
@@ -23,7 +22,8 @@ from shiplab.agents import (
     make_agent,
 )
 from shiplab.agents.loop import AgentLoop
-from shiplab.evaluation import standard_scenarios
+from shiplab.core.layout import C, F, K
+from shiplab.training.evaluation import standard_scenarios
 
 HEADING_TOL_DEG = 0.5  # a held heading after the controller has settled
 
@@ -205,8 +205,8 @@ def test_velocity_obstacle_agent_avoids_the_thesis_head_on() -> None:
 def test_non_state_agent_uses_the_env_observation_and_decoder() -> None:
     """An agent without ``observes = "state"`` (a trained model) gets the env's observation
     vector and its discrete action is decoded by the env's action space."""
-    from shiplab.envs.config import EnvConfig
-    from shiplab.envs.observation import obs_size
+    from shiplab.observation.config import EnvConfig
+    from shiplab.observation.vector import obs_size
 
     assert EnvConfig().action == "discrete"
     seen: list[Any] = []

@@ -10,7 +10,7 @@ import pandas as pd
 import pytest
 
 import shiplab
-from shiplab.cli import main
+from shiplab.commands.cli import main
 
 ROOT = Path(__file__).resolve().parents[1]
 SCENARIO_FILES = sorted((ROOT / "scenarios").glob("*.yaml"))

@@ -9,8 +9,8 @@ import pytest
 import shapely
 
 import shiplab
-from shiplab.geometry import hull_polygons
-from shiplab.state import ShipStatus
+from shiplab.core.hull import hull_polygons
+from shiplab.core.state import ShipStatus
 
 EXACT_M = 1e-6
 ISLAND = [(500.0, -100.0), (500.0, 100.0), (700.0, 100.0), (700.0, -100.0)]  # south edge x = 500
@@ -31,7 +31,7 @@ def test_ship_runs_onto_land_and_stops() -> None:
     assert final.status.tolist() == [ShipStatus.COLLIDED]
     assert final.u[0] == 0.0 and final.n[0] == 0.0
     # it collided in the first step whose hull touches the island, not before
-    k = int(np.argmax(traj.stack[:, shiplab.state.F.STATUS, 0] == ShipStatus.COLLIDED))
+    k = int(np.argmax(traj.stack[:, shiplab.core.state.F.STATUS, 0] == ShipStatus.COLLIDED))
     touching = [
         shapely.intersects(hull_polygons(traj[j])[0], shapely.Polygon(ISLAND)) for j in (k - 1, k)
     ]
@@ -51,7 +51,7 @@ def test_threshold_distance_to_land() -> None:
         b = _boat(shiplab.ScenarioBuilder("t"), "a", position=(0, 0), speed_kn=8, heading_deg=0)
         sc = b.land(ISLAND).simulation(collision_distance_m=threshold).build()
         traj = shiplab.simulate(sc, steps=400)
-        k = int(np.argmax(traj.stack[:, shiplab.state.F.STATUS, 0] == ShipStatus.COLLIDED))
+        k = int(np.argmax(traj.stack[:, shiplab.core.state.F.STATUS, 0] == ShipStatus.COLLIDED))
         bow = 16.0 / 3.0
         return float(500.0 - (traj.stack[k, 0, 0] + bow)), float(
             500.0 - (traj.stack[k - 1, 0, 0] + bow)
@@ -86,7 +86,7 @@ def test_threshold_between_ships() -> None:
         b = _boat(b, "a", position=(0, 0), heading_deg=0, speed_kn=8)
         b = _boat(b, "b", position=(400, 0), heading_deg=180, speed_kn=8)
         traj = shiplab.simulate(b.build(), steps=200)
-        k = int(np.argmax(traj.stack[:, shiplab.state.F.STATUS, 0] == ShipStatus.COLLIDED))
+        k = int(np.argmax(traj.stack[:, shiplab.core.state.F.STATUS, 0] == ShipStatus.COLLIDED))
         p = hull_polygons(traj[k])
         q = hull_polygons(traj[k - 1])
         assert shapely.distance(q[0], q[1]) > threshold
@@ -112,7 +112,7 @@ def test_dist_land_records_are_exact() -> None:
     traj = shiplab.simulate(b.build(), steps=200)
     df = traj.to_dataframe()
     polys = shapely.polygons(
-        np.stack([shiplab.geometry.state_hull_corners(s)[0] for s in traj.states])
+        np.stack([shiplab.core.hull.state_hull_corners(s)[0] for s in traj.states])
     )
     ref = shapely.distance(polys, shapely.Polygon(ISLAND))
     ref = np.where(ref <= 300.0, ref, np.nan)
@@ -152,7 +152,7 @@ def _pair(a_prev: tuple, a_end: tuple, b_pose: tuple) -> tuple[np.ndarray, np.nd
     """``(prev, d, table)`` of two 30 m x 6 m hulls (pivot 10 m behind the bow): ship 0 moves
     from pose ``a_prev`` to ``a_end`` ``(x, y, heading_deg)`` in one step, ship 1 lies still at
     ``b_pose``; both sailing."""
-    from shiplab.state import C, F
+    from shiplab.core.state import C, F
 
     tb = np.zeros((C.COUNT, 2))
     tb[C.LENGTH], tb[C.WIDTH], tb[C.BOW] = 30.0, 6.0, 10.0
@@ -165,7 +165,7 @@ def _pair(a_prev: tuple, a_end: tuple, b_pose: tuple) -> tuple[np.ndarray, np.nd
 
 
 def _end_step(prev: np.ndarray, d: np.ndarray, tb: np.ndarray) -> np.ndarray:
-    from shiplab._kernels import end_step
+    from shiplab.physics.stages import end_step
 
     out = d.copy()
     end_step(out, tb, np.zeros((2, 1, 2)), prev)
@@ -173,7 +173,7 @@ def _end_step(prev: np.ndarray, d: np.ndarray, tb: np.ndarray) -> np.ndarray:
 
 
 def test_a_hull_cannot_pass_through_another_in_one_step() -> None:
-    from shiplab.state import F
+    from shiplab.core.state import F
 
     # ship 1 heads east: hull x in [-3, 3], y in [-20, 10]. Ship 0 heads east too at x = 4
     # (hull x in [1, 7]: 2 m into ship 1's) and jumps from y = -45 (hull y in [-65, -35]) to
@@ -191,7 +191,7 @@ def test_a_hull_cannot_pass_through_another_in_one_step() -> None:
 
 
 def test_a_corner_clipped_within_a_step_is_a_collision() -> None:
-    from shiplab.state import F
+    from shiplab.core.state import F
 
     # ship 1 heads east: hull x in [-3, 3], y in [-20, 10]. Ship 0 heads north, its bow-
     # starboard corner at (xA + 10, yA + 3), and moves (+2, -2) m in the step: the corner goes
@@ -211,8 +211,8 @@ def test_a_corner_clipped_within_a_step_is_a_collision() -> None:
 
 
 def hull_polygons_of(d: np.ndarray) -> np.ndarray:
-    from shiplab.geometry import hull_corners
-    from shiplab.state import F
+    from shiplab.core.hull import hull_corners
+    from shiplab.core.state import F
 
     q = hull_corners(
         d[F.X], d[F.Y], d[F.PSI], np.full(2, 30.0), np.full(2, 6.0), np.full(2, 10.0)
@@ -235,7 +235,7 @@ def test_fast_boats_crossing_in_long_steps_collide() -> None:
 
 
 def test_a_near_miss_within_the_threshold_inside_one_step_collides() -> None:
-    from shiplab.state import C, F
+    from shiplab.core.state import C, F
 
     # the corner-clip geometry of the test above moved 0.5 m west: ship 0's hull spans x in
     # [-34.5 + 2t, -4.5 + 2t], y in [-24.8 - 2t, -18.8 - 2t] at time t of the step, so ship 1's

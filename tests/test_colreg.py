@@ -21,7 +21,7 @@ from shiplab.analysis import (
     relative_bearing,
     velocity_over_ground,
 )
-from shiplab.evaluation import random_encounters, standard_scenarios
+from shiplab.training.evaluation import random_encounters, standard_scenarios
 
 CPA_TOL_M = 1e-9  # closed-form CPA against hand arithmetic
 ALTERATION_DEG = 5.0  # a heading change above this counts as an alteration

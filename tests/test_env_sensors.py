@@ -8,9 +8,9 @@ import math
 import numpy as np
 
 import shiplab
+from shiplab.core.hull import state_hull_corners
 from shiplab.envs import ShipEnv, ShipVecEnv
-from shiplab.envs.observation import ais_source, obs_size, observation_names, observe
-from shiplab.geometry import state_hull_corners
+from shiplab.observation.vector import ais_source, obs_size, observation_names, observe
 from shiplab.scenario.schema import SensorsSpec
 
 FLOAT32 = 1e-6  # float32 rounding of a normalised entry

@@ -16,9 +16,9 @@ from stable_baselines3.common.env_checker import check_env as sb3_check_env
 
 import shiplab
 import shiplab.envs
-from shiplab._layout import C, F
+from shiplab.core.layout import C, F
+from shiplab.core.units import KNOT
 from shiplab.envs import REWARD_TERMS, EnvConfig, RandomizeSpec, ShipEnv, observe
-from shiplab.units import KNOT
 
 HEAD_ON = "scenarios/head_on.yaml"
 EXACT = 0.0  # bit-identical: determinism and equalities of the same arithmetic

@@ -9,7 +9,7 @@ import pandas as pd
 import pytest
 
 from shiplab.analysis import RULES, cpa_tcpa
-from shiplab.evaluation import (
+from shiplab.training.evaluation import (
     STANDARD_ENCOUNTERS,
     evaluate,
     plot_evaluation,

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import shiplab
-from shiplab.geometry import hull_polygons, state_hull_corners
+from shiplab.core.hull import hull_polygons, state_hull_corners
 from shiplab.scenario.schema import Scenario, ShipSpec
 
 

@@ -7,7 +7,7 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from shiplab.cli import main
+from shiplab.commands.cli import main
 from shiplab.commands.manoeuvre import TRIALS
 
 FIRST_ROW = {  # a figure each trial's printed table must show

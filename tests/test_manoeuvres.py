@@ -1,4 +1,4 @@
-"""Standard manoeuvre trials (shiplab.manoeuvres)."""
+"""Standard manoeuvre trials (shiplab.analysis.manoeuvres)."""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ import pytest
 
 import shiplab
 from shiplab import ShipSpec, presets
-from shiplab.manoeuvres import (
+from shiplab.analysis.manoeuvres import (
     CrashStopResult,
     TurningCircleResult,
     ZigzagResult,
@@ -26,8 +26,8 @@ from shiplab.manoeuvres import (
     turning_circle,
     zigzag,
 )
+from shiplab.core.units import KNOT
 from shiplab.scenario.schema import Scenario
-from shiplab.units import KNOT
 
 matplotlib.use("Agg")
 

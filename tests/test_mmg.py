@@ -23,11 +23,11 @@ import pytest
 
 import shiplab
 from shiplab import presets
-from shiplab._kernels import begin_step, end_step
-from shiplab.models import get_model, mmg
+from shiplab.core.state import C, F
+from shiplab.core.units import KNOT
+from shiplab.physics.models import get_model, mmg
+from shiplab.physics.stages import begin_step, end_step
 from shiplab.scenario.schema import Scenario, ShipSpec, SimulationSpec
-from shiplab.state import C, F
-from shiplab.units import KNOT
 
 PAPER_ADVANCE_L = 3.31  # Yasukawa & Yoshimura (2015) Table 4, calculated, L7, 35 deg
 PAPER_TACTICAL_L = 3.36
@@ -204,7 +204,7 @@ def test_straight_run_settles_at_the_self_propulsion_speed() -> None:
 def _paper_accelerations(
     u: float, v: float, r: float, delta: float, n: float
 ) -> tuple[float, float, float]:
-    """The paper's equations (module docstring of shiplab.models.mmg), written out afresh."""
+    """The paper's equations (module docstring of shiplab.physics.models.mmg), written out afresh."""
     p = presets.load("kvlcc2_l7").ship
     c = p["model_params"]
     rho, length, d = c["rho_kg_m3"], p["length_m"], c["draught_m"]

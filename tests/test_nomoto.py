@@ -17,13 +17,13 @@ import pytest
 
 import shiplab
 from shiplab import presets
-from shiplab._kernels import begin_step, end_step
-from shiplab.models import get_model
-from shiplab.models.fit import fit_nomoto, simulate_nomoto
+from shiplab.analysis.trajectory import Trajectory
+from shiplab.core.state import C, SimState
+from shiplab.core.units import KNOT
+from shiplab.physics.models import get_model
+from shiplab.physics.models.fit import fit_nomoto, simulate_nomoto
+from shiplab.physics.stages import begin_step, end_step
 from shiplab.scenario.schema import Scenario, ShipSpec, SimulationSpec
-from shiplab.simulate import Trajectory
-from shiplab.state import C, SimState
-from shiplab.units import KNOT
 
 MARINER_K = 0.185  # 1/s, MSS SIMmariner.m
 MARINER_T = 107.3  # s
@@ -110,7 +110,7 @@ def test_steady_turn_rate_is_k_prime_u_delta_over_l() -> None:
 def test_nomoto_port_and_starboard_mirror() -> None:
     stb = _step_run("mariner_nomoto", 20.0, 300.0, 1.0).stack
     port = _step_run("mariner_nomoto", -20.0, 300.0, 1.0).stack
-    from shiplab.state import F
+    from shiplab.core.state import F
 
     np.testing.assert_allclose(port[:, F.X], stb[:, F.X], rtol=REL_TOL_MIRROR)
     np.testing.assert_allclose(port[:, F.Y], -stb[:, F.Y], rtol=REL_TOL_MIRROR, atol=1e-9)

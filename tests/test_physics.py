@@ -26,9 +26,9 @@ from hypothesis import strategies as st
 
 import shiplab
 from shiplab import presets
-from shiplab.models import thesis
+from shiplab.core.state import C, F, ShipStatus
+from shiplab.physics.models import thesis
 from shiplab.scenario.schema import Scenario, ShipSpec, SimulationSpec
-from shiplab.state import C, F, ShipStatus
 
 PRESETS = ("lifeboat", "oil_tanker")
 REL_TOL_STEADY = 1e-9  # steady speed after > 30 surge time constants

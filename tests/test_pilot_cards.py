@@ -1,7 +1,7 @@
 """Pilot cards as data, and the calibrated presets against them (issue 3, items 5 and 6).
 
 The card values are those of the thesis's appendix A (deep water), read from the presets' data
-files; the simulated figures come from the standard trials (shiplab.manoeuvres, midship point).
+files; the simulated figures come from the standard trials (shiplab.analysis.manoeuvres, midship point).
 """
 
 from __future__ import annotations
@@ -12,9 +12,10 @@ import math
 import pandas as pd
 import pytest
 
-from shiplab import calibration, pilot_cards
-from shiplab.calibration import FreeCoefficient
-from shiplab.pilot_cards import PilotCard
+from shiplab.analysis import calibration
+from shiplab.analysis.calibration import FreeCoefficient
+from shiplab.presets import pilot_cards
+from shiplab.presets.pilot_cards import PilotCard
 
 SHIPS = ("oil_tanker", "lifeboat")
 # Issue 3, item 6: every turning-circle figure, the crash stop's time and head reach and the

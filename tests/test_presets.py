@@ -15,8 +15,8 @@ import pytest
 
 import shiplab
 from shiplab import presets
+from shiplab.core.units import CABLE_M, KNOT
 from shiplab.scenario.schema import Scenario, ShipSpec
-from shiplab.units import CABLE_M, KNOT
 
 SHIPS = ("oil_tanker", "lifeboat")
 SHIP_FIELDS = (

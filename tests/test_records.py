@@ -9,9 +9,9 @@ import pandas as pd
 import pytest
 
 import shiplab
-from shiplab.records import load_records
+from shiplab.analysis.records import load_records
+from shiplab.run import simulate
 from shiplab.scenario.schema import OrderSpec, Scenario, ShipSpec, SimulationSpec
-from shiplab.simulate import simulate
 
 REQUIRED = [
     "t",

@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 
 import shiplab
+from shiplab.core.state import C, F, ShipParams, ShipStatus, SimState
 from shiplab.scenario.schema import Scenario, ShipSpec
-from shiplab.state import C, F, ShipParams, ShipStatus, SimState
 
 
 def _state(n_steps: int = 3) -> SimState:

@@ -10,9 +10,9 @@ from shapely.geometry import Polygon
 
 import shiplab
 from shiplab import presets
+from shiplab.core.state import C, F, ShipStatus, SimState
+from shiplab.core.units import KNOT
 from shiplab.scenario.schema import Scenario, ShipSpec, SimulationSpec
-from shiplab.state import C, F, ShipStatus, SimState
-from shiplab.units import KNOT
 
 PRESETS = ("lifeboat", "oil_tanker")
 TWO_PI = 2.0 * math.pi
@@ -401,7 +401,7 @@ def test_speed_set_point_converges(preset, target_kn):
     s = _one(preset, dt=5.0, speed_kn=9)
     target = target_kn * KNOT
     s = shiplab.step(s, shiplab.Controls.from_degrees(speed_kn=target_kn))
-    bd = s.params.table[C.COEF0 + 2, 0]  # drag_coef (shiplab.models.thesis.COEF_NAMES[2])
+    bd = s.params.table[C.COEF0 + 2, 0]  # drag_coef (shiplab.physics.models.thesis.COEF_NAMES[2])
     t_end = 40.0 / (2.0 * bd * target)  # 40 open-loop surge time constants
     while s.t < t_end:
         s = shiplab.step(s, None)
@@ -410,8 +410,8 @@ def test_speed_set_point_converges(preset, target_kn):
 
 
 def test_large_fleet_parallel_kernel_is_bit_identical_to_the_serial_one():
-    from shiplab import engine
     from shiplab.scenario.schema import Scenario, ShipSpec
+    from shiplab.sim import engine
 
     ships = tuple(
         ShipSpec(

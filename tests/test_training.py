@@ -11,7 +11,7 @@ import pytest
 import torch
 
 import shiplab
-from shiplab.cli import main
+from shiplab.commands.cli import main
 from shiplab.envs import observe, to_controls
 from shiplab.training import SB3Agent, train
 
@@ -89,7 +89,7 @@ def test_cli_trains_and_the_weights_drive_a_ship_through_the_scenario_file(tmp_p
     model = SB3Agent(weights)
     action, _ = model.predict(observe(s0, 0, model.config), deterministic=True)
     expected = to_controls(action, s0, 0, model.config)
-    assert np.isclose(s1.data[shiplab.state.F.HEADING_ORDER, 0], expected[2], atol=1e-12)
+    assert np.isclose(s1.data[shiplab.core.state.F.HEADING_ORDER, 0], expected[2], atol=1e-12)
     assert not s1.autopilot[0], "the agent, not the autopilot, steers the own ship"
 
 

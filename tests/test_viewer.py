@@ -19,10 +19,10 @@ import shapely
 import viser.transforms as vtf
 
 import shiplab
-from shiplab._layout import F
-from shiplab.cli import main
-from shiplab.geometry import state_hull_corners
-from shiplab.simulate import Trajectory
+from shiplab.analysis.trajectory import Trajectory
+from shiplab.commands.cli import main
+from shiplab.core.hull import state_hull_corners
+from shiplab.core.layout import F
 from shiplab.viewer import heading_wxyz, serve, to_viewer_xyz
 from shiplab.viewer.meshes import hull_prism
 from shiplab.viewer.scene import GRID_CELL_M, STATUS_RGB

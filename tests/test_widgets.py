@@ -19,9 +19,9 @@ from PIL import Image
 matplotlib.use("Agg")
 
 import shiplab
-from shiplab._layout import F
+from shiplab.core.layout import F
+from shiplab.core.units import KNOT
 from shiplab.plots import cpa, plot_cpa, plot_distances, plot_series, plot_tracks
-from shiplab.units import KNOT
 from shiplab.widgets import Player
 from shiplab.widgets.panel import ship_info
 from shiplab.widgets.timeline import Timeline

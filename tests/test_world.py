@@ -14,10 +14,10 @@ import shapely
 from PIL import Image
 
 import shiplab
-from shiplab.geometry import hull_corners
+from shiplab.core.hull import hull_corners
 from shiplab.scenario import ScenarioError, ScenarioWarning, load_scenario
+from shiplab.sim.environment import world_of
 from shiplab.world.build import build_world, load_geojson
-from shiplab.world.environment import world_of
 from shiplab.world.world import World
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -329,7 +329,7 @@ def test_zero_area_obstacle_is_accepted() -> None:
 def _fleet_near_land(n: int, seed: int = 3) -> tuple[World, np.ndarray, np.ndarray]:
     """An archipelago world and ``(F.COUNT, n)`` / ``(C.COUNT, n)`` arrays of hulls on, near and
     far from its land, lifeboats and tankers, all sailing."""
-    from shiplab.state import C, F
+    from shiplab.core.state import C, F
     from shiplab.world.raster import land_mask, make_archipelago_image, mask_to_polygons
 
     polys = mask_to_polygons(land_mask(make_archipelago_image(200, 150, seed=1)), scale=0.25)
@@ -346,7 +346,7 @@ def _fleet_near_land(n: int, seed: int = 3) -> tuple[World, np.ndarray, np.ndarr
 
 
 def test_land_check_measures_and_marks_collisions_in_one_pass() -> None:
-    from shiplab.state import C, F, ShipStatus
+    from shiplab.core.state import C, F, ShipStatus
 
     w, d, tb = _fleet_near_land(600)
     q = hull_corners(d[F.X], d[F.Y], d[F.PSI], tb[C.LENGTH], tb[C.WIDTH], tb[C.BOW])
@@ -372,7 +372,7 @@ def test_land_check_measures_and_marks_collisions_in_one_pass() -> None:
 
 
 def test_parallel_land_kernels_are_bit_identical_to_serial() -> None:
-    from shiplab.state import C, F, ShipStatus
+    from shiplab.core.state import C, F, ShipStatus
     from shiplab.world import _land
 
     w, d, tb = _fleet_near_land(1000, seed=4)
@@ -402,7 +402,7 @@ def test_parallel_land_kernels_are_bit_identical_to_serial() -> None:
 
 
 def test_a_step_cannot_carry_a_hull_over_land() -> None:
-    from shiplab.state import C, F, ShipStatus
+    from shiplab.core.state import C, F, ShipStatus
 
     # a 2 m rock at the origin; a 30 m x 6 m hull heading north jumps from 40 m south of it to
     # 40 m north in one step: neither end pose touches it, the swept area does
@@ -435,7 +435,7 @@ def test_a_step_cannot_carry_a_hull_over_land() -> None:
 
 
 def test_long_steps_do_not_jump_a_pier() -> None:
-    from shiplab.state import C
+    from shiplab.core.state import C
 
     # a lifeboat at full speed with 30 s steps covers ~90 m a step, far more than its length,
     # toward a 1 m wide pier across its track; it must stop at the pier, not pass it

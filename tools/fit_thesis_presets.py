@@ -1,7 +1,7 @@
 """Calibrate the thesis model of the shipped presets to their pilot cards (thesis appendix A).
 
-Runs :func:`shiplab.calibration.calibrate` on each preset with its card
-(:func:`shiplab.pilot_cards.load`): the card's telegraph table becomes the model's thrust curve,
+Runs :func:`shiplab.analysis.calibration.calibrate` on each preset with its card
+(:func:`shiplab.presets.pilot_cards.load`): the card's telegraph table becomes the model's thrust curve,
 and least squares fits the propeller, rudder and yaw-damping coefficients and the model's
 extensions (speed-proportional yaw damping, turn drag, four-quadrant thrust, astern resistance,
 pivot shift) to the turning circle (advance, transfer, tactical diameter at the midship point),
@@ -30,8 +30,10 @@ from pathlib import Path
 
 import pandas as pd
 
-from shiplab import calibration, pilot_cards, presets
-from shiplab.units import KNOT
+from shiplab import presets
+from shiplab.analysis import calibration
+from shiplab.core.units import KNOT
+from shiplab.presets import pilot_cards
 
 SHIPS = ("oil_tanker", "lifeboat")
 # k_x: KVLCC2's m_x' / m' = 0.022 / 0.218 ~ 0.1 for a full-form tanker (Yasukawa & Yoshimura

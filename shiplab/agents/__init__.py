@@ -28,7 +28,9 @@ from typing import Any
 from shiplab.agents.basic import Autopilot, KeepCourse, RandomAgent
 from shiplab.agents.colreg import ColregAgent, ColregMemory
 from shiplab.agents.protocol import Action, Agent, AgentObservation, agent_name, as_action
+from shiplab.agents.sb3 import SB3Agent
 from shiplab.agents.velocity_obstacle import VelocityObstacleAgent
+from shiplab.core.registry import AGENTS
 
 __all__ = [
     "Action",
@@ -50,8 +52,6 @@ __all__ = [
     "unregister",
 ]
 
-_REGISTRY: dict[str, Callable[..., Any]] = {}
-
 
 def register(name: str, factory: Callable[..., Any]) -> None:
     """Register an agent factory (a class or a function returning an agent) as ``name``.
@@ -59,33 +59,27 @@ def register(name: str, factory: Callable[..., Any]) -> None:
     Raises:
         ValueError: if the name is taken.
     """
-    if name in _REGISTRY:
-        raise ValueError(f"an agent named {name!r} is already registered")
-    _REGISTRY[name] = factory
+    AGENTS.register(name, factory)
 
 
 def unregister(name: str) -> None:
     """Remove a registered agent (for tests and notebooks that register their own)."""
-    _REGISTRY.pop(name, None)
+    AGENTS.unregister(name)
 
 
 def names() -> list[str]:
     """Registered agent names, sorted."""
-    return sorted(_REGISTRY)
+    return AGENTS.names()
 
 
 def is_registered(name: str) -> bool:
     """Whether ``name`` is a registered agent."""
-    return name in _REGISTRY
+    return AGENTS.is_registered(name)
 
 
 def make(name: str, **params: Any) -> Any:
     """A new agent of the registered kind ``name``, built with ``params``."""
-    try:
-        factory = _REGISTRY[name]
-    except KeyError:
-        raise KeyError(f"unknown agent {name!r}; registered: {names()}") from None
-    return factory(**params)
+    return AGENTS.get(name)(**params)
 
 
 def make_agent(
@@ -132,3 +126,4 @@ register("autopilot", Autopilot)
 register("random", RandomAgent)
 register("colreg", ColregAgent)
 register("velocity_obstacle", VelocityObstacleAgent)
+register("sb3", SB3Agent)

@@ -8,8 +8,8 @@ from typing import Any
 
 import numpy as np
 
-from shiplab._layout import C, F
 from shiplab.agents.protocol import Action, AgentObservation
+from shiplab.core.layout import C, F
 
 __all__ = ["Autopilot", "KeepCourse", "RandomAgent"]
 

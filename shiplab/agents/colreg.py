@@ -2,7 +2,7 @@
 when to resume its route.
 
 Each step the agent predicts its own track if it steered for its route point (the closed loop of
-the heading controller, :mod:`shiplab.agents._geometry`) against the other ships' straight tracks.
+the heading controller, :mod:`shiplab.agents.scene`) against the other ships' straight tracks.
 A ship whose predicted distance falls below ``margin * safe distance`` within the horizon is a
 threat; its encounter type is fixed when it first becomes one (Rule 13(d): later bearing changes do
 not change the situation) from the relative bearings (:func:`shiplab.analysis.classify`):
@@ -36,18 +36,18 @@ from typing import Any
 
 import numpy as np
 
-from shiplab._layout import C, F
-from shiplab.agents._geometry import Scene, predict_tracks, route_heading, track_distances
 from shiplab.agents.protocol import Action, AgentObservation
-from shiplab.analysis.colreg import (
+from shiplab.agents.scene import Scene, predict_tracks, route_heading, track_distances
+from shiplab.core.layout import C, F
+from shiplab.core.state import ShipStatus
+from shiplab.rules.colreg import (
     ColregSectors,
     Encounter,
     classify,
     relative_bearing,
     wrap_pi,
 )
-from shiplab.analysis.cpa import cpa_tcpa
-from shiplab.state import ShipStatus
+from shiplab.rules.cpa import cpa_tcpa
 
 __all__ = ["ColregAgent", "ColregMemory"]
 

@@ -4,9 +4,9 @@ One agent object per (name, weights file) drives all its ships; each ship has it
 (the ``state`` of ``predict``).  Built-in agents (``observes = "state"``) receive an
 :class:`~shiplab.agents.protocol.AgentObservation`; other agents (a trained SB3 model) receive
 their own ``agent.observe(state, index)`` where they have one, else the vector of
-``shiplab.envs.observation.observe(state, index)``, and their numeric actions become orders
+``shiplab.observation.vector.observe(state, index)``, and their numeric actions become orders
 through ``agent.to_controls(action, state, index)`` (packed ``(K.COUNT,)``) where they have it,
-else ``shiplab.envs.observation.decode_action(action, state, index)`` (imported only then).
+else ``shiplab.observation.vector.decode_action(action, state, index)`` (imported only then).
 """
 
 from __future__ import annotations
@@ -16,11 +16,11 @@ from typing import Any
 
 import numpy as np
 
-from shiplab._layout import C, K
 from shiplab.agents import make_agent
 from shiplab.agents.protocol import Action, AgentObservation, as_action
+from shiplab.core.layout import C, K
+from shiplab.core.state import ShipStatus, SimState
 from shiplab.scenario.schema import Scenario
-from shiplab.state import ShipStatus, SimState
 
 __all__ = ["AgentLoop"]
 
@@ -105,7 +105,7 @@ class AgentLoop:
                 elif callable(getattr(agent, "observe", None)):
                     obs = agent.observe(state, i)  # e.g. a trained model with its env settings
                 else:
-                    from shiplab.envs.observation import observe
+                    from shiplab.observation.vector import observe
 
                     obs = observe(state, i)
                 raw, memory = agent.predict(
@@ -125,7 +125,7 @@ class AgentLoop:
                         any_order = True
                     continue
                 else:
-                    from shiplab.envs.observation import decode_action
+                    from shiplab.observation.vector import decode_action
 
                     action = as_action(decode_action(raw, state, i))
                 if action is None or action.empty:

@@ -9,7 +9,7 @@ can drive many ships.  Beyond ``predict`` an agent may have (thesis 4.6.2):
 - ``load(path)``: read weights from a file and return the agent to use (itself or a new one;
   SB3's class method ``Model.load(path)`` works through an instance too);
 - ``observes = "state"``: the agent receives an :class:`AgentObservation` (the whole state and its
-  ship's index).  Agents without it receive the vector of ``shiplab.envs.observation.observe``.
+  ship's index).  Agents without it receive the vector of ``shiplab.observation.vector.observe``.
 
 Actions of state-observing agents are an :class:`Action`, a mapping with its field names, or
 ``None`` (no new order).
@@ -21,7 +21,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, fields
 from typing import Any, Protocol, runtime_checkable
 
-from shiplab.state import SimState
+from shiplab.core.state import SimState
 
 __all__ = ["Action", "Agent", "AgentObservation", "agent_name", "as_action"]
 

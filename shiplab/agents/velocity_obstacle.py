@@ -23,11 +23,11 @@ from typing import Any
 
 import numpy as np
 
-from shiplab._layout import F
-from shiplab.agents._geometry import Scene, route_heading
 from shiplab.agents.protocol import Action, AgentObservation
-from shiplab.analysis.colreg import wrap_pi
-from shiplab.state import ShipStatus
+from shiplab.agents.scene import Scene, route_heading
+from shiplab.core.layout import F
+from shiplab.core.state import ShipStatus
+from shiplab.rules.colreg import wrap_pi
 
 __all__ = ["VelocityObstacleAgent"]
 

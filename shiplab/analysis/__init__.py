@@ -10,7 +10,9 @@ Examples:
     'HEAD_ON'
 """
 
-from shiplab.analysis.colreg import (
+from shiplab.analysis.encounters import closest_columns, encounters, pair_arrays, pair_index
+from shiplab.analysis.metrics import RULES, episode_metrics
+from shiplab.rules.colreg import (
     ENCOUNTER_NAMES,
     ColregSectors,
     Encounter,
@@ -18,9 +20,7 @@ from shiplab.analysis.colreg import (
     relative_bearing,
     wrap_pi,
 )
-from shiplab.analysis.cpa import cpa_tcpa, pairwise_cpa, velocity_over_ground
-from shiplab.analysis.encounters import closest_columns, encounters, pair_arrays, pair_index
-from shiplab.analysis.metrics import RULES, episode_metrics
+from shiplab.rules.cpa import cpa_tcpa, pairwise_cpa, velocity_over_ground
 
 __all__ = [
     "ENCOUNTER_NAMES",

@@ -1,7 +1,7 @@
 """The encounter table of a run: COLREG type, distance, CPA and TCPA of every ship pair, per step.
 
 One row per step per ordered pair ``(ship, target)`` of the same scenario.  The records table
-(:mod:`shiplab.records`) carries the same quantities for each ship and its closest ship
+(:mod:`shiplab.analysis.records`) carries the same quantities for each ship and its closest ship
 (:func:`closest_columns`).
 """
 
@@ -12,13 +12,13 @@ from typing import TYPE_CHECKING
 import numpy as np
 import pandas as pd
 
-from shiplab._layout import F
-from shiplab.analysis.colreg import ENCOUNTER_NAMES, ColregSectors, classify, relative_bearing
-from shiplab.analysis.cpa import cpa_tcpa, velocity_over_ground
-from shiplab.state import ShipParams
+from shiplab.core.layout import F
+from shiplab.core.state import ShipParams
+from shiplab.rules.colreg import ENCOUNTER_NAMES, ColregSectors, classify, relative_bearing
+from shiplab.rules.cpa import cpa_tcpa, velocity_over_ground
 
 if TYPE_CHECKING:
-    from shiplab.simulate import Trajectory
+    from shiplab.analysis.trajectory import Trajectory
 
 __all__ = ["closest_columns", "encounters", "pair_arrays", "pair_index"]
 
@@ -46,7 +46,7 @@ def pair_arrays(
     Returns:
         ``(n_steps, n_pairs)`` arrays: ``distance`` [m], ``beta`` (target from own bow) and
         ``alpha`` (own from target bow) [rad], ``dcpa`` [m], ``tcpa`` [s], ``encounter`` (int8
-        :class:`~shiplab.analysis.colreg.Encounter` codes).
+        :class:`~shiplab.rules.colreg.Encounter` codes).
     """
     t_len = stack.shape[0]
     own = np.broadcast_to(own, (t_len, np.shape(own)[-1]))
@@ -108,7 +108,7 @@ def encounters(
 
     Args:
         trajectory: the run.
-        sectors: COLREG sector limits (default :class:`~shiplab.analysis.colreg.ColregSectors`).
+        sectors: COLREG sector limits (default :class:`~shiplab.rules.colreg.ColregSectors`).
         every: keep every ``every``-th step.
 
     Returns:

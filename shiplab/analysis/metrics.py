@@ -22,10 +22,10 @@ from typing import Any
 
 import numpy as np
 
-from shiplab._layout import C, F
-from shiplab.analysis.colreg import ColregSectors, Encounter, classify, relative_bearing, wrap_pi
-from shiplab.analysis.cpa import cpa_tcpa, velocity_over_ground
-from shiplab.state import ShipParams, ShipStatus
+from shiplab.core.layout import C, F
+from shiplab.core.state import ShipParams, ShipStatus
+from shiplab.rules.colreg import ColregSectors, Encounter, classify, relative_bearing, wrap_pi
+from shiplab.rules.cpa import cpa_tcpa, velocity_over_ground
 
 __all__ = ["RULES", "episode_metrics"]
 

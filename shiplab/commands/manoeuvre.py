@@ -55,8 +55,8 @@ def run(args: argparse.Namespace) -> int:
     import matplotlib.pyplot as plt
     import pandas as pd
 
-    from shiplab import manoeuvres as m
     from shiplab import presets
+    from shiplab.analysis import manoeuvres as m
 
     if args.ship not in presets.names():
         raise ValueError(f"unknown preset {args.ship!r}; available: {presets.names()}")

@@ -24,12 +24,12 @@ from __future__ import annotations
 
 from typing import Any
 
-from shiplab.envs.config import REWARD_TERMS, EnvConfig, RandomizeSpec, RewardWeights
-from shiplab.envs.observation import obs_size, observation_names, observe
 from shiplab.envs.registration import ENV_IDS, register_envs
 from shiplab.envs.single import ShipEnv
 from shiplab.envs.sources import FAMILIES, as_scenarios, family
-from shiplab.envs.spaces import action_space, observation_space, to_controls
+from shiplab.observation.config import REWARD_TERMS, EnvConfig, RandomizeSpec, RewardWeights
+from shiplab.observation.spaces import action_space, observation_space, to_controls
+from shiplab.observation.vector import obs_size, observation_names, observe
 
 __all__ = [
     "ENV_IDS",
@@ -54,10 +54,6 @@ __all__ = [
 ]
 
 register_envs()
-
-from shiplab.training.agent import register_sb3_agent  # noqa: E402 (light: no SB3 import)
-
-register_sb3_agent()
 
 
 def __getattr__(name: str) -> Any:

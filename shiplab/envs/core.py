@@ -6,9 +6,9 @@ parked ships (status arrived, far away: they neither move, collide nor appear in
 The ships of a slot carry the slot's scenario index, so ships only see ships of their own slot.
 
 A step is one call of each compiled stage for the whole batch: actions -> orders
-(:func:`~shiplab.envs._kernels.decode_discrete`), ``shiplab.step``, observation and reward
-(:func:`~shiplab.envs._kernels.task_rows`), then, only with sensors on (lidar beams or a
-configured AIS), the sensor slots from :mod:`shiplab.sensors` (:mod:`shiplab.envs.sensing`).  A slot that ends is reset by splicing its initial
+(:func:`~shiplab.observation.kernels.decode_discrete`), ``shiplab.step``, observation and reward
+(:func:`~shiplab.observation.kernels.task_rows`), then, only with sensors on (lidar beams or a
+configured AIS), the sensor slots from :mod:`shiplab.sensors` (:mod:`shiplab.observation.sensing`).  A slot that ends is reset by splicing its initial
 columns (one candidate scenario drawn with the slot's generator, optionally perturbed) into the
 batch data (``SimState.replace(data=...)``); the static table is rebuilt only when a slot
 switches to another candidate scenario (routes live in :class:`~shiplab.ShipParams`).
@@ -24,15 +24,16 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
-from shiplab._layout import C, F, K
-from shiplab.engine import make_params, step
-from shiplab.envs import _kernels as KR
-from shiplab.envs.config import REWARD_TERMS, EnvConfig
-from shiplab.envs.observation import obs_size
-from shiplab.envs.sensing import SlotSensing
+from shiplab.core.layout import C, F, K
+from shiplab.core.state import ShipParams, ShipStatus, SimState
+from shiplab.core.units import KNOT
+from shiplab.observation import kernels as KR
+from shiplab.observation.config import REWARD_TERMS, EnvConfig
+from shiplab.observation.sensing import SlotSensing
+from shiplab.observation.vector import obs_size
+from shiplab.scenario.compile import make_params
 from shiplab.scenario.schema import Scenario
-from shiplab.state import ShipParams, ShipStatus, SimState
-from shiplab.units import KNOT
+from shiplab.sim.engine import step
 
 __all__ = ["BatchSim", "StepResult", "learner_indices"]
 
@@ -284,7 +285,7 @@ class BatchSim:
         tmpl_worlds = [t[3].world for t in self._tmpl]
         if not any(getattr(w, "active", False) for w in tmpl_worlds):
             return None
-        from shiplab.world.environment import Environment
+        from shiplab.sim.environment import Environment
 
         cands = [int(c) for c in self.candidate]
         sensors = []

@@ -25,12 +25,12 @@ import numpy as np
 from gymnasium.utils.seeding import np_random
 from pettingzoo import ParallelEnv
 
-from shiplab.envs.config import REWARD_TERMS, EnvConfig
+from shiplab.core.state import SimState
 from shiplab.envs.core import BatchSim, OtherPolicy, learner_indices
 from shiplab.envs.single import make_config
 from shiplab.envs.sources import ScenarioSource, as_scenarios
-from shiplab.envs.spaces import action_space, observation_space
-from shiplab.state import SimState
+from shiplab.observation.config import REWARD_TERMS, EnvConfig
+from shiplab.observation.spaces import action_space, observation_space
 
 __all__ = ["ShipParallelEnv", "make_parallel_env"]
 

@@ -24,11 +24,11 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from shiplab.envs.config import REWARD_TERMS, EnvConfig
+from shiplab.core.state import SimState
 from shiplab.envs.core import BatchSim, OtherPolicy, learner_indices
 from shiplab.envs.sources import ScenarioSource, as_scenarios
-from shiplab.envs.spaces import action_space, observation_space
-from shiplab.state import SimState
+from shiplab.observation.config import REWARD_TERMS, EnvConfig
+from shiplab.observation.spaces import action_space, observation_space
 
 __all__ = ["ShipEnv", "make_config"]
 
@@ -134,7 +134,7 @@ class ShipEnv(gym.Env):
         import matplotlib.pyplot as plt
         from matplotlib.backends.backend_agg import FigureCanvasAgg
 
-        from shiplab.geometry import state_hull_corners
+        from shiplab.core.hull import state_hull_corners
 
         st = self.state
         fig = plt.Figure(figsize=(4, 4), dpi=80)

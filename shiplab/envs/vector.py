@@ -32,12 +32,12 @@ from stable_baselines3.common.vec_env.base_vec_env import (
     VecEnvStepReturn,
 )
 
-from shiplab.envs.config import REWARD_TERMS, EnvConfig
 from shiplab.envs.core import BatchSim, OtherPolicy, learner_indices
 from shiplab.envs.rewards import RewardTerms
 from shiplab.envs.single import make_config
 from shiplab.envs.sources import ScenarioSource, as_scenarios
-from shiplab.envs.spaces import action_space, observation_space
+from shiplab.observation.config import REWARD_TERMS, EnvConfig
+from shiplab.observation.spaces import action_space, observation_space
 
 __all__ = ["ShipVecEnv", "make_vec_env"]
 

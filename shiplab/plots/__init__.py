@@ -2,13 +2,13 @@
 
 Every plot takes a :class:`~shiplab.Trajectory` or a records DataFrame (``to_dataframe()`` /
 :func:`shiplab.load_records`), an optional matplotlib ``ax`` to draw into, and returns the ``ax``.
-(The top-down overview with hull outlines, :func:`shiplab.plot.plot_trajectory`, stays in
-:mod:`shiplab.plot`.)
+(The top-down overview with hull outlines, :func:`shiplab.plots.trajectory.plot_trajectory`, stays in
+:mod:`shiplab.plots.trajectory`.)
 """
 
+from shiplab.core.svg import trajectory_svg
 from shiplab.plots.analysis import plot_cpa, plot_distances, plot_series, plot_tracks
 from shiplab.plots.cpa import cpa, relative_motion
-from shiplab.plots.svg import trajectory_svg
 
 __all__ = [
     "cpa",

@@ -2,7 +2,7 @@
 
 Each function takes a :class:`~shiplab.Trajectory` or a records DataFrame and an optional ``ax``
 (a new figure when omitted), draws, and returns the ``ax``.  Tracks are drawn north up, east to
-the right (the screen convention of :mod:`shiplab.plot`).
+the right (the screen convention of :mod:`shiplab.plots.trajectory`).
 
 Examples:
     >>> import matplotlib

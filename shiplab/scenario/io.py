@@ -45,7 +45,8 @@ from typing import Any
 import yaml
 from pydantic import BaseModel, ValidationError
 
-from shiplab import agents, presets
+from shiplab import presets
+from shiplab.core.registry import AGENTS
 from shiplab.scenario.errors import ScenarioError, ScenarioWarning
 from shiplab.scenario.resolve import resolve_ship
 from shiplab.scenario.schema import (
@@ -676,7 +677,7 @@ class _Parser:
             ok = False
         agent = raw.get("agent")
         if isinstance(agent, str) and agent and not self.agent_known(agent):
-            known = sorted(set(agents.names()) | self.allowed)
+            known = sorted(set(AGENTS.names()) | self.allowed)
             self.problem(
                 (*path, "agent"),
                 f"unknown agent {agent!r}; expected a registered agent ({', '.join(known)}) "
@@ -712,7 +713,7 @@ class _Parser:
         return spec if ok else None
 
     def agent_known(self, agent: str) -> bool:
-        return agents.is_registered(agent) or agent in self.allowed
+        return AGENTS.is_registered(agent) or agent in self.allowed
 
     def error(self) -> ScenarioError | None:
         if not self.problems:

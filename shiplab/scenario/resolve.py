@@ -27,7 +27,8 @@ def resolve_ship(
         ScenarioError: a mandatory field is missing, the preset or model is unknown, or limits
             contradict each other (min speed above max, astern rpm above ahead rpm).
     """
-    from shiplab import models, presets
+    from shiplab import presets
+    from shiplab.physics import models
 
     def fail(field: str | None, message: str) -> ScenarioError:
         return ScenarioError(

@@ -13,6 +13,8 @@ from typing import Annotated, Any
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
+from shiplab.sensors.params import DEFAULT as _SENSORS
+
 __all__ = [
     "MANDATORY_PHYSICS",
     "AisSpec",
@@ -85,6 +87,9 @@ class OrderSpec(_Strict):
         return self
 
 
+_AIS, _LIDAR, _CAMERA = _SENSORS.ais, _SENSORS.lidar, _SENSORS.camera
+
+
 class _Sensor(_Strict):
     """A sensor: on or off (thesis 5.2: a boolean flag per sensor in the configuration file)."""
 
@@ -104,11 +109,11 @@ class AisSpec(_Sensor):
         noise_speed_kn: standard deviation of the reported speed [kn].
     """
 
-    range_m: Annotated[float, Field(gt=0)] | None = None
-    interval_s: Annotated[float, Field(ge=0)] = 0.0
-    noise_position_m: Annotated[float, Field(ge=0)] = 0.0
-    noise_heading_deg: Annotated[float, Field(ge=0)] = 0.0
-    noise_speed_kn: Annotated[float, Field(ge=0)] = 0.0
+    range_m: Annotated[float, Field(gt=0)] | None = _AIS.range_m
+    interval_s: Annotated[float, Field(ge=0)] = _AIS.interval_s
+    noise_position_m: Annotated[float, Field(ge=0)] = _AIS.noise_position_m
+    noise_heading_deg: Annotated[float, Field(ge=0)] = _AIS.noise_heading_deg
+    noise_speed_kn: Annotated[float, Field(ge=0)] = _AIS.noise_speed_kn
 
 
 class LidarSpec(_Sensor):
@@ -122,10 +127,10 @@ class LidarSpec(_Sensor):
         noise_m: standard deviation of each reading [m] (seeded).
     """
 
-    enabled: bool = False
-    n_beams: Annotated[int, Field(gt=0, le=4096)] = 64
-    range_m: Annotated[float, Field(gt=0)] = 2000.0
-    noise_m: Annotated[float, Field(ge=0)] = 0.0
+    enabled: bool = _LIDAR.enabled
+    n_beams: Annotated[int, Field(gt=0, le=4096)] = _LIDAR.n_beams
+    range_m: Annotated[float, Field(gt=0)] = _LIDAR.range_m
+    noise_m: Annotated[float, Field(ge=0)] = _LIDAR.noise_m
 
 
 class CameraSpec(_Sensor):
@@ -137,9 +142,9 @@ class CameraSpec(_Sensor):
         range_m: how far the camera sees [m].
     """
 
-    enabled: bool = False
-    half_angle_deg: Annotated[float, Field(gt=0, le=180)] = 30.0
-    range_m: Annotated[float, Field(gt=0)] = 3000.0
+    enabled: bool = _CAMERA.enabled
+    half_angle_deg: Annotated[float, Field(gt=0, le=180)] = _CAMERA.half_angle_deg
+    range_m: Annotated[float, Field(gt=0)] = _CAMERA.range_m
 
 
 class ImpactSpec(_Sensor):
@@ -185,7 +190,7 @@ class ShipSpec(_Strict):
     Attributes:
         id: ship name, unique within the scenario (mandatory).
         preset: name of a preset (``shiplab.presets.names()``) whose fields fill the ones not given.
-        model: registered dynamics model (``shiplab.models.names()``); default ``thesis``.
+        model: registered dynamics model (``shiplab.physics.models.names()``); default ``thesis``.
         position: ``[x, y]`` start position of the pivot point [m], x north, y east (mandatory).
         heading_deg: start heading [deg], clockwise from north.
         speed_kn: start surge speed [kn].

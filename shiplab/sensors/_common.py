@@ -7,13 +7,13 @@ from typing import Any
 
 import numpy as np
 
-from shiplab._layout import C
-from shiplab.geometry import hull_corners
-from shiplab.scenario.schema import SensorsSpec
-from shiplab.state import SimState
-from shiplab.world.environment import Environment
+from shiplab.core.hull import hull_corners
+from shiplab.core.layout import C
+from shiplab.core.state import SimState
+from shiplab.sensors.params import DEFAULT, SensorParams
+from shiplab.sim.environment import Environment
 
-__all__ = ["environment", "hulls", "rng_for", "same_scenario", "sensor_specs"]
+__all__ = ["environment", "hulls", "rng_for", "same_scenario", "sensor_specs", "specs_of"]
 
 STREAM_AIS = 1
 STREAM_LIDAR = 2
@@ -29,9 +29,14 @@ def environment(state: SimState) -> Environment:
     return Environment.single(env if isinstance(env, World) else None, state.n_ships)
 
 
-def sensor_specs(state: SimState) -> tuple[SensorsSpec, ...]:
+def specs_of(env: Environment, n_ships: int) -> tuple[SensorParams, ...]:
+    """The sensor settings of the ``n_ships`` ships of ``env`` (the defaults where none were given)."""
+    return env.sensors or (DEFAULT,) * n_ships
+
+
+def sensor_specs(state: SimState) -> tuple[SensorParams, ...]:
     """The sensor settings of every ship of ``state``."""
-    return environment(state).sensors
+    return specs_of(environment(state), state.n_ships)
 
 
 def rng_for(state: SimState, stream: int, rng: np.random.Generator | None) -> np.random.Generator:

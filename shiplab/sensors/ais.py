@@ -24,9 +24,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from shiplab.core.state import SimState
+from shiplab.core.units import KNOT
 from shiplab.sensors._common import STREAM_AIS, rng_for, same_scenario, sensor_specs
-from shiplab.state import SimState
-from shiplab.units import KNOT
 
 __all__ = ["AisReading", "ais"]
 

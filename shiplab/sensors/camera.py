@@ -23,8 +23,8 @@ from typing import NamedTuple
 
 import numpy as np
 
-from shiplab.sensors._common import environment, hulls
-from shiplab.state import SimState
+from shiplab.core.state import SimState
+from shiplab.sensors._common import environment, hulls, specs_of
 
 __all__ = ["CameraObject", "camera"]
 
@@ -51,7 +51,7 @@ def camera(state: SimState) -> tuple[tuple[CameraObject, ...], ...]:
     """For every ship, the objects its camera sees (empty for ships without a camera), nearest
     first."""
     env = environment(state)
-    specs = env.sensors
+    specs = specs_of(env, state.n_ships)
     n = state.n_ships
     out: list[tuple[CameraObject, ...]] = [() for _ in range(n)]
     on = [i for i in range(n) if specs[i].camera.enabled]

@@ -16,9 +16,9 @@ from __future__ import annotations
 import numpy as np
 import shapely
 
-from shiplab._layout import C
-from shiplab.sensors._common import environment, hulls
-from shiplab.state import ShipStatus, SimState
+from shiplab.core.layout import C
+from shiplab.core.state import ShipStatus, SimState
+from shiplab.sensors._common import environment, hulls, sensor_specs
 
 __all__ = ["contacts", "impact"]
 
@@ -28,7 +28,7 @@ TOUCH_M = 1e-6  # slack of the touch test [m] (rounding of the hull corners)
 def impact(state: SimState) -> np.ndarray:
     """``(n_ships,)`` bool: the ship's impact sensor has fired (it has collided); False for ships
     whose impact sensor is off."""
-    on = np.array([s.impact.enabled for s in environment(state).sensors], dtype=bool)
+    on = np.array([s.impact.enabled for s in sensor_specs(state)], dtype=bool)
     return (state.status == ShipStatus.COLLIDED) & on
 
 

@@ -21,8 +21,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from shiplab.sensors._common import STREAM_LIDAR, environment, hulls, rng_for
-from shiplab.state import SimState
+from shiplab.core.state import SimState
+from shiplab.sensors._common import STREAM_LIDAR, environment, hulls, rng_for, specs_of
 from shiplab.world import _land
 
 __all__ = ["LidarReading", "lidar"]
@@ -64,7 +64,7 @@ def lidar(state: SimState, rng: np.random.Generator | None = None) -> LidarReadi
         rng: generator of the noise; default one derived from the scenario seed and step.
     """
     env = environment(state)
-    specs = env.sensors
+    specs = specs_of(env, state.n_ships)
     n = state.n_ships
     on = np.array([i for i in range(n) if specs[i].lidar.enabled], dtype=np.int64)
     beams = np.array([specs[i].lidar.n_beams for i in on], dtype=np.int64)

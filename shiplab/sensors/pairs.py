@@ -18,8 +18,8 @@ from dataclasses import dataclass
 import numpy as np
 import shapely
 
+from shiplab.core.state import SimState
 from shiplab.sensors._common import hulls, same_scenario
-from shiplab.state import SimState
 
 __all__ = ["PairGeometry", "pair_geometry"]
 

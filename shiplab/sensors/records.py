@@ -18,10 +18,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from shiplab._layout import C, F
-from shiplab.geometry import hull_corners
-from shiplab.state import ShipParams, ShipStatus, SimState
-from shiplab.world.environment import Environment
+from shiplab.core.hull import hull_corners
+from shiplab.core.layout import C, F
+from shiplab.core.state import ShipParams, ShipStatus, SimState
+from shiplab.sensors._common import specs_of
+from shiplab.sim.environment import Environment
 
 __all__ = ["STRING_COLUMNS", "sensor_columns"]
 
@@ -66,7 +67,7 @@ def _ais(
     count = np.zeros((t_len, n), dtype=np.int64)
     closest = np.full((t_len, n), "", dtype=object)
     dist = np.full((t_len, n), np.nan)
-    specs = env.sensors
+    specs = specs_of(env, n)
     if not any(s.ais.enabled for s in specs) or n < 2:
         return count, closest, dist
     ids = np.array([*params.ids, ""], dtype=object)
@@ -119,7 +120,7 @@ def sensor_columns(
     out["ais_n_targets"] = count.ravel()
     out["ais_closest"] = ais_id.ravel()
     out["ais_closest_m"] = ais_d.ravel()
-    specs = env.sensors
+    specs = specs_of(env, n)
     lid_min = np.full((t_len, n), np.nan)
     lid_bearing = np.full((t_len, n), np.nan)
     cam = np.full((t_len, n), "", dtype=object)

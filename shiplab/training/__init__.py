@@ -3,7 +3,7 @@
 Several scenarios train at once, one drawn at random for each episode of each environment
 (thesis 4.6.1), in a batched :class:`~shiplab.envs.ShipVecEnv`.  A progress bar, periodic
 evaluation on every scenario and checkpoints come with it; the saved ``model.zip`` loads back
-through a ship's ``agent: sb3`` / ``weights:`` fields (:class:`~shiplab.training.agent.SB3Agent`,
+through a ship's ``agent: sb3`` / ``weights:`` fields (:class:`~shiplab.agents.sb3.SB3Agent`,
 registered as ``sb3`` on import of this package or of :mod:`shiplab.envs`).
 
 Examples:
@@ -22,17 +22,16 @@ from pathlib import Path
 from typing import Any
 
 import shiplab.envs  # noqa: F401  (registers the Gymnasium ids and the sb3 agent first)
-from shiplab.envs.config import EnvConfig, RandomizeSpec
-from shiplab.envs.sources import ScenarioSource, as_scenarios
-from shiplab.training.agent import (
+from shiplab.agents.sb3 import (
     ALGOS,
     SB3Agent,
     algo_class,
-    register_sb3_agent,
     shipped_agent,
     shipped_agent_path,
     sidecar_path,
 )
+from shiplab.envs.sources import ScenarioSource, as_scenarios
+from shiplab.observation.config import EnvConfig, RandomizeSpec
 
 __all__ = [
     "ALGOS",
@@ -40,7 +39,6 @@ __all__ = [
     "TRAIN_CONFIG",
     "SB3Agent",
     "TrainResult",
-    "register_sb3_agent",
     "shipped_agent",
     "shipped_agent_path",
     "train",

@@ -14,7 +14,7 @@ import numpy as np
 import pandas as pd
 from stable_baselines3.common.callbacks import BaseCallback, CheckpointCallback
 
-from shiplab.envs.config import EnvConfig
+from shiplab.observation.config import EnvConfig
 from shiplab.scenario.schema import Scenario
 
 __all__ = [

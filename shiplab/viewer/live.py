@@ -19,13 +19,14 @@ from typing import Any
 
 import numpy as np
 
-from shiplab._layout import C, K
 from shiplab.agents.loop import AgentLoop
-from shiplab.controls import Controls
-from shiplab.engine import make_state, step
-from shiplab.orders import OrderSchedule
+from shiplab.agents.schedule import OrderSchedule
+from shiplab.core.controls import Controls
+from shiplab.core.layout import C, K
+from shiplab.core.state import SimState
+from shiplab.scenario.compile import make_state
 from shiplab.scenario.schema import Scenario
-from shiplab.state import SimState
+from shiplab.sim.engine import step
 from shiplab.viewer.timeline import Timeline
 
 __all__ = ["LiveSim"]

@@ -2,7 +2,7 @@
 
 * the hull prism: a unit hull in the ship's body frame (bow along ``+X``, port along ``+Y``, up
   ``+Z``), centred on the hull's midpoint and scaled per ship by ``(length, width, height)``.
-  Its outline lies inside the rectangle of :func:`shiplab.geometry.hull_corners` (the true hull
+  Its outline lies inside the rectangle of :func:`shiplab.core.hull.hull_corners` (the true hull
   used for collisions), with the bow shoulders drawn in to a point so the heading shows;
 * land: polygons extruded from the water to a height, triangulated with shapely's constrained
   Delaunay triangulation (concave outlines included).
@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 import shapely
 
-from shiplab.geometry import hull_corners
+from shiplab.core.hull import hull_corners
 from shiplab.viewer.frames import to_viewer_geometry, to_viewer_xyz
 
 __all__ = ["BOW_SHOULDER", "extrude_polygons", "hull_centres", "hull_prism"]
@@ -77,7 +77,7 @@ def hull_centres(
     bow: np.ndarray,
 ) -> np.ndarray:
     """``(n, 2)`` viewer ``(east, north)`` of each hull's midpoint (mean of its four
-    :func:`~shiplab.geometry.hull_corners`) for ships at ``(x, y)`` heading ``psi`` [m, rad]."""
+    :func:`~shiplab.core.hull.hull_corners`) for ships at ``(x, y)`` heading ``psi`` [m, rad]."""
     mid = hull_corners(x, y, psi, length, width, bow).mean(axis=-2)
     return to_viewer_xyz(mid[..., 0], mid[..., 1])[..., :2]
 

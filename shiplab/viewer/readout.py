@@ -13,9 +13,9 @@ from typing import Any
 import numpy as np
 import shapely
 
-from shiplab._layout import F
-from shiplab.records import STATUS_NAMES
-from shiplab.units import KNOT
+from shiplab.analysis.records import STATUS_NAMES
+from shiplab.core.layout import F
+from shiplab.core.units import KNOT
 from shiplab.viewer.timeline import Fleet
 
 __all__ = ["land_geometry", "readout_markdown", "ship_readout"]

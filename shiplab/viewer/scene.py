@@ -29,8 +29,8 @@ from typing import Any
 
 import numpy as np
 
-from shiplab._layout import F
-from shiplab.state import ShipStatus
+from shiplab.core.layout import F
+from shiplab.core.state import ShipStatus
 from shiplab.viewer.frames import VIEWER_UP, heading_wxyz, to_viewer_xyz
 from shiplab.viewer.meshes import extrude_polygons, hull_centres, hull_prism
 from shiplab.viewer.timeline import Fleet, Timeline
@@ -50,15 +50,15 @@ __all__ = [
 GRID_CELL_M = 100.0
 """Side of a water grid square [m] (as in the thesis's evaluation figures)."""
 WATER_RGB = (219, 233, 246)
-"""Water colour (``shiplab.plot.WATER_COLOUR``)."""
+"""Water colour (``shiplab.plots.trajectory.WATER_COLOUR``)."""
 LAND_RGB = (200, 184, 138)
-"""Land colour (``shiplab.plot.LAND_COLOUR``)."""
+"""Land colour (``shiplab.plots.trajectory.LAND_COLOUR``)."""
 STATUS_RGB = {
     ShipStatus.SAILING: (250, 128, 114),  # salmon, the thesis's ship colour
     ShipStatus.ARRIVED: (46, 160, 67),
     ShipStatus.COLLIDED: (200, 20, 20),
 }
-"""Ship colour by :class:`~shiplab.state.ShipStatus`."""
+"""Ship colour by :class:`~shiplab.core.state.ShipStatus`."""
 WAKE_RGB = (90, 120, 170)
 SENSOR_RGB = (40, 140, 120)
 LIDAR_SEGMENTS = 64

@@ -23,8 +23,8 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from shiplab.analysis.trajectory import Trajectory
 from shiplab.scenario.schema import Scenario
-from shiplab.simulate import Trajectory
 from shiplab.viewer.live import LiveSim
 from shiplab.viewer.readout import land_geometry, readout_markdown, ship_readout
 from shiplab.viewer.scene import SceneView, scene_extent
@@ -70,7 +70,7 @@ def resolve_source(
     """What ``serve`` shows for ``source``: ``(fleet, timeline, live sim or None, title)``.
 
     Args:
-        source: a :class:`~shiplab.scenario.Scenario` (live), a :class:`~shiplab.simulate.Trajectory`
+        source: a :class:`~shiplab.scenario.Scenario` (live), a :class:`~shiplab.analysis.trajectory.Trajectory`
             (replay), a records DataFrame (replay), or a path: ``.yaml``/``.yml`` scenario file
             (live) or ``.parquet``/``.csv`` records file (replay).
         scenario: for a scenario file, the scenario's name (default the first); for records, the
@@ -78,7 +78,7 @@ def resolve_source(
         agents: live mode: the caller's allowed agents ``{name: factory or agent}`` for the
             ships' ``agent:`` fields (as ``agents=`` of :func:`shiplab.simulate`).
     """
-    from shiplab.records import load_records
+    from shiplab.analysis.records import load_records
     from shiplab.scenario.io import load_scenario
 
     if isinstance(source, str | Path):

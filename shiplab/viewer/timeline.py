@@ -1,7 +1,7 @@
 """What the viewer shows: the static fleet (sizes, routes, land) and a timeline of frames.
 
-A frame is one ``(F.COUNT, n_ships)`` state array (rows of :class:`shiplab.state.F`), from a
-:class:`~shiplab.simulate.Trajectory`, from a records table (:func:`shiplab.load_records`) or from
+A frame is one ``(F.COUNT, n_ships)`` state array (rows of :class:`shiplab.core.state.F`), from a
+:class:`~shiplab.analysis.trajectory.Trajectory`, from a records table (:func:`shiplab.load_records`) or from
 a live simulation that appends to the timeline while the viewer plays it. The viewer never
 simulates from a replay; it only indexes frames.
 """
@@ -18,12 +18,12 @@ import numpy as np
 import pandas as pd
 import shapely
 
-from shiplab._layout import C, F
-from shiplab.records import STATUS_NAMES
+from shiplab.analysis.records import STATUS_NAMES
+from shiplab.analysis.trajectory import Trajectory
+from shiplab.core.layout import C, F
+from shiplab.core.state import ShipParams
+from shiplab.core.units import KNOT
 from shiplab.scenario.schema import Scenario
-from shiplab.simulate import Trajectory
-from shiplab.state import ShipParams
-from shiplab.units import KNOT
 
 __all__ = [
     "DEFAULT_LENGTH_M",
@@ -90,7 +90,7 @@ class Fleet:
 
 def sensor_settings(world: Any, n_ships: int) -> tuple[np.ndarray, np.ndarray]:
     """``(lidar_range (n,), camera (n, 2))`` from ``world.sensors`` (the
-    :class:`~shiplab.world.environment.Environment`'s one :class:`SensorsSpec` per ship): the
+    :class:`~shiplab.sim.environment.Environment`'s one :class:`SensorsSpec` per ship): the
     lidar range [m] and the camera half-angle [rad] and range [m] of the ships that enable them,
     NaN elsewhere (and everywhere when the world has no sensor settings)."""
     lidar = np.full(n_ships, np.nan)
@@ -238,7 +238,7 @@ def _ship_keys(df: pd.DataFrame) -> list[tuple[str, str]]:
 
 
 def timeline_from_records(df: pd.DataFrame) -> Timeline:
-    """The frames of a records table (columns in :mod:`shiplab.records`), one per step.
+    """The frames of a records table (columns in :mod:`shiplab.analysis.records`), one per step.
 
     Every dynamic field the records carry is restored (SI, radians); the heading controller's
     integral, which records do not keep, is zero.
@@ -289,7 +289,7 @@ def fleet_from_records(df: pd.DataFrame, scenarios: Sequence[Scenario] = ()) -> 
     names = sorted({s for s, _ in keys}, key=[s for s, _ in keys].index)
     params = None
     if scenarios:
-        from shiplab.engine import make_state
+        from shiplab.scenario.compile import make_state
 
         params = make_state(list(scenarios)).params
     first = df.drop_duplicates(["scenario", "ship"]).set_index(["scenario", "ship"])

@@ -13,10 +13,10 @@ from typing import Any
 import numpy as np
 import shapely
 
-from shiplab._layout import F
-from shiplab.geometry import hull_corners
-from shiplab.records import STATUS_NAMES
-from shiplab.units import KNOT
+from shiplab.analysis.records import STATUS_NAMES
+from shiplab.core.hull import hull_corners
+from shiplab.core.layout import F
+from shiplab.core.units import KNOT
 from shiplab.widgets.timeline import StaticInfo, describe_orders
 
 __all__ = ["ShipInfo", "info_html", "land_geometry", "ship_info"]

@@ -29,8 +29,8 @@ from typing import Any
 import ipywidgets as widgets
 import pandas as pd
 
+from shiplab.analysis.trajectory import Trajectory
 from shiplab.scenario.schema import Scenario
-from shiplab.simulate import Trajectory
 from shiplab.widgets.panel import info_html, land_geometry, ship_info
 from shiplab.widgets.timeline import Agent, Timeline
 from shiplab.widgets.view import MapView

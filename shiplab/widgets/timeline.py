@@ -1,7 +1,7 @@
 """The player's data: a timeline of recorded frames, replayed or grown live, with no widget code.
 
 A :class:`Timeline` holds every frame the player can show as one packed array per step
-(``(F.COUNT, n_ships)``, the rows of :class:`shiplab.state.SimState`) and, where it has them, the
+(``(F.COUNT, n_ships)``, the rows of :class:`shiplab.core.state.SimState`) and, where it has them, the
 :class:`SimState` objects themselves.  Three sources:
 
 * a :class:`~shiplab.Scenario` (live): the timeline starts at ``make_state`` and grows by
@@ -33,16 +33,17 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from shiplab._layout import C, F, K
 from shiplab.agents.loop import AgentLoop
-from shiplab.controls import Controls
-from shiplab.engine import make_state, step
-from shiplab.orders import OrderSchedule
-from shiplab.records import STATUS_NAMES, load_records
+from shiplab.agents.schedule import OrderSchedule
+from shiplab.analysis.records import STATUS_NAMES, load_records
+from shiplab.analysis.trajectory import Trajectory
+from shiplab.core.controls import Controls
+from shiplab.core.layout import C, F, K
+from shiplab.core.state import ShipParams, SimState
+from shiplab.core.units import KNOT
+from shiplab.scenario.compile import make_state
 from shiplab.scenario.schema import Scenario
-from shiplab.simulate import Trajectory
-from shiplab.state import ShipParams, SimState
-from shiplab.units import KNOT
+from shiplab.sim.engine import step
 
 __all__ = [
     "Agent",

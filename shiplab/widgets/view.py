@@ -20,9 +20,9 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Polygon
 from PIL import Image
 
-from shiplab._layout import F
-from shiplab.geometry import hull_corners
-from shiplab.plot import LAND_COLOUR, SHIP_COLOUR, WATER_COLOUR
+from shiplab.core.hull import hull_corners
+from shiplab.core.layout import F
+from shiplab.core.palette import LAND_COLOUR, SHIP_COLOUR, WATER_COLOUR
 from shiplab.widgets.timeline import StaticInfo
 
 __all__ = ["MapView", "to_screen"]

@@ -4,14 +4,12 @@
   :func:`load_map_image`, :func:`make_archipelago_image`).
 * :class:`World` (:mod:`shiplab.world.world`): the land of a scenario, immutable, with one
   spatial index and exact compiled distance, ray and collision queries.
-* :func:`build_world`, :func:`world_from_scenario` (:mod:`shiplab.world.build`): a world from a
-  scenario's map image, ``land:`` obstacles and GeoJSON files (cached, built once).
-* :class:`Environment` (:mod:`shiplab.world.environment`): what ``ShipParams.world`` holds, the
-  worlds, collision thresholds and sensor settings of a batch; :func:`world_of` gets one world.
+* :func:`build_world` (:mod:`shiplab.world.build`): a world from a map image, obstacle
+  polygons and GeoJSON files (cached, built once); the scenario compiler
+  (:func:`shiplab.scenario.compile.world_from_scenario`) calls it with a scenario's land.
 """
 
-from shiplab.world.build import LandError, build_world, load_geojson, world_from_scenario
-from shiplab.world.environment import Environment, world_of
+from shiplab.world.build import LandError, build_world, load_geojson
 from shiplab.world.raster import (
     DEFAULT_PALETTE,
     LAKE_RGB,
@@ -32,7 +30,6 @@ __all__ = [
     "LAND_RGB",
     "SAND_RGB",
     "WATER_RGB",
-    "Environment",
     "LandError",
     "Palette",
     "World",
@@ -42,6 +39,4 @@ __all__ = [
     "load_map_image",
     "make_archipelago_image",
     "mask_to_polygons",
-    "world_from_scenario",
-    "world_of",
 ]

@@ -31,7 +31,7 @@ from typing import Any
 import numpy as np
 from numba import njit, prange
 
-from shiplab._layout import (
+from shiplab.core.layout import (
     AUTOPILOT,
     BOW,
     COLLIDED,

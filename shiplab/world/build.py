@@ -22,13 +22,41 @@ import os
 from collections import OrderedDict
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, Protocol
 
 import numpy as np
 import shapely
 
-from shiplab.scenario.schema import MapSpec, PaletteSpec, Point, Scenario
 from shiplab.world.world import World
+
+Point = tuple[float, float]
+
+
+class PaletteSpec(Protocol):
+    """Colours of a map image (a scenario's ``map.palette``; any object with these fields)."""
+
+    @property
+    def land(self) -> Sequence[tuple[int, int, int]] | None: ...
+    @property
+    def water(self) -> Sequence[tuple[int, int, int]] | None: ...
+    @property
+    def tolerance(self) -> float | None: ...
+
+
+class MapSpec(Protocol):
+    """Where a map image lies (a scenario's ``map:``; any object with these fields)."""
+
+    @property
+    def image(self) -> str | None: ...
+    @property
+    def scale(self) -> float: ...
+    @property
+    def offset(self) -> Point: ...
+    @property
+    def palette(self) -> PaletteSpec | None: ...
+    @property
+    def extent_m(self) -> tuple[float, float, float, float] | None: ...
+
 
 __all__ = [
     "LandError",
@@ -36,7 +64,6 @@ __all__ = [
     "check_polygon",
     "load_geojson",
     "palette_of",
-    "world_from_scenario",
 ]
 
 _CACHE: OrderedDict[Any, World | None] = OrderedDict()
@@ -225,10 +252,3 @@ def build_world(
     while len(_CACHE) > _CACHE_SIZE:
         _CACHE.popitem(last=False)
     return world
-
-
-def world_from_scenario(scenario: Scenario, *, cell_m: float | None = None) -> World | None:
-    """The world of ``scenario`` (its map image, ``land`` obstacles and GeoJSON files)."""
-    if scenario.map.image is None and not scenario.land and not scenario.land_files:
-        return None
-    return build_world(scenario.map, scenario.land, scenario.land_files, cell_m=cell_m)

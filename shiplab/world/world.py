@@ -1,7 +1,7 @@
 """The static world: land polygons, one spatial index, and exact distance queries.
 
 A :class:`World` is built once (from a map image, the scenario's ``land:`` obstacles and GeoJSON
-files, see :func:`shiplab.world.build.world_from_scenario`) and never changes, like the state.  It
+files, see :func:`shiplab.scenario.compile.world_from_scenario`) and never changes, like the state.  It
 holds
 
 * the land pieces as shapely polygons with a name each (``"land obstacle #1"``, ``"map land #3"``,
@@ -34,7 +34,7 @@ import numpy as np
 import shapely
 from shapely import STRtree
 
-from shiplab._layout import C, F
+from shiplab.core.layout import C, F
 from shiplab.world import _land
 
 __all__ = ["World"]
@@ -357,7 +357,7 @@ class World:
         dist, seg = kernel(d, before, table, index, threshold, limit, self._kernel_args)
 
         def centres(on_land: np.ndarray) -> np.ndarray:
-            from shiplab.geometry import hull_corners
+            from shiplab.core.hull import hull_corners
 
             i = index[on_land]
             q = hull_corners(

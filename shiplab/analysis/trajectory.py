@@ -1,0 +1,157 @@
+"""The record of a run: :class:`Trajectory`, its states step by step, as records and events."""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from dataclasses import dataclass
+from functools import cached_property
+from pathlib import Path
+from typing import Any, overload
+
+import numpy as np
+import pandas as pd
+
+from shiplab.analysis.records import STATUS_NAMES, records_frame, save_records
+from shiplab.core.layout import F
+from shiplab.core.state import ShipParams, ShipStatus, SimState
+from shiplab.scenario.schema import Scenario
+
+__all__ = ["Trajectory"]
+
+
+@dataclass(frozen=True, eq=False)
+class Trajectory:
+    """The states of a run, step by step; ``traj[k]`` is the :class:`SimState` after ``k`` steps.
+
+    Attributes:
+        states: the states, from the initial one to the last.
+        scenarios: the scenarios that were run (one, or the batch).
+    """
+
+    states: tuple[SimState, ...]
+    scenarios: tuple[Scenario, ...] = ()
+
+    def __len__(self) -> int:
+        return len(self.states)
+
+    @overload
+    def __getitem__(self, k: int) -> SimState: ...
+    @overload
+    def __getitem__(self, k: slice) -> tuple[SimState, ...]: ...
+    def __getitem__(self, k: int | slice) -> SimState | tuple[SimState, ...]:
+        return self.states[k]
+
+    def __iter__(self) -> Iterator[SimState]:
+        return iter(self.states)
+
+    def _repr_html_(self) -> str:
+        from shiplab.core.svg import trajectory_svg
+
+        return trajectory_svg(self)
+
+    @property
+    def params(self) -> ShipParams:
+        """The static ship parameters shared by every state."""
+        return self.states[0].params
+
+    @property
+    def final(self) -> SimState:
+        """The last state."""
+        return self.states[-1]
+
+    @cached_property
+    def times(self) -> np.ndarray:
+        """``(n_steps,)`` simulated time of each state [s]."""
+        return np.array([s.t for s in self.states])
+
+    @cached_property
+    def stack(self) -> np.ndarray:
+        """``(n_steps, F.COUNT, n_ships)`` all state arrays stacked (read-only)."""
+        out = np.stack([s.data for s in self.states])
+        out.setflags(write=False)
+        return out
+
+    def at_time(self, t: float) -> SimState:
+        """The last state at or before time ``t`` [s]."""
+        k = int(np.searchsorted(self.times, t + 1e-9, side="right")) - 1
+        return self.states[max(k, 0)]
+
+    def to_dataframe(self) -> pd.DataFrame:
+        """One row per ship per step (columns in :mod:`shiplab.analysis.records`)."""
+        steps = np.array([s.step_index for s in self.states])
+        return records_frame(self.stack, self.times, steps, self.params)
+
+    def save(self, path: str | Path) -> Path:
+        """Write the records to ``.parquet`` or ``.csv``."""
+        return save_records(self.to_dataframe(), path)
+
+    @cached_property
+    def events(self) -> pd.DataFrame:
+        """Status changes (arrivals, collisions): ``t``, ``step``, ``scenario``, ``ship``, ``event``,
+        ``x``, ``y``, and for collisions ``with``: what the ship hit, the ship ids and land names
+        within the scenario's collision distance of its hull (``land``: the land names alone)."""
+        from shiplab.sensors.impact import contacts
+
+        touching: dict[int, tuple[tuple[str, ...], ...]] = {}
+        st = self.stack[:, F.STATUS]
+        rows = []
+        p = self.params
+        scen = p.scenario
+        for k in range(1, st.shape[0]):
+            changed = np.nonzero(st[k] != st[k - 1])[0]
+            for i in changed:
+                code = int(st[k, i])
+                others = ""
+                land = ""
+                if code == ShipStatus.COLLIDED:
+                    if k not in touching:
+                        touching[k] = contacts(self.states[k])
+                    hit = touching[k][i]
+                    land = ",".join(h for h in hit if h not in p.ids)
+                    if not hit:  # rounding at the touch: the ships that collided in this step
+                        same = np.nonzero(
+                            (scen == scen[i]) & (st[k] == code) & (st[k - 1] != code)
+                        )[0]
+                        hit = tuple(p.ids[j] for j in same if j != i)
+                    others = ",".join(hit)
+                rows.append(
+                    {
+                        "t": self.times[k],
+                        "step": self.states[k].step_index,
+                        "scenario": p.scenario_names[scen[i]],
+                        "ship": p.ids[i],
+                        "event": STATUS_NAMES[code],
+                        "with": others,
+                        "land": land,
+                        "x": self.stack[k, F.X, i],
+                        "y": self.stack[k, F.Y, i],
+                    }
+                )
+        cols = ["t", "step", "scenario", "ship", "event", "with", "land", "x", "y"]
+        return pd.DataFrame(rows, columns=cols)
+
+    def summary(self) -> pd.DataFrame:
+        """Per ship: final status, time to complete [s] (NaN if it did not arrive), distance sailed
+        [m], minimum distance to another ship [m] and when, minimum distance to destination [m]."""
+        df = self.to_dataframe()
+        rows = []
+        for (scen, ship), g in df.groupby(["scenario", "ship"], sort=False):
+            arrived = g.loc[g["status"] == "arrived", "t"]
+            step_len = np.hypot(np.diff(g["x"].to_numpy()), np.diff(g["y"].to_numpy()))
+            dmin = g["dist_closest_ship"]
+            k: Any = dmin.idxmin() if dmin.notna().any() else None
+            rows.append(
+                {
+                    "scenario": scen,
+                    "ship": ship,
+                    "status": g["status"].iloc[-1],
+                    "time_to_complete_s": float(arrived.iloc[0]) if len(arrived) else np.nan,
+                    "distance_sailed_m": float(step_len.sum()),
+                    "min_dist_ship_m": float(dmin.min()) if k is not None else np.nan,
+                    "min_dist_ship_t": float(g.loc[k, "t"]) if k is not None else np.nan,
+                    "closest_ship": str(g.loc[k, "closest_ship"]) if k is not None else "",
+                    "min_dist_destination_m": float(g["dist_destination"].min()),
+                    "collided": bool((g["status"] == "collided").any()),
+                }
+            )
+        return pd.DataFrame(rows)

@@ -1,0 +1,201 @@
+"""Settings of the learning environments: observation, actions, rewards, episodes, resets.
+
+:class:`EnvConfig` holds constants only (the static part of an environment, like gymnax's
+``EnvParams``); the environments are thin stateful shells around the pure kernels of
+:mod:`shiplab.observation.kernels` that read it.  Degrees and knots appear only in field names that say
+so; :meth:`EnvConfig.packed` turns the numbers the kernels need into SI.
+
+Examples:
+    >>> cfg = EnvConfig(n_targets=2)
+    >>> cfg.n_actions
+    5
+    >>> EnvConfig(speed_changes_kn=(-1.0, 0.0, 1.0)).n_actions
+    15
+    >>> EnvConfig.from_dict(cfg.to_dict()) == cfg
+    True
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field, fields, replace
+from typing import Any, Literal
+
+import numpy as np
+
+from shiplab.core.units import KNOT
+
+__all__ = ["REWARD_TERMS", "EnvConfig", "RandomizeSpec", "RewardWeights"]
+
+#: Names of the reward terms, in the order of the kernels' term arrays (see :mod:`.rewards`).
+REWARD_TERMS: tuple[str, ...] = (
+    "progress",
+    "arrival",
+    "collision",
+    "near_miss",
+    "colreg",
+    "rudder",
+)
+
+
+@dataclass(frozen=True, kw_only=True)
+class RewardWeights:
+    """Weight of each reward term: ``reward = sum(weight * term)`` (terms in :mod:`.rewards`).
+
+    Attributes:
+        progress: per unit of the start distance to the goal sailed toward it.
+        arrival: once, when the ship reaches its destination.
+        collision: once, when the ship's hull touches another's (negative: a penalty).
+        near_miss: per minute spent closer than ``near_miss_m`` (scaled by how much closer).
+        colreg: per minute of turning to port while give-way or in a head-on situation.
+        rudder: per minute of rudder use, as a fraction of hard over.
+    """
+
+    progress: float = 10.0
+    arrival: float = 10.0
+    collision: float = -20.0
+    near_miss: float = -5.0
+    colreg: float = -1.0
+    rudder: float = -0.05
+
+    def array(self) -> np.ndarray:
+        """``(len(REWARD_TERMS),)`` the weights in the kernels' term order."""
+        return np.array([getattr(self, n) for n in REWARD_TERMS], dtype=np.float64)
+
+
+@dataclass(frozen=True, kw_only=True)
+class RandomizeSpec:
+    """Seeded perturbations of the start state at each reset (all ships of the scenario).
+
+    Each quantity is drawn uniformly in ``[-value, value]`` per ship; routes stay as in the file
+    (they live in the static ship parameters), so every ship still heads for its destination.
+
+    Attributes:
+        position_m: start position offset, north and east [m].
+        heading_deg: start heading offset [deg].
+        speed_kn: start speed offset [kn] (the engine order is scaled to hold the new speed).
+    """
+
+    position_m: float = 0.0
+    heading_deg: float = 0.0
+    speed_kn: float = 0.0
+
+    @property
+    def active(self) -> bool:
+        return bool(self.position_m or self.heading_deg or self.speed_kn)
+
+
+@dataclass(frozen=True, kw_only=True)
+class EnvConfig:
+    """Constants of an environment.
+
+    Observation (see :mod:`shiplab.observation.vector` for the layout): the own ship, its goal and
+    the ``n_targets`` nearest AIS targets within ``ais_range_m``.
+
+    Attributes:
+        action: ``"discrete"`` (heading and speed changes, like the thesis's DQN) or
+            ``"continuous"`` (rudder and engine telegraph, each in [-1, 1]).
+        heading_changes_deg: discrete heading changes [deg] (positive to starboard), applied as a
+            heading set-point relative to the current heading.
+        speed_changes_kn: discrete speed changes [kn]; 0 keeps the engine order as it stands.
+            The default ``(0,)`` gives heading changes only (what the shipped agent learnt);
+            e.g. ``(-1, 0, 1)`` adds speed changes (15 actions).
+        n_targets: AIS target slots of the observation (nearest first).
+        ais_range_m: AIS range [m]; also the scale of the targets' positions.
+        goal_range_m: distance to the goal that maps to 1 in the observation [m].
+        tcpa_scale_s: time to the closest point of approach that maps to 1 [s].
+        lidar_beams: lidar beams appended to the observation (0: none): the learning ship's
+            :func:`shiplab.sensors.lidar` readings with this many beams (range and noise from
+            its scenario entry's ``sensors: lidar:``), see :mod:`shiplab.observation.sensing`.
+        dt_s: seconds per environment step (one ``shiplab.step`` call each); ``None`` takes the
+            scenario's step length.
+        max_steps: environment steps per episode; ``None`` takes the scenario's simulated
+            duration (``max_steps * dt_s`` of its file) divided by ``dt_s``.
+        near_miss_m: distance under which the near-miss penalty grows [m].
+        colreg_range_m: distance within which COLREG situations are judged [m].
+        colreg_cpa_m: a situation counts as a risk of collision when the CPA is below this [m].
+        weights: the reward weights.
+        randomize: perturbations of the start state at reset.
+    """
+
+    action: Literal["discrete", "continuous"] = "discrete"
+    heading_changes_deg: tuple[float, ...] = (-30.0, -10.0, 0.0, 10.0, 30.0)
+    speed_changes_kn: tuple[float, ...] = (0.0,)
+    n_targets: int = 3
+    ais_range_m: float = 6000.0
+    goal_range_m: float = 10000.0
+    tcpa_scale_s: float = 900.0
+    lidar_beams: int = 0
+    dt_s: float | None = None
+    max_steps: int | None = None
+    near_miss_m: float = 1000.0
+    colreg_range_m: float = 4000.0
+    colreg_cpa_m: float = 800.0
+    weights: RewardWeights = field(default_factory=RewardWeights)
+    randomize: RandomizeSpec = field(default_factory=RandomizeSpec)
+
+    def __post_init__(self) -> None:
+        if self.action not in ("discrete", "continuous"):
+            raise ValueError(f"action must be 'discrete' or 'continuous', got {self.action!r}")
+        if not self.heading_changes_deg or not self.speed_changes_kn:
+            raise ValueError("heading_changes_deg and speed_changes_kn need at least one value")
+        if self.n_targets < 0 or self.lidar_beams < 0:
+            raise ValueError("n_targets and lidar_beams must be >= 0")
+        object.__setattr__(self, "heading_changes_deg", tuple(map(float, self.heading_changes_deg)))
+        object.__setattr__(self, "speed_changes_kn", tuple(map(float, self.speed_changes_kn)))
+
+    @property
+    def n_actions(self) -> int:
+        """Number of discrete actions: heading changes x speed changes."""
+        return len(self.heading_changes_deg) * len(self.speed_changes_kn)
+
+    def packed(self) -> np.ndarray:
+        """``(8,)`` float64 numbers the kernels read, SI (see ``_kernels.CFG_*``)."""
+        return np.array(
+            [
+                self.n_targets,
+                self.ais_range_m,
+                self.goal_range_m,
+                self.tcpa_scale_s,
+                self.near_miss_m,
+                self.colreg_range_m,
+                self.colreg_cpa_m,
+                self.lidar_beams,
+            ],
+            dtype=np.float64,
+        )
+
+    def heading_changes(self) -> np.ndarray:
+        """``(n_h,)`` heading changes [rad]."""
+        return np.radians(np.array(self.heading_changes_deg, dtype=np.float64))
+
+    def speed_changes(self) -> np.ndarray:
+        """``(n_s,)`` speed changes [m/s]."""
+        return np.array(self.speed_changes_kn, dtype=np.float64) * KNOT
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain data (JSON-ready), e.g. to store beside trained weights."""
+        out = asdict(self)
+        out["heading_changes_deg"] = list(self.heading_changes_deg)
+        out["speed_changes_kn"] = list(self.speed_changes_kn)
+        return out
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> EnvConfig:
+        """The config of :meth:`to_dict`'s data; unknown keys are errors."""
+        names = {f.name for f in fields(cls)}
+        unknown = set(data) - names
+        if unknown:
+            raise ValueError(f"unknown EnvConfig keys: {sorted(unknown)}")
+        data = dict(data)
+        if isinstance(data.get("weights"), dict):
+            data["weights"] = RewardWeights(**data["weights"])
+        if isinstance(data.get("randomize"), dict):
+            data["randomize"] = RandomizeSpec(**data["randomize"])
+        for key in ("heading_changes_deg", "speed_changes_kn"):
+            if key in data:
+                data[key] = tuple(data[key])
+        return cls(**data)
+
+    def with_(self, **changes: Any) -> EnvConfig:
+        """A copy with ``changes``."""
+        return replace(self, **changes)

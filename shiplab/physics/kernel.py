@@ -1,0 +1,67 @@
+"""The fused compiled step: one call per step for every ship of every built-in model.
+
+Built-in models have a ``kind`` id and a per-ship kernel ``advance_ship(d, tb, i, dt)``; this is
+where their branches meet.  Models registered from outside use ``kind = -1`` and are advanced
+from Python between ``begin_step`` and ``end_step`` (see :func:`shiplab.sim.engine.step`).
+
+numba's on-disk cache (``cache=True``) keys each function on its own file only: after editing a
+kernel in another module (``_kernels.py``, ``models/*.py``), touch this file or delete
+``__pycache__`` so the fused kernel is recompiled.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit, prange
+
+from shiplab.core.layout import MODEL_KIND, SAILING, STATUS
+from shiplab.physics.models import mmg, nomoto, thesis
+from shiplab.physics.stages import begin_step, end_step
+
+__all__ = ["advance_compiled", "advance_compiled_parallel", "step_kernel"]
+
+
+@njit(cache=True)
+def advance_compiled(d: np.ndarray, tb: np.ndarray, dt: float) -> None:
+    """Advance every sailing ship of a built-in model (in place on the fresh array ``d``)."""
+    for i in range(d.shape[1]):
+        if d[STATUS, i] != SAILING:
+            continue
+        kind = tb[MODEL_KIND, i]
+        if kind == thesis.KIND:
+            thesis.advance_ship(d, tb, i, dt)
+        elif kind == mmg.KIND:
+            mmg.advance_ship(d, tb, i, dt)
+        elif kind == nomoto.KIND:
+            nomoto.advance_ship(d, tb, i, dt)
+
+
+@njit(cache=True, parallel=True)
+def advance_compiled_parallel(d: np.ndarray, tb: np.ndarray, dt: float) -> None:
+    """:func:`advance_compiled` with the ships spread over the CPU cores (for large fleets).
+
+    Every ship's update reads and writes only its own column, so the result is bit-identical to
+    the serial kernel whatever the number of threads.
+    """
+    for i in prange(d.shape[1]):
+        if d[STATUS, i] != SAILING:
+            continue
+        kind = tb[MODEL_KIND, i]
+        if kind == thesis.KIND:
+            thesis.advance_ship(d, tb, i, dt)
+        elif kind == mmg.KIND:
+            mmg.advance_ship(d, tb, i, dt)
+        elif kind == nomoto.KIND:
+            nomoto.advance_ship(d, tb, i, dt)
+
+
+@njit(cache=True)
+def step_kernel(
+    data: np.ndarray, controls: np.ndarray, tb: np.ndarray, route: np.ndarray, dt: float
+) -> np.ndarray:
+    """The new state array one step of ``dt`` seconds after ``data`` (inputs are not written)."""
+    d = data.copy()
+    begin_step(d, controls, tb, route)
+    advance_compiled(d, tb, dt)
+    end_step(d, tb, route, data)
+    return d

@@ -1,0 +1,111 @@
+"""Pictures of runs: a top-down trajectory plot (matplotlib).
+
+Screen convention, in this one place: east (y) to the right, north (x) up.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from shiplab.core.hull import state_hull_corners
+from shiplab.core.layout import F
+from shiplab.core.palette import LAND_COLOUR, SHIP_COLOUR, WATER_COLOUR
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+
+    from shiplab.analysis.trajectory import Trajectory
+
+__all__ = ["plot_trajectory", "save_trajectory_plot"]
+
+
+def plot_trajectory(
+    traj: Trajectory, ax: Axes | None = None, outline_every_s: float | None = None
+) -> Figure:
+    """Tracks of every ship, hull outlines along them, destinations, land and events.
+
+    Args:
+        traj: the run.
+        ax: axes to draw into (a new figure when omitted).
+        outline_every_s: draw hull outlines this often [s] (default: about ten per run).
+    """
+    import matplotlib
+
+    if ax is None:
+        import matplotlib.pyplot as plt
+
+        fig, ax = plt.subplots(figsize=(8, 7))
+    else:
+        fig = ax.figure  # type: ignore[assignment]
+    ax.set_facecolor(WATER_COLOUR)
+    stack = traj.stack
+    p = traj.params
+    for poly in _land_outlines(traj):
+        ax.fill(poly[:, 1], poly[:, 0], color=LAND_COLOUR, edgecolor="#7a6a40", zorder=1)
+    t_total = traj.times[-1] - traj.times[0]
+    every = outline_every_s or max(t_total / 10.0, p.dt)
+    marks = np.unique(
+        np.searchsorted(traj.times, np.arange(traj.times[0], traj.times[-1] + 1e-9, every))
+    )
+    cmap = matplotlib.colormaps["tab10"]
+    dest = p.destination
+    for i, ship in enumerate(p.ids):
+        colour = cmap(i % 10)
+        label = ship if p.n_scenarios == 1 else f"{p.scenario_names[p.scenario[i]]}/{ship}"
+        ax.plot(
+            stack[:, F.Y, i], stack[:, F.X, i], "-", color=colour, lw=1.2, label=label, zorder=3
+        )
+        for k in marks:
+            c = state_hull_corners(traj[int(k)])[i]
+            ax.fill(
+                c[:, 1],
+                c[:, 0],
+                facecolor=SHIP_COLOUR,
+                edgecolor=colour,
+                lw=0.8,
+                alpha=0.8,
+                zorder=4,
+            )
+        if not np.isnan(dest[i, 0]):
+            ax.plot(dest[i, 1], dest[i, 0], "x", color=colour, ms=9, mew=2, zorder=5)
+    ev = traj.events
+    for _, e in ev[ev["event"] == "collided"].iterrows():
+        ax.plot(e["y"], e["x"], "*", color="red", ms=14, zorder=6)
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("y east [m]")
+    ax.set_ylabel("x north [m]")
+    names = ", ".join(p.scenario_names)
+    ax.set_title(f"{names}: {t_total:g} s")
+    ax.legend(loc="best", fontsize=8)
+    ax.grid(True, lw=0.3)
+    return fig
+
+
+def _land_outlines(traj: Trajectory) -> list[np.ndarray]:
+    """Exterior outlines ``(k, 2)`` [m] of the first scenario's land: the World's polygons (map
+    image, obstacles, GeoJSON files) when there is one, else the scenario's ``land:`` polygons."""
+    from shiplab.sim.environment import world_of
+
+    world = world_of(traj.params, 0)
+    if world is not None and len(world.polygons):
+        return [np.asarray(p.exterior.coords) for p in world.polygons]
+    return [np.array(poly) for sc in traj.scenarios[:1] for poly in sc.land]
+
+
+def save_trajectory_plot(traj: Trajectory, path: str | Path, **kwargs: Any) -> Path:
+    """Draw :func:`plot_trajectory` and save it (PNG, SVG or PDF by the suffix)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig = plot_trajectory(traj, **kwargs)
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=120, bbox_inches="tight")
+    plt.close(fig)
+    return path

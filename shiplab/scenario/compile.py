@@ -1,0 +1,195 @@
+"""The scenario compiler: validated :class:`~shiplab.scenario.schema.Scenario` objects in,
+the simulation's static :class:`~shiplab.core.state.ShipParams` and initial
+:class:`~shiplab.core.state.SimState` out.
+
+This is the one place where the scenario schema meets the simulation: each ship's fields are
+resolved once (preset, model defaults), its land is built into a :class:`~shiplab.world.World`,
+its sensors become :class:`~shiplab.sensors.params.SensorParams`, and the batch's
+:class:`~shiplab.sim.environment.Environment` is made.  ``step`` never sees a scenario.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from shiplab.core.layout import C, F
+from shiplab.core.state import ShipParams, SimState
+from shiplab.core.units import KNOT, TONNE
+from shiplab.physics.models import get_model
+from shiplab.scenario.resolve import resolve_ship
+from shiplab.scenario.schema import Scenario, SensorsSpec
+from shiplab.sensors.params import AisParams, CameraParams, ImpactParams, LidarParams, SensorParams
+from shiplab.sim.environment import Environment
+from shiplab.world.build import build_world
+from shiplab.world.world import World
+
+__all__ = ["make_environment", "make_params", "make_state", "sensor_params", "world_from_scenario"]
+
+
+def sensor_params(spec: SensorsSpec) -> SensorParams:
+    """The frozen sensor settings of a ship's validated ``sensors:`` entry."""
+    return SensorParams(
+        ais=AisParams(**spec.ais.model_dump()),
+        lidar=LidarParams(**spec.lidar.model_dump()),
+        camera=CameraParams(**spec.camera.model_dump()),
+        impact=ImpactParams(**spec.impact.model_dump()),
+    )
+
+
+def _as_list(scenarios: Scenario | Sequence[Scenario]) -> list[Scenario]:
+    if isinstance(scenarios, Scenario):
+        return [scenarios]
+    out = list(scenarios)
+    if not out or not all(isinstance(s, Scenario) for s in out):
+        raise TypeError("make_state takes a Scenario or a non-empty sequence of Scenarios")
+    return out
+
+
+def make_state(scenarios: Scenario | Sequence[Scenario], world: object = None) -> SimState:
+    """The initial state of one scenario, or of many side by side (a batch).
+
+    The land of each scenario (map image, ``land`` obstacles, GeoJSON files) is built once into a
+    :class:`~shiplab.world.World`; ``params.world`` is the batch's
+    :class:`~shiplab.sim.environment.Environment` (worlds, collision thresholds, sensors).
+    ``world`` (a ``World``) replaces the land of every scenario.
+
+    Ships of different scenarios never see each other: distances, collisions and arrival count
+    only within a scenario (``state.scenario``).  All scenarios of a batch share one step length.
+
+    Examples:
+        >>> import shiplab
+        >>> sc = shiplab.ScenarioBuilder("demo").ship("a", preset="lifeboat", position=(0, 0)).build()
+        >>> s0 = shiplab.make_state(sc)
+        >>> s0.n_ships, s0.t
+        (1, 0.0)
+    """
+    params, data = make_params(_as_list(scenarios), world=world)
+    return SimState(data=data, t=0.0, step_index=0, params=params)
+
+
+def make_params(
+    scenarios: Sequence[Scenario], world: object = None
+) -> tuple[ShipParams, np.ndarray]:
+    """Static parameters of the ships of ``scenarios`` and their initial ``(F.COUNT, n)`` array."""
+    dts = {s.simulation.dt_s for s in scenarios}
+    if len(dts) != 1:
+        raise ValueError(f"all scenarios of a batch need the same step length; got {sorted(dts)}")
+    ships = [(k, sc, sp) for k, sc in enumerate(scenarios) for sp in sc.ships]
+    n = len(ships)
+    table = np.full((C.COUNT, n), np.nan)
+    data = np.zeros((F.COUNT, n))
+    data[F.HEADING_ORDER] = np.nan
+    data[F.SPEED_ORDER] = np.nan
+    max_pts = max([len(sp.waypoints) + 1 for _, _, sp in ships] + [1])
+    route = np.zeros((n, max_pts, 2))
+    model_names: list[str] = []
+    for i, (k, sc, spec) in enumerate(ships):
+        f = resolve_ship(spec, scenario=sc.name)
+        model = get_model(f["model"])
+        coef = model.coefficients(f)
+        length = float(f["length_m"])
+        u_max = float(f["speed_max_kn"]) * KNOT
+        u_min = float(f["speed_min_kn"]) * KNOT
+        n_max = float(f["rpm_max"]) / 60.0
+        n_min = float(f["rpm_min"]) / 60.0
+        rudder_max = math.radians(float(f["rudder_max_deg"]))
+        base = {
+            "length": length,
+            "width": float(f["width_m"]),
+            "mass": float(f["mass_t"]) * TONNE,
+            "u_max": u_max,
+            "u_min": u_min,
+        }
+        der = model.derived(coef, base)
+        col = table[:, i]
+        col[C.LENGTH] = length
+        col[C.WIDTH] = base["width"]
+        col[C.MASS] = base["mass"]
+        col[C.RUDDER_MAX] = rudder_max
+        col[C.RUDDER_RATE] = 2.0 * rudder_max / float(f["rudder_hard_over_s"])
+        col[C.N_MAX] = n_max
+        col[C.N_MIN] = n_min
+        col[C.N_RATE] = (n_max - n_min) / float(f["engine_reversal_s"])
+        col[C.U_MAX] = u_max
+        col[C.U_MIN] = u_min
+        col[C.ARRIVAL_RADIUS] = float(f.get("arrival_radius_m") or length)
+        col[C.MAX_SUBSTEP] = der["max_substep"]
+        col[C.NOMOTO_K] = der["nomoto_k"]
+        col[C.NOMOTO_T] = der["nomoto_t"]
+        col[C.U_REF] = der["u_ref"]
+        col[C.K_EXP] = der["k_exp"]
+        col[C.T_EXP] = der["t_exp"]
+        col[C.N_PER_U] = der["n_per_u"]
+        col[C.BOW] = model.bow_fraction * length
+        col[C.LOOKAHEAD] = 3.0 * length
+        col[C.SCENARIO] = k
+        col[C.MODEL_KIND] = model.kind
+        col[C.COLLISION_DISTANCE] = float(sc.simulation.collision_distance_m)
+        if len(model.coef_names) > C.N_COEF:
+            raise ValueError(f"model {model.name!r} has more than {C.N_COEF} coefficients")
+        for r, name in enumerate(model.coef_names):
+            col[C.COEF0 + r] = coef[name]
+        points = [*spec.waypoints, *([spec.destination] if spec.destination is not None else [])]
+        col[C.N_ROUTE] = len(points) if spec.destination is not None else 0
+        if spec.destination is not None:
+            route[i, : len(points)] = points
+        speed = float(f.get("speed_kn", 0.0)) * KNOT
+        rpm = f.get("rpm")
+        n0 = float(rpm) / 60.0 if rpm is not None else model.steady_revolutions(coef, base, speed)
+        n0 = min(max(n0, n_min), n_max)
+        dcol = data[:, i]
+        dcol[F.X], dcol[F.Y] = spec.position
+        dcol[F.PSI] = math.radians(spec.heading_deg) % (2 * math.pi)
+        dcol[F.U] = speed
+        dcol[F.DELTA] = math.radians(spec.rudder_deg)
+        dcol[F.RUDDER_ORDER] = dcol[F.DELTA]
+        dcol[F.N] = n0
+        dcol[F.N_ORDER] = n0
+        if spec.target_speed_kn is not None:
+            dcol[F.SPEED_ORDER] = spec.target_speed_kn * KNOT
+        dcol[F.AUTOPILOT] = 1.0 if spec.autopilot else 0.0
+        model_names.append(model.name)
+    env = make_environment(scenarios, table[C.SCENARIO].astype(np.int64), world)
+    params = ShipParams(
+        ids=tuple(sp.id for _, _, sp in ships),
+        scenario_names=tuple(s.name for s in scenarios),
+        table=table,
+        route=route,
+        models=tuple(model_names),
+        world=env,
+        dt=float(dts.pop()),
+    )
+    return params, data
+
+
+def world_from_scenario(scenario: Scenario, *, cell_m: float | None = None) -> World | None:
+    """The world of ``scenario`` (its map image, ``land`` obstacles and GeoJSON files)."""
+    if scenario.map.image is None and not scenario.land and not scenario.land_files:
+        return None
+    return build_world(scenario.map, scenario.land, scenario.land_files, cell_m=cell_m)
+
+
+def make_environment(
+    scenarios: Sequence[Any], scenario_of_ship: np.ndarray, world: Any = None
+) -> Environment:
+    """The environment of ``scenarios`` (their worlds are built, or taken from the cache).
+
+    ``world`` overrides the land of every scenario (a :class:`World`), or is a ready
+    :class:`Environment`.
+    """
+    if isinstance(world, Environment):
+        return world
+    if world is not None and not isinstance(world, World):
+        raise TypeError(f"world must be a World or an Environment, got {type(world).__name__}")
+    worlds = tuple(world if world is not None else world_from_scenario(s) for s in scenarios)
+    return Environment(
+        worlds=worlds,
+        scenario=scenario_of_ship,
+        land_range=np.array([s.simulation.land_range_m for s in scenarios]),
+        seeds=tuple(int(s.simulation.seed) for s in scenarios),
+        sensors=tuple(sensor_params(sp.sensors) for s in scenarios for sp in s.ships),
+    )

@@ -1,0 +1,96 @@
+"""The simulation core: ``make_state`` builds the initial state, ``step`` advances it, purely.
+
+``step(state, controls) -> state`` runs a fixed sequence of stages over all ships at once::
+
+    merge orders -> autopilot guidance            (begin_step, compiled)
+    per model: [heading/speed control -> rudder and engine at their rate limits
+                -> forces -> RK4 sub-step] * n_sub        (model kernel, compiled)
+    wrap heading -> route progress, arrival -> hull collisions -> freeze stopped ships
+                                                   (end_step, compiled)
+    hull-to-land collisions, collisions within the scenario's threshold distance
+                                                   (shiplab.world, compiled; only with land
+                                                    or a threshold)
+
+It never writes its inputs, reads no globals, clock or random state: the same inputs give
+bit-identical outputs.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from shiplab.core.controls import Controls
+from shiplab.core.layout import C, K
+from shiplab.core.state import ShipParams, SimState
+from shiplab.physics.kernel import advance_compiled, advance_compiled_parallel, step_kernel
+from shiplab.physics.models import DynamicsModel, get_model
+from shiplab.physics.stages import begin_step, end_step
+
+__all__ = ["step"]
+
+PARALLEL_MIN_SHIPS = 4096  # from this fleet size the ships are advanced on all cores
+_NO_CONTROLS = np.empty((K.COUNT, 0))
+_NO_CONTROLS.setflags(write=False)
+
+
+def _python_models(params: ShipParams) -> list[tuple[DynamicsModel, np.ndarray]]:
+    """Models without a compiled branch, with their ships (cached on the params object)."""
+    cached = params.__dict__.get("_python_models")
+    if cached is None:
+        names = sorted({m for m in params.models if get_model(m).kind < 0})
+        models = np.array(params.models)
+        cached = [(get_model(m), np.nonzero(models == m)[0]) for m in names]
+        params.__dict__["_python_models"] = cached
+    return cached
+
+
+def step(
+    state: SimState, controls: Controls | np.ndarray | None = None, dt: float | None = None
+) -> SimState:
+    """The state ``dt`` seconds later (default: the scenario's step, 1 s), under ``controls``.
+
+    Pure: ``state`` and ``controls`` are not modified and the result depends on nothing else.
+    ``controls=None`` keeps every ship's standing orders.  ``controls`` may also be an already
+    packed ``(K.COUNT, n_ships)`` array (see :meth:`Controls.pack`).
+
+    Examples:
+        >>> import shiplab
+        >>> sc = shiplab.ScenarioBuilder("demo").ship("a", preset="lifeboat", position=(0, 0),
+        ...                                           speed_kn=10).build()
+        >>> s1 = shiplab.step(shiplab.make_state(sc), None)
+        >>> s1.t, s1.step_index, bool(s1.x[0] > 4.0)
+        (1.0, 1, True)
+    """
+    p = state.params
+    if controls is None:
+        packed = _NO_CONTROLS
+    elif isinstance(controls, Controls):
+        packed = controls.pack(p.n_ships, p.table[C.N_MAX], p.table[C.N_MIN])
+    else:
+        packed = np.asarray(controls, dtype=np.float64)
+        if packed.shape != (K.COUNT, p.n_ships):
+            raise ValueError(
+                f"packed controls must have shape {(K.COUNT, p.n_ships)}, got {packed.shape}"
+            )
+    h = p.dt if dt is None else float(dt)
+    if not (h > 0.0 and math.isfinite(h)):
+        raise ValueError(f"dt must be a positive finite number of seconds, got {h}")
+    slow = _python_models(p)
+    if not slow and p.n_ships < PARALLEL_MIN_SHIPS:
+        d = step_kernel(state.data, packed, p.table, p.route, h)
+    else:
+        d = state.data.copy()
+        begin_step(d, packed, p.table, p.route)
+        if p.n_ships >= PARALLEL_MIN_SHIPS:
+            advance_compiled_parallel(d, p.table, h)
+        else:
+            advance_compiled(d, p.table, h)
+        for model, index in slow:
+            model.advance(d, p.table, index, h)
+        end_step(d, p.table, p.route, state.data)
+    env = p.world
+    if env is not None and getattr(env, "active", False):  # land (shiplab.world)
+        env.apply(d, p.table, state.data)
+    return SimState._trusted(d, state.t + h, state.step_index + 1, p)
