@@ -9,8 +9,6 @@ Examples:
 
 from __future__ import annotations
 
-import numpy as np
-
 KNOT = 1852.0 / 3600.0  # m/s per knot
 CABLE_M = 185.2  # one cable (a tenth of a nautical mile) [m]
 TONNE = 1000.0  # kg per tonne
@@ -31,23 +29,11 @@ def rpm_to_rps(rpm: float) -> float:
     return rpm / 60.0
 
 
-def wrap_deg(deg: np.ndarray | float) -> np.ndarray | float:
-    """Angle in degrees wrapped to [0, 360)."""
-    return np.mod(deg, 360.0)
-
-
-def heading_deg(psi: np.ndarray | float) -> np.ndarray | float:
-    """Heading [rad] to compass degrees in [0, 360)."""
-    return np.mod(np.degrees(psi), 360.0)
-
-
 __all__ = [
     "CABLE_M",
     "KNOT",
     "TONNE",
-    "heading_deg",
     "knots_to_ms",
     "ms_to_knots",
     "rpm_to_rps",
-    "wrap_deg",
 ]

@@ -1,0 +1,46 @@
+"""Angle wrapping, written once: every layer (compiled kernels included) calls these.
+
+Each is a numba ufunc: it takes a float or an array in Python and a float inside compiled code,
+and gives the same bits either way (``(a + pi) % 2 pi - pi`` with Python's float modulo).
+
+Examples:
+    >>> import math
+    >>> float(wrap_pi(3 * math.pi / 2)), float(wrap_2pi(-math.pi / 2)) == 3 * math.pi / 2
+    (-1.5707963267948966, True)
+    >>> float(wrap_deg(-90.0)), float(heading_deg(math.pi))
+    (270.0, 180.0)
+"""
+
+from __future__ import annotations
+
+import math
+
+from numba import vectorize
+
+__all__ = ["TWO_PI", "heading_deg", "wrap_2pi", "wrap_deg", "wrap_pi"]
+
+TWO_PI = 2.0 * math.pi
+
+
+@vectorize(["float64(float64)"], cache=True)
+def wrap_pi(a: float) -> float:  # pragma: no cover - compiled
+    """Angle [rad] wrapped to [-pi, pi)."""
+    return (a + math.pi) % TWO_PI - math.pi
+
+
+@vectorize(["float64(float64)"], cache=True)
+def wrap_2pi(a: float) -> float:  # pragma: no cover - compiled
+    """Angle [rad] wrapped to [0, 2 pi)."""
+    return a % TWO_PI
+
+
+@vectorize(["float64(float64)"], cache=True)
+def wrap_deg(deg: float) -> float:  # pragma: no cover - compiled
+    """Angle [deg] wrapped to [0, 360)."""
+    return deg % 360.0
+
+
+@vectorize(["float64(float64)"], cache=True)
+def heading_deg(psi: float) -> float:  # pragma: no cover - compiled
+    """Heading [rad] as compass degrees in [0, 360)."""
+    return math.degrees(psi) % 360.0
