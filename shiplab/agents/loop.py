@@ -18,6 +18,7 @@ import numpy as np
 
 from shiplab.agents import make_agent
 from shiplab.agents.protocol import Action, AgentObservation, as_action
+from shiplab.core.controls import telegraph_revolutions
 from shiplab.core.layout import C, K
 from shiplab.core.state import ShipStatus, SimState
 from shiplab.scenario.schema import Scenario
@@ -142,7 +143,7 @@ def _pack(out: np.ndarray, i: int, a: Action, state: SimState) -> None:
         out[K.RUDDER, i] = a.rudder
     if a.engine is not None:
         e = min(max(float(a.engine), -1.0), 1.0)
-        out[K.N, i] = e * tb[C.N_MAX, i] if e >= 0 else -e * tb[C.N_MIN, i]
+        out[K.N, i] = telegraph_revolutions(e, tb[C.N_MAX, i], tb[C.N_MIN, i])
     if a.heading is not None:
         out[K.HEADING, i] = a.heading
     if a.speed is not None:

@@ -17,12 +17,27 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+from numba import vectorize
 from numpy.typing import ArrayLike
 
 from shiplab.core.layout import K
 from shiplab.core.units import KNOT
 
-__all__ = ["Controls", "merge_orders"]
+__all__ = ["Controls", "merge_orders", "telegraph_revolutions"]
+
+
+@vectorize(["float64(float64, float64, float64)"], cache=True)
+def telegraph_revolutions(engine: float, n_max: float, n_min: float) -> float:  # pragma: no cover
+    """Revolutions [rev/s] of an engine telegraph order in [-1, 1]: the fraction ``engine`` of
+    full ahead ``n_max`` when positive, of full astern ``n_min`` (negative) when negative.
+
+    A numba ufunc: floats or arrays in Python, floats in compiled code (the one definition).
+
+    Examples:
+        >>> float(telegraph_revolutions(0.5, 2.0, -1.0)), float(telegraph_revolutions(-1.0, 2.0, -1.0))
+        (1.0, -1.0)
+    """
+    return engine * n_max if engine >= 0.0 else -engine * n_min
 
 
 def _vec(value: ArrayLike | None, n: int, name: str) -> np.ndarray:
@@ -94,7 +109,7 @@ class Controls:
                 raise ValueError(
                     "Controls.engine must lie in [-1, 1] (fraction of full ahead/astern)"
                 )
-            tele = np.where(e >= 0, e * n_max, -e * n_min)
+            tele = telegraph_revolutions(e, n_max, n_min)
             n = np.where(np.isnan(e), n, tele)
         out[K.N] = n
         out[K.HEADING] = _vec(self.heading, n_ships, "heading")

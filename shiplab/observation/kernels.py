@@ -15,6 +15,7 @@ import math
 import numpy as np
 from numba import njit
 
+from shiplab.core.controls import telegraph_revolutions
 from shiplab.core.layout import (
     ARRIVED,
     COLLIDED,
@@ -347,7 +348,7 @@ def decode_continuous(
         a0 = _clip1(float(actions[k, 0]))
         a1 = _clip1(float(actions[k, 1]))
         out[K_RUDDER, i] = a0 * tb[RUDDER_MAX, i]
-        out[K_N, i] = a1 * tb[N_MAX, i] if a1 >= 0.0 else -a1 * tb[N_MIN, i]
+        out[K_N, i] = telegraph_revolutions(a1, tb[N_MAX, i], tb[N_MIN, i])
 
 
 __all__ = [
