@@ -1,0 +1,143 @@
+"""The floor plan holds: each top-level part of shiplab imports only the parts below it.
+
+Every import counts, at module level or inside a function; only ``if TYPE_CHECKING:`` imports
+are free.  The order is README.md's "How the code is laid out"; parts on one line are siblings
+and must not import each other.
+"""
+
+from __future__ import annotations
+
+import ast
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+PACKAGE = Path(__file__).resolve().parents[1] / "shiplab"
+
+LAYERS: tuple[tuple[str, ...], ...] = (
+    ("core",),
+    ("physics", "world"),
+    ("sim",),
+    ("sensors",),
+    ("presets",),
+    ("scenario",),
+    ("rules",),
+    ("observation",),
+    ("agents",),
+    ("analysis",),
+    ("run",),
+    ("envs", "replay"),
+    ("training",),
+    ("plots", "widgets", "viewer"),
+    ("commands",),
+)
+LEVEL = {part: k for k, parts in enumerate(LAYERS) for part in parts}
+TOP = {"__init__", "__main__"}  # the package's face: re-exports, ``python -m shiplab``
+
+
+def _part(module: str) -> str:
+    parts = module.split(".")
+    return parts[1] if len(parts) > 1 else "__init__"
+
+
+def _module_name(path: Path, package: Path = PACKAGE) -> str:
+    rel = path.relative_to(package.parent).with_suffix("")
+    parts = list(rel.parts)
+    if parts[-1] == "__init__":
+        parts = parts[:-1]
+    return ".".join(parts)
+
+
+def _imports(path: Path, package: Path = PACKAGE) -> list[tuple[int, str]]:
+    """``(line, imported shiplab module)`` of every import in ``path`` outside TYPE_CHECKING."""
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    free: set[int] = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.If) and "TYPE_CHECKING" in ast.unparse(node.test):
+            free.update(id(n) for n in ast.walk(node))
+    me = _module_name(path, package)
+    out = []
+    for node in ast.walk(tree):
+        if id(node) in free:
+            continue
+        if isinstance(node, ast.Import):
+            out += [(node.lineno, a.name) for a in node.names if a.name.startswith("shiplab")]
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = me.split(".")
+                if path.name != "__init__.py":
+                    base = base[:-1]
+                base = base[: len(base) - node.level + 1]
+                target = ".".join([*base, *([node.module] if node.module else [])])
+            else:
+                target = node.module or ""
+            if target == "shiplab":  # from shiplab import presets, ...
+                out += [(node.lineno, f"shiplab.{a.name}") for a in node.names]
+            elif target.startswith("shiplab."):
+                out.append((node.lineno, target))
+    return out
+
+
+def _violations(package: Path = PACKAGE) -> list[str]:
+    bad = []
+    for path in sorted(package.rglob("*.py")):
+        src = _part(_module_name(path, package))
+        if src in TOP:
+            continue
+        assert src in LEVEL, f"{path}: top-level part {src!r} is in no layer of LAYERS"
+        for line, target in _imports(path, package):
+            dst = _part(target)
+            if dst == src or (dst in TOP and target == "shiplab"):
+                continue
+            assert dst in LEVEL, f"{path}:{line} imports {target}: part {dst!r} is in no layer"
+            if LEVEL[dst] >= LEVEL[src]:
+                kind = "a sibling" if LEVEL[dst] == LEVEL[src] else "a higher layer"
+                where = path.relative_to(package.parent)
+                bad.append(f"{where}:{line}: {src} imports {kind}: {target}")
+    return bad
+
+
+def test_every_import_points_down() -> None:
+    bad = _violations()
+    assert not bad, "imports against the layers:\n" + "\n".join(bad)
+
+
+def test_every_part_is_in_a_layer() -> None:
+    parts = {p.stem if p.is_file() else p.name for p in PACKAGE.iterdir()}
+    parts = {p for p in parts if not p.startswith(("_", ".")) and p not in {"data", "py"}}
+    parts.discard("py.typed")
+    assert parts <= set(LEVEL), f"parts missing from LAYERS: {sorted(parts - set(LEVEL))}"
+
+
+def test_the_check_sees_function_level_and_relative_imports(tmp_path: Path) -> None:
+    """The checker itself: an upward import inside a function and a relative one are found."""
+    fake = tmp_path / "shiplab" / "core" / "probe.py"
+    fake.parent.mkdir(parents=True)
+    fake.write_text(
+        "from typing import TYPE_CHECKING\n"
+        "if TYPE_CHECKING:\n    from shiplab.widgets import Player\n"
+        "from shiplab.core import layout\n"
+        "def f():\n    from shiplab.run import simulate\n    from ..agents import names\n"
+    )
+    bad = _violations(tmp_path / "shiplab")
+    assert len(bad) == 2, bad
+    assert "shiplab.run" in bad[0] and "shiplab.agents" in bad[1]
+
+
+@pytest.mark.parametrize("call", ["make_state", "step", "simulate"])
+def test_core_calls_load_no_heavy_library(call: str) -> None:
+    code = (
+        "import sys, shiplab\n"
+        "sc = shiplab.ScenarioBuilder('x').ship('a', preset='lifeboat', position=(0, 0),"
+        " speed_kn=5, destination=(200, 0), autopilot=True).build()\n"
+        "s = shiplab.make_state(sc)\n"
+        f"{'shiplab.step(s)' if call == 'step' else ''}\n"
+        f"{'shiplab.simulate(sc, steps=20)' if call == 'simulate' else ''}\n"
+        "heavy = ('matplotlib', 'ipywidgets', 'viser', 'gymnasium', 'torch', 'pettingzoo',"
+        " 'stable_baselines3')\n"
+        "print(sorted(m for m in heavy if m in sys.modules))\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip().splitlines()[-1] == "[]"
