@@ -32,8 +32,8 @@ import matplotlib
 matplotlib.use("Agg")
 
 import shiplab
+from shiplab.replay import Timeline
 from shiplab.widgets import Player
-from shiplab.widgets.timeline import Timeline
 from shiplab.widgets.view import MapView
 
 N_SHIPS = 10
@@ -80,10 +80,10 @@ def main() -> None:
     tl = Timeline.from_source(traj)
     view = MapView(tl.static)
     view.fit(tl.frames)
-    view.render(tl.frame(0), tl.history(0, view.wake_steps), 0.0, 0)  # warm up
+    view.render(tl.frame(0), tl.window(0, 1), 0.0, 0)  # warm up
 
     def draw(k: int) -> None:
-        view.render(tl.frame(k), tl.history(k, view.wake_steps), tl.time(k), 0)
+        view.render(tl.frame(k), tl.window(k - view.wake_steps, k + 1), tl.time(k), 0)
 
     replay = Player(traj)
     replay.seek_step(1)

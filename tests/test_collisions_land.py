@@ -165,7 +165,7 @@ def _pair(a_prev: tuple, a_end: tuple, b_pose: tuple) -> tuple[np.ndarray, np.nd
 
 
 def _end_step(prev: np.ndarray, d: np.ndarray, tb: np.ndarray) -> np.ndarray:
-    from shiplab.physics.stages import end_step
+    from shiplab.physics.contact import end_step
 
     out = d.copy()
     end_step(out, tb, np.zeros((2, 1, 2)), prev)

@@ -246,7 +246,7 @@ def test_observations_stay_in_bounds_and_match_observe():
     rng = np.random.default_rng(1)
     for _ in range(300):
         assert env.observation_space.contains(obs)
-        i = int(env.sim.lcol[0])
+        i = int(env.sim.rows.col[0])
         np.testing.assert_array_equal(obs, observe(env.state, i, env.config))
         obs, _, te, tr, _ = env.step(int(rng.integers(env.action_space.n)))
         if te or tr:
@@ -256,7 +256,7 @@ def test_observations_stay_in_bounds_and_match_observe():
 def test_the_learning_ship_is_chosen_by_id_or_train_flag():
     env = ShipEnv(HEAD_ON, ship="target")
     env.reset(seed=0)
-    assert int(env.sim.lcol[0]) == 1
+    assert int(env.sim.rows.col[0]) == 1
     with pytest.raises(ValueError, match="no ships"):
         ShipEnv(HEAD_ON, ship="nobody")
 

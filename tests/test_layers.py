@@ -18,12 +18,13 @@ PACKAGE = Path(__file__).resolve().parents[1] / "shiplab"
 
 LAYERS: tuple[tuple[str, ...], ...] = (
     ("core",),
-    ("physics", "world"),
+    ("physics",),
+    ("world",),
     ("sim",),
     ("sensors",),
     ("presets",),
     ("scenario",),
-    ("rules",),
+    ("rules", "sweep"),
     ("observation",),
     ("agents",),
     ("analysis",),

@@ -15,8 +15,6 @@ from shiplab.analysis.manoeuvres import (
     CrashStopResult,
     TurningCircleResult,
     ZigzagResult,
-    _loop_width,
-    _turning_figures,
     check_imo,
     crash_stop,
     imo_overshoot_limits,
@@ -26,6 +24,9 @@ from shiplab.analysis.manoeuvres import (
     turning_circle,
     zigzag,
 )
+from shiplab.analysis.manoeuvres.common import TrialResult
+from shiplab.analysis.manoeuvres.spiral import _loop_width
+from shiplab.analysis.manoeuvres.turning import _turning_figures
 from shiplab.core.units import KNOT
 from shiplab.scenario.schema import Scenario
 
@@ -230,10 +231,13 @@ def test_tables_and_plots(tanker: TurningCircleResult) -> None:
     assert df.loc["advance", "unit"] == "m" and df.loc["time_to_90_s", "unit"] == "s"
     z, c = zigzag("lifeboat"), crash_stop("lifeboat")
     assert "first_overshoot_deg" in z.table().index
+    assert list(z.table()["unit"]) == ["deg", "deg", "s", "m", "s"] + ["s"] * 5
     assert c.table().loc["head_reach", "value"] == c.head_reach
+    assert list(c.table()["unit"]) == ["m", "m", "m", "s"]
     sp = spiral("lifeboat", (10.0, -10.0))
     po = pull_out("lifeboat")
     for result in (tanker, turning_circle("lifeboat", side="port"), z, c, sp, po):
+        assert isinstance(result, TrialResult)
         ax = result.plot()
         assert ax.get_title()
         plt.close(ax.figure)

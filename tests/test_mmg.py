@@ -25,8 +25,9 @@ import shiplab
 from shiplab import presets
 from shiplab.core.state import C, F
 from shiplab.core.units import KNOT
+from shiplab.physics.bridge import begin_step
+from shiplab.physics.contact import end_step
 from shiplab.physics.models import get_model, mmg
-from shiplab.physics.stages import begin_step, end_step
 from shiplab.scenario.schema import Scenario, ShipSpec, SimulationSpec
 
 PAPER_ADVANCE_L = 3.31  # Yasukawa & Yoshimura (2015) Table 4, calculated, L7, 35 deg

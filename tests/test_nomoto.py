@@ -20,9 +20,10 @@ from shiplab import presets
 from shiplab.analysis.trajectory import Trajectory
 from shiplab.core.state import C, SimState
 from shiplab.core.units import KNOT
+from shiplab.physics.bridge import begin_step
+from shiplab.physics.contact import end_step
 from shiplab.physics.models import get_model
 from shiplab.physics.models.fit import fit_nomoto, simulate_nomoto
-from shiplab.physics.stages import begin_step, end_step
 from shiplab.scenario.schema import Scenario, ShipSpec, SimulationSpec
 
 MARINER_K = 0.185  # 1/s, MSS SIMmariner.m

@@ -197,3 +197,24 @@ def test_views_match_rows():
     assert not s.done
     assert isinstance(s.params, ShipParams)
     assert "n_ships=2" in repr(s)
+
+
+def test_row_layout_is_one_set_of_int_enums_read_by_compiled_code():
+    from numba import njit
+
+    from shiplab.core import layout
+
+    assert ShipStatus is layout.ShipStatus and F is layout.F and C is layout.C
+    for rows in (F, layout.K):  # rows 0 .. COUNT - 1, each named once
+        assert [int(m) for m in rows if m is not rows.COUNT] == list(range(rows.COUNT))
+    assert C.COUNT == C.COEF0 + C.N_COEF
+
+    @njit
+    def mark(d, i):  # an IntEnum member as an index, compared with and stored as a float
+        if d[F.STATUS, i] == ShipStatus.SAILING:
+            d[F.STATUS, i] = ShipStatus.COLLIDED
+        return d[F.STATUS, i] + F.COUNT
+
+    d = np.zeros((F.COUNT, 2))
+    assert mark(d, 1) == ShipStatus.COLLIDED + F.COUNT
+    assert d[F.STATUS].tolist() == [0.0, float(ShipStatus.COLLIDED)]

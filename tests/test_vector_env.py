@@ -61,7 +61,7 @@ def test_one_batched_state_with_isolated_slots_and_padding():
     st = venv.sim.state
     assert st.n_ships == 16 * 2  # one state: every slot has the larger scenario's two columns
     assert sorted(set(st.scenario.tolist())) == list(range(16))
-    alone = [i for i, c in enumerate(venv.sim.candidate) if c == 0]
+    alone = [i for i, c in enumerate(venv.sim.slots.candidate) if c == 0]
     assert alone and len(alone) < 16
     for i in alone:  # the parked padding ship is never a target
         assert obs[i, 10] == 0.0

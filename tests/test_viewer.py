@@ -302,7 +302,7 @@ def test_live_mode_orders_branching_and_reset():
         g["speed"].value = "max"
         v.play()
         assert _wait(lambda: not v.playing, timeout=15.0)
-        assert v.live.finished and v.index == len(v.timeline) - 1
+        assert v.live.done and v.index == len(v.timeline) - 1
         assert not v.errors
 
 

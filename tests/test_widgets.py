@@ -22,9 +22,9 @@ import shiplab
 from shiplab.core.layout import F
 from shiplab.core.units import KNOT
 from shiplab.plots import cpa, plot_cpa, plot_distances, plot_series, plot_tracks
+from shiplab.replay import Timeline
 from shiplab.widgets import Player
 from shiplab.widgets.panel import ship_info
-from shiplab.widgets.timeline import Timeline
 from shiplab.widgets.view import MapView, _nice_length
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -106,9 +106,7 @@ def test_slider_value_shows_that_steps_state_in_the_panel(traj: shiplab.Trajecto
 def test_panel_distance_to_land_by_hand(scenario: shiplab.Scenario) -> None:
     s0 = shiplab.make_state(scenario)
     tl = Timeline.from_source(scenario)
-    from shiplab.widgets.panel import land_geometry
-
-    info = ship_info(tl.static, s0.data, 0.0, 0, land=land_geometry(tl.static))
+    info = ship_info(tl.static, s0.data, 0.0, 0, land=tl.static.land_geometry)
     # ship a at the origin heading north, breadth B = lifeboat width; land square starts at
     # y = 200 m and x = 300 m: the nearest land corner (300, 200) from the hull's bow-starboard
     # corner (L/3, B/2)
@@ -349,12 +347,14 @@ def test_world_polygons_are_drawn_as_land(scenario: shiplab.Scenario) -> None:
         s = shiplab.SimState(data=state.data, params=params)
         tl = Timeline.from_source(shiplab.Trajectory(states=(s,), scenarios=(scenario,)))
         assert len(tl.static.land) == 1
-        assert np.array_equal(tl.static.land[0], np.array([*tri, tri[0]]))
-    # no world land: the scenario's obstacles
+        assert np.array_equal(tl.static.land[0].exterior.coords, np.array([*tri, tri[0]]))
+    # no world land: the scenario's obstacles (a closed ring of the four corners)
     params = dataclasses.replace(state.params, world=None)
     s = shiplab.SimState(data=state.data, params=params)
     tl = Timeline.from_source(shiplab.Trajectory(states=(s,), scenarios=(scenario,)))
-    assert len(tl.static.land) == 1 and tl.static.land[0].shape == (4, 2)
+    square = [(300, 200), (500, 200), (500, 400), (300, 400), (300, 200)]
+    assert len(tl.static.land) == 1
+    assert np.array_equal(tl.static.land[0].exterior.coords, square)
 
 
 def test_sensor_shapes_lidar_circle_and_camera_cone(scenario: shiplab.Scenario) -> None:

@@ -8,17 +8,16 @@ from typing import Any
 
 import numpy as np
 
-from shiplab.agents.protocol import Action, AgentObservation
+from shiplab.agents.protocol import Action, AgentObservation, StateAgent
 from shiplab.core.layout import C, F
 
 __all__ = ["Autopilot", "KeepCourse", "RandomAgent"]
 
 
-class _Scripted:
+class _Scripted(StateAgent[Any]):
     """Shared parts of the scripted agents: a readable name and a no-op ``load``."""
 
     name = "scripted"
-    observes = "state"
 
     def load(self, path: str | Path) -> Any:
         """Scripted agents have no weights; a weights file is accepted and ignored."""
@@ -36,15 +35,10 @@ class KeepCourse(_Scripted):
 
     name = "keep_course"
 
-    def predict(
-        self,
-        observation: AgentObservation,
-        state: Any = None,
-        episode_start: Any = None,
-        deterministic: bool = False,
-    ) -> tuple[Action | None, Any]:
-        if state is not None and not (episode_start is not None and np.any(episode_start)):
-            return None, state
+    def decide(self, observation: AgentObservation, memory: Any) -> tuple[Action | None, Any]:
+        """Order the held heading and speed once, at the first call; no new order afterwards."""
+        if memory is not None:
+            return None, memory
         s, i = observation.state, observation.index
         held = (float(s.data[F.PSI, i]), float(s.data[F.U, i]))
         return Action(heading=held[0], speed=held[1]), held
@@ -55,17 +49,12 @@ class Autopilot(_Scripted):
 
     name = "autopilot"
 
-    def predict(
-        self,
-        observation: AgentObservation,
-        state: Any = None,
-        episode_start: Any = None,
-        deterministic: bool = False,
-    ) -> tuple[Action | None, Any]:
+    def decide(self, observation: AgentObservation, memory: Any) -> tuple[Action | None, Any]:
+        """Switch the autopilot on if the ship has a route and it is off; otherwise no order."""
         s, i = observation.state, observation.index
         if s.params.table[C.N_ROUTE, i] > 0 and s.data[F.AUTOPILOT, i] == 0.0:
-            return Action(autopilot=True), state
-        return None, state
+            return Action(autopilot=True), memory
+        return None, memory
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -91,22 +80,17 @@ class RandomAgent(_Scripted):
         """A copy seeded by the integer written in the file."""
         return replace(self, seed=int(Path(path).read_text().strip()))
 
-    def predict(
-        self,
-        observation: AgentObservation,
-        state: Any = None,
-        episode_start: Any = None,
-        deterministic: bool = False,
-    ) -> tuple[Action | None, Any]:
+    def decide(self, observation: AgentObservation, memory: Any) -> tuple[Action | None, Any]:
+        """Draw a random rudder and telegraph order every ``hold_s`` seconds; else no order."""
         s, i = observation.state, observation.index
         every = max(1, round(self.hold_s / s.params.dt))
         if s.step_index % every:
-            return None, state
+            return None, memory
         rng = np.random.default_rng((self.seed, s.step_index, i))
         rudder_max = float(s.params.table[C.RUDDER_MAX, i])
         rudder = float(rng.uniform(-rudder_max, rudder_max))
         engine = float(rng.uniform(self.engine_min, 1.0))
-        return Action(rudder=rudder, engine=engine), state
+        return Action(rudder=rudder, engine=engine), memory
 
     def __str__(self) -> str:
         return self.name

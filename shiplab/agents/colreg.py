@@ -1,5 +1,6 @@
-"""A rule-based COLREG agent: acts on the encounter type, uses CPA/TCPA to decide when to act and
-when to resume its route.
+"""A rule-based COLREG agent: it acts on the encounter type, CPA and TCPA.
+
+The encounter type says how to act; CPA/TCPA say when to act and when to resume the route.
 
 Each step the agent predicts its own track if it steered for its route point (the closed loop of
 the heading controller, :mod:`shiplab.agents.scene`) against the other ships' straight tracks.
@@ -20,10 +21,10 @@ not change the situation) from the relative bearings (:func:`shiplab.analysis.cl
 
 Among the alterations that clear, the cheapest is taken: its size plus ``clear_weight_deg`` per
 ``L / u`` until the route would be clear again (so that a stand-on ship does not run alongside
-the other for ever).  An alteration is held while it stays clear; the agent hands back to the route autopilot once the
-route itself is clear with a larger margin (``resume_margin``).  Times scale with ``L / u`` (own
-length over own speed) and the safe distance with the longer ship's length, so the same
-parameters serve a 16 m lifeboat and a 235 m tanker.
+the other for ever).  An alteration is held while it stays clear; the agent hands back to the
+route autopilot once the route itself is clear with a larger margin (``resume_margin``).  Times
+scale with ``L / u`` (own length over own speed) and the safe distance with the longer ship's
+length, so the same parameters serve a 16 m lifeboat and a 235 m tanker.
 """
 
 from __future__ import annotations
@@ -36,8 +37,9 @@ from typing import Any
 
 import numpy as np
 
-from shiplab.agents.protocol import Action, AgentObservation
+from shiplab.agents.protocol import Action, AgentObservation, StateAgent
 from shiplab.agents.scene import Scene, predict_tracks, route_heading, track_distances
+from shiplab.core.angles import wrap_2pi_float, wrap_pi
 from shiplab.core.layout import C, F
 from shiplab.core.state import ShipStatus
 from shiplab.rules.colreg import (
@@ -45,7 +47,6 @@ from shiplab.rules.colreg import (
     Encounter,
     classify,
     relative_bearing,
-    wrap_pi,
 )
 from shiplab.rules.cpa import cpa_tcpa
 
@@ -76,12 +77,12 @@ class ColregMemory:
 
 
 @dataclass(frozen=True, kw_only=True)
-class ColregAgent:
+class ColregAgent(StateAgent[ColregMemory]):
     """Rule-based collision avoidance under COLREG Rules 13 to 17.
 
     Attributes:
-        safe_distance_m: passing distance to keep [m] (between reference points); None: ``safe_lengths``
-            times the longer ship's length.
+        safe_distance_m: passing distance to keep [m] (between reference points); None:
+            ``safe_lengths`` times the longer ship's length.
         safe_lengths: the default safe distance in ship lengths.
         margin: plan alterations for ``margin * safe distance`` (covers prediction errors).
         resume_margin: resume the route when it clears ``resume_margin * safe distance``.
@@ -138,16 +139,12 @@ class ColregAgent:
             return np.full(sc.others.size, float(self.safe_distance_m))
         return self.safe_lengths * np.maximum(sc.length, sc.t_length)
 
-    def predict(
-        self,
-        observation: AgentObservation,
-        state: ColregMemory | None = None,
-        episode_start: Any = None,
-        deterministic: bool = False,
+    def decide(
+        self, observation: AgentObservation, memory: ColregMemory | None
     ) -> tuple[Action | None, ColregMemory]:
         """The orders for the observed ship and the updated memory."""
-        start = _is_start(episode_start) or not isinstance(state, ColregMemory)
-        mem = ColregMemory() if start or state is None else state
+        start = not isinstance(memory, ColregMemory)
+        mem = memory if isinstance(memory, ColregMemory) else ColregMemory()
         s = observation.state
         i = observation.index
         d = s.data
@@ -223,12 +220,14 @@ class ColregAgent:
         role: np.ndarray,
         threat: np.ndarray,
     ) -> float:
-        """The heading to steer [rad]: the held one while it stays clear, else the cheapest
-        alteration to starboard of the route heading that clears every ship by the margin.
+        """The heading to steer [rad]: the held one while it stays clear, else the cheapest one.
 
+        The cheapest heading is the smallest-cost alteration to starboard of the route heading
+        that clears every ship by the margin.
         The cost of an alteration is its size [deg] plus ``clear_weight_deg`` per ``L / u`` of
         the predicted time until the ship could turn back to its route and pass clear (so that
-        a stand-on ship does not run alongside the other for ever)."""
+        a stand-on ship does not run alongside the other for ever).
+        """
         n_alt = int(self.max_alteration_deg // self.step_deg)
         delta = self.step_deg * np.arange(1, n_alt + 1)
         r_threat = role[threat]
@@ -253,9 +252,9 @@ class ColregAgent:
             cost = np.abs(delta) + self.clear_weight_deg * clear * sc.u / sc.length
             cost = cost + self.port_penalty_deg * (delta < 0.0)
             cost = np.where(ok, cost, np.inf)
-            return float(cand[int(np.argmin(cost))] % (2 * math.pi))
+            return float(wrap_2pi_float(cand[int(np.argmin(cost))]))
         score = (dist.min(axis=2) / safe).min(axis=1)
-        return float(cand[int(np.argmax(score))] % (2 * math.pi))
+        return float(wrap_2pi_float(cand[int(np.argmax(score))]))
 
     @staticmethod
     def _resume(s: Any, i: int, mem: ColregMemory) -> Action | None:
@@ -274,10 +273,6 @@ class ColregAgent:
             if abs(float(wrap_pi(order - heading))) < 1e-9:
                 return None
         return Action(heading=heading)
-
-
-def _is_start(episode_start: Any) -> bool:
-    return bool(np.any(episode_start)) if episode_start is not None else False
 
 
 def _crosses_ahead(
@@ -300,8 +295,11 @@ def _crosses_ahead(
 def _clear_time(
     sc: Scene, tracks: np.ndarray, times: np.ndarray, goal: float, need: np.ndarray
 ) -> np.ndarray:
-    """``(n_cand,)`` the first predicted time [s] at which a ship on each track could steer the
-    route heading ``goal`` again and pass every other ship by ``need`` [m] (straight lines)."""
+    """``(n_cand,)`` the first predicted time [s] each track could resume the route heading.
+
+    That is the first time at which a ship on each track could steer the route heading ``goal``
+    again and pass every other ship by ``need`` [m] (straight lines).
+    """
     k = np.arange(0, times.size, 8)
     tau = times[k]
     pos = tracks[:, k, :]  # (m, K, 2)

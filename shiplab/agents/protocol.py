@@ -12,18 +12,32 @@ can drive many ships.  Beyond ``predict`` an agent may have (thesis 4.6.2):
   ship's index).  Agents without it receive the vector of ``shiplab.observation.vector.observe``.
 
 Actions of state-observing agents are an :class:`Action`, a mapping with its field names, or
-``None`` (no new order).
+``None`` (no new order).  :class:`StateAgent` writes the ``predict`` plumbing of such an agent
+once (the observation unpacked, the memory dropped at an episode's start); a built-in agent only
+writes its decision, :meth:`StateAgent.decide`.
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass, fields
-from typing import Any, Protocol, runtime_checkable
+from typing import Any, Generic, Protocol, TypeVar, runtime_checkable
+
+import numpy as np
 
 from shiplab.core.state import SimState
 
-__all__ = ["Action", "Agent", "AgentObservation", "agent_name", "as_action"]
+__all__ = [
+    "Action",
+    "Agent",
+    "AgentObservation",
+    "StateAgent",
+    "agent_name",
+    "as_action",
+    "episode_started",
+]
+
+MemoryT = TypeVar("MemoryT")
 
 
 @runtime_checkable
@@ -109,3 +123,48 @@ def agent_name(agent: Any) -> str:
     if type(agent).__str__ is not object.__str__:
         return str(agent)
     return type(agent).__name__
+
+
+def episode_started(episode_start: Any) -> bool:
+    """Whether SB3's ``episode_start`` flags (None, a bool or an array of them) mark a new episode.
+
+    Examples:
+        >>> episode_started(None), episode_started(np.array([True])), episode_started([False])
+        (False, True, False)
+    """
+    return bool(np.any(episode_start)) if episode_start is not None else False
+
+
+class StateAgent(Generic[MemoryT]):
+    """Base of the agents that observe the state (``observes = "state"``): SB3's ``predict`` once.
+
+    ``predict`` unpacks nothing the agent needs to know about: it drops the memory at an
+    episode's start (or when there is none yet) and hands the :class:`AgentObservation` and the
+    memory to :meth:`decide`, whose ``(action, memory)`` it returns as SB3 does.  Subclasses
+    (plain classes or frozen dataclasses with ``name`` and ``observes`` fields) implement only
+    :meth:`decide`; ``deterministic`` is accepted and ignored (their decisions are deterministic
+    or seeded).
+    """
+
+    name: str = "agent"
+    observes: str = "state"
+
+    def predict(
+        self,
+        observation: AgentObservation,
+        state: MemoryT | None = None,
+        episode_start: Any = None,
+        deterministic: bool = False,
+    ) -> tuple[Action | None, MemoryT | None]:
+        """The action for ``observation`` and the agent's next memory ``state``."""
+        memory = None if state is None or episode_started(episode_start) else state
+        return self.decide(observation, memory)
+
+    def decide(
+        self, observation: AgentObservation, memory: MemoryT | None
+    ) -> tuple[Action | None, MemoryT | None]:
+        """The orders for the observed ship and the next memory.
+
+        ``memory`` is None at an episode's start.
+        """
+        raise NotImplementedError

@@ -1,10 +1,10 @@
 """What the classical agents compute about their ship and the others: shared, vectorised helpers.
 
 Own-ship motion is predicted with the closed loop of the step kernel's heading controller
-(critically damped, natural frequency ``wn = 0.5 u / L``, :func:`shiplab.physics.stages.heading_control`):
-after a new heading set-point the heading error decays as ``e(t) = e0 (1 + wn t) exp(-wn t)``, with
-the turn rate capped at the hard-over rate ``K(u) delta_max`` of the Nomoto model.  Other ships
-keep their velocity over ground.
+(critically damped, natural frequency ``wn = 0.5 u / L``,
+:func:`shiplab.physics.bridge.heading_control`): after a new heading set-point the heading error
+decays as ``e(t) = e0 (1 + wn t) exp(-wn t)``, with the turn rate capped at the hard-over rate
+``K(u) delta_max`` of the Nomoto model.  Other ships keep their velocity over ground.
 """
 
 from __future__ import annotations
@@ -13,10 +13,10 @@ import math
 
 import numpy as np
 
+from shiplab.core.angles import wrap_2pi_float, wrap_pi
 from shiplab.core.layout import C, F
 from shiplab.core.state import ShipParams, ShipStatus, SimState
-from shiplab.physics.stages import OMEGA_PER_U_L
-from shiplab.rules.colreg import wrap_pi
+from shiplab.physics.bridge import OMEGA_PER_U_L
 
 __all__ = ["Scene", "predict_tracks", "route_heading", "scene", "track_distances"]
 
@@ -90,7 +90,7 @@ def route_heading(state: SimState, index: int) -> float | None:
     k = int(state.data[F.WAYPOINT, index])
     dx = p.route[index, k, 0] - state.data[F.X, index]
     dy = p.route[index, k, 1] - state.data[F.Y, index]
-    return math.atan2(dy, dx) % (2.0 * math.pi)
+    return wrap_2pi_float(math.atan2(dy, dx))
 
 
 def predict_tracks(

@@ -10,6 +10,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from shiplab.core.angles import wrap_pi_float
 from shiplab.core.controls import Controls
 from shiplab.core.layout import C, F
 from shiplab.core.state import SimState
@@ -38,6 +39,7 @@ class OrderSchedule:
         return not self._active
 
     def __call__(self, state: SimState) -> np.ndarray | None:
+        """Fire the orders due at ``state`` and return them packed, or None if none is due."""
         if not self._active:
             return None
         n = state.n_ships
@@ -62,7 +64,7 @@ class OrderSchedule:
         if order.at_s is not None:
             return state.t + 1e-9 >= order.at_s
         if order.when_heading_change_deg is not None:
-            change = np.degrees(np.angle(np.exp(1j * (state.data[F.PSI, i] - self._psi0[i]))))
+            change = np.degrees(wrap_pi_float(state.data[F.PSI, i] - self._psi0[i]))
             target = order.when_heading_change_deg
             return bool(change >= target) if target >= 0 else bool(change <= target)
         return True

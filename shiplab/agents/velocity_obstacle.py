@@ -1,5 +1,7 @@
-"""A velocity-obstacle agent (Fiorini and Shiller 1998): the velocity closest to the desired one
-outside every other ship's collision cone, with a COLREG-friendly preference for starboard.
+"""A velocity-obstacle agent (Fiorini and Shiller 1998), preferring starboard as COLREG does.
+
+It steers the velocity closest to the desired one outside every other ship's collision cone, with
+a COLREG-friendly preference for starboard.
 
 For another ship at relative position ``p`` [m] with velocity ``v_t``, a candidate own velocity
 ``v`` is inside its (truncated) velocity obstacle when the relative motion ``w = v - v_t`` brings
@@ -19,21 +21,22 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, replace
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 
-from shiplab.agents.protocol import Action, AgentObservation
+from shiplab.agents.protocol import Action, AgentObservation, StateAgent
 from shiplab.agents.scene import Scene, route_heading
+from shiplab.core.angles import wrap_2pi_float, wrap_pi
 from shiplab.core.layout import F
 from shiplab.core.state import ShipStatus
-from shiplab.rules.colreg import wrap_pi
 
 __all__ = ["VelocityObstacleAgent"]
 
+_Memory = tuple[float, float | None]  # (cruise speed [m/s], held heading [rad] or None)
+
 
 @dataclass(frozen=True, kw_only=True)
-class VelocityObstacleAgent:
+class VelocityObstacleAgent(StateAgent[_Memory]):
     """Velocity-obstacle collision avoidance.
 
     Attributes:
@@ -72,17 +75,12 @@ class VelocityObstacleAgent:
     def __str__(self) -> str:
         return self.name
 
-    def predict(
-        self,
-        observation: AgentObservation,
-        state: Any = None,
-        episode_start: Any = None,
-        deterministic: bool = False,
-    ) -> tuple[Action | None, Any]:
+    def decide(
+        self, observation: AgentObservation, memory: _Memory | None
+    ) -> tuple[Action | None, _Memory]:
         """Orders for the observed ship; the memory is ``(cruise speed, held heading or None)``."""
         s, i = observation.state, observation.index
-        fresh = state is None or (episode_start is not None and bool(np.any(episode_start)))
-        cruise, held = (float(s.data[F.U, i]), None) if fresh else state
+        cruise, held = (float(s.data[F.U, i]), None) if memory is None else memory
         if s.data[F.STATUS, i] != ShipStatus.SAILING:
             return None, (cruise, held)
         sc = Scene(s, i)
@@ -123,5 +121,5 @@ class VelocityObstacleAgent:
             cost = cost + self.hold_penalty * np.abs(wrap_pi(heading - held))
         cost = cost + blocked * (self.collision_cost * (1.0 + depth))
         h, f = np.unravel_index(int(np.argmin(cost)), cost.shape)
-        new_heading = float(heading[h, f] % (2 * math.pi))
+        new_heading = float(wrap_2pi_float(heading[h, f]))
         return Action(heading=new_heading, speed=float(speed[h, f])), (cruise, new_heading)

@@ -12,10 +12,10 @@ Every figure of a :class:`~shiplab.presets.pilot_cards.PilotCard` is simulated w
 free coefficients with :func:`scipy.optimize.least_squares` (bounded trust region; log-scaled
 coefficients that must stay positive) and returns the fitted ship with the comparison table.  For
 the thesis model the telegraph table enters as its thrust curve (``model_params``
-``telegraph_*``, see :mod:`shiplab.physics.models.thesis`), which holds every order's steady speed by
-construction; the free coefficients are then the propeller, rudder and yaw-damping coefficients
-and the model's extensions (speed-proportional yaw damping, turn drag, four-quadrant thrust).
-Other models can be calibrated by naming their own free coefficients.
+``telegraph_*``, see :mod:`shiplab.physics.models.thesis`), which holds every order's steady
+speed by construction; the free coefficients are then the propeller, rudder and yaw-damping
+coefficients and the model's extensions (speed-proportional yaw damping, turn drag,
+four-quadrant thrust).  Other models can be calibrated by naming their own free coefficients.
 
 Examples:
     >>> from shiplab import calibration, pilot_cards
@@ -89,17 +89,10 @@ _SHIP_FIELDS = {"prop_coef", "rudder_coef", "yaw_damping_per_s", "drag_coef"}
 
 def ship_fields(ship: str | Mapping[str, Any] | ShipSpec) -> dict[str, Any]:
     """Plain ship fields (preset applied) of a preset name, a field mapping or a ``ShipSpec``."""
+    from shiplab.analysis.manoeuvres.common import spec_fields
     from shiplab.scenario.resolve import resolve_ship
 
-    if isinstance(ship, str):
-        fields: dict[str, Any] = {"preset": ship}
-    elif isinstance(ship, ShipSpec):
-        fields = ship.model_dump(exclude_unset=True)
-    else:
-        fields = dict(ship)
-    fields.pop("id", None)
-    fields.setdefault("position", (0.0, 0.0))
-    resolved = resolve_ship(ShipSpec(id="card", **fields))
+    resolved = resolve_ship(ShipSpec(id="card", **spec_fields(ship)))
     keep = set(ShipSpec.model_fields) - {
         "id",
         "preset",
@@ -287,70 +280,18 @@ def calibrate(
     """
     from scipy.optimize import least_squares
 
-    fields = ship_fields(ship)
-    if fields.get("model", "thesis") == "thesis":
-        base = {k: v for k, v in fields["model_params"].items() if not k.startswith("telegraph_")}
-        fields["model_params"] = {**base, **card.telegraph_params()}
-        free = THESIS_FREE if free is None else free
-    elif free is None:
-        raise ValueError(f"name the free coefficients of model {fields['model']!r}")
-    fields = _with(fields, fixed or {})
-    card_values = _card_values(card)
-    weights = {k: (CHECK_WEIGHT if "check" in g else 1.0) for k, (g, _, _) in card_values.items()}
-
-    def current(name: str, default: float) -> float:
-        if name in fields and name != "model_params":
-            return float(fields[name])
-        return float(fields["model_params"].get(name, default))
-
-    def to_x(c: FreeCoefficient, v: float) -> float:
-        return math.log(v) if c.log else v
-
-    def from_x(c: FreeCoefficient, x: float) -> float:
-        return math.exp(x) if c.log else x
-
-    x0, lo, hi = [], [], []
-    for c in free:
-        v = min(max(current(c.name, c.prior if c.prior is not None else c.lower), c.lower), c.upper)
-        x0.append(to_x(c, v))
-        lo.append(to_x(c, c.lower))
-        hi.append(to_x(c, c.upper))
-
-    def values(x: np.ndarray) -> dict[str, float]:
-        return {c.name: from_x(c, float(xi)) for c, xi in zip(free, x, strict=True)}
-
-    def residuals(x: np.ndarray) -> np.ndarray:
-        trial = _with(fields, values(x))
-        try:
-            sim = _measure(trial, card, dt)
-        except ValueError:
-            return np.full(len(card_values) + len(free), MISSED)
-        res = [
-            weights[k] * (sim[k] / v - 1.0 if math.isfinite(sim[k]) else MISSED)
-            for k, (_, v, _) in card_values.items()
-        ]
-        for c, xi in zip(free, x, strict=True):
-            if c.prior is not None:
-                res.append(PRIOR_WEIGHT * (from_x(c, float(xi)) - c.prior) / c.prior_scale)
-            else:
-                res.append(0.0)
-        return np.asarray(res)
-
+    fields, free = _start_fields(ship, card, free, fixed)
+    x0, lo, hi = _start_point(fields, free)
     sol = least_squares(
-        residuals,
-        np.asarray(x0),
-        bounds=(np.asarray(lo), np.asarray(hi)),
+        _Residuals(fields, card, tuple(free), dt),
+        x0,
+        bounds=(lo, hi),
         diff_step=1e-4,
         xtol=1e-10,
         ftol=1e-10,
         max_nfev=max_evaluations,
     )
-    coef = {}
-    for c, (k, v) in zip(free, values(sol.x).items(), strict=True):
-        for bound in (c.lower, c.upper):  # a coefficient on its bound is written as the bound
-            if abs(v - bound) <= 1e-8 * max(1.0, abs(bound)):
-                v = bound
-        coef[k] = _significant(v, digits)
+    coef = _rounded(free, _values(free, sol.x), digits)
     fitted = _with(fields, coef)
     return Calibration(
         ship=fitted,
@@ -359,3 +300,113 @@ def calibrate(
         cost=float(sol.cost),
         n_evaluations=int(sol.nfev),
     )
+
+
+def _start_fields(
+    ship: str | Mapping[str, Any] | ShipSpec,
+    card: PilotCard,
+    free: Sequence[FreeCoefficient] | None,
+    fixed: Mapping[str, float] | None,
+) -> tuple[dict[str, Any], Sequence[FreeCoefficient]]:
+    """The ship's fields that start the fit, and the free coefficients.
+
+    The fields are those of the thesis model with the card's telegraph table as its thrust curve,
+    ``fixed`` set; the free coefficients default, for the thesis model, to :data:`THESIS_FREE`.
+    """
+    fields = ship_fields(ship)
+    if fields.get("model", "thesis") == "thesis":
+        base = {k: v for k, v in fields["model_params"].items() if not k.startswith("telegraph_")}
+        fields["model_params"] = {**base, **card.telegraph_params()}
+        free = THESIS_FREE if free is None else free
+    elif free is None:
+        raise ValueError(f"name the free coefficients of model {fields['model']!r}")
+    return _with(fields, fixed or {}), free
+
+
+def _to_x(c: FreeCoefficient, v: float) -> float:
+    """The fit's variable of coefficient ``c`` at value ``v`` (its logarithm where ``c.log``)."""
+    return math.log(v) if c.log else v
+
+
+def _from_x(c: FreeCoefficient, x: float) -> float:
+    """The value of coefficient ``c`` at the fit's variable ``x``."""
+    return math.exp(x) if c.log else x
+
+
+def _values(free: Sequence[FreeCoefficient], x: np.ndarray) -> dict[str, float]:
+    """``{name: value}`` of the free coefficients at the fit's variables ``x``."""
+    return {c.name: _from_x(c, float(xi)) for c, xi in zip(free, x, strict=True)}
+
+
+def _start_point(
+    fields: Mapping[str, Any], free: Sequence[FreeCoefficient]
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Start, lower and upper bound of the fit's variables.
+
+    The start is each coefficient's current value (default its prior, else its lower bound),
+    clipped to its bounds.
+    """
+
+    def current(name: str, default: float) -> float:
+        if name in fields and name != "model_params":
+            return float(fields[name])
+        return float(fields["model_params"].get(name, default))
+
+    x0, lo, hi = [], [], []
+    for c in free:
+        v = min(max(current(c.name, c.prior if c.prior is not None else c.lower), c.lower), c.upper)
+        x0.append(_to_x(c, v))
+        lo.append(_to_x(c, c.lower))
+        hi.append(_to_x(c, c.upper))
+    return np.asarray(x0), np.asarray(lo), np.asarray(hi)
+
+
+class _Residuals:
+    """The fit's residuals at the variables ``x``.
+
+    They are the weighted relative error of every card figure (:data:`MISSED` where the run does
+    not reach it), then one prior term per free coefficient (0 without a prior).
+    """
+
+    def __init__(
+        self,
+        fields: Mapping[str, Any],
+        card: PilotCard,
+        free: tuple[FreeCoefficient, ...],
+        dt: float,
+    ) -> None:
+        self.fields, self.card, self.free, self.dt = fields, card, free, dt
+        self.card_values = _card_values(card)
+        self.weights = {
+            k: (CHECK_WEIGHT if "check" in g else 1.0) for k, (g, _, _) in self.card_values.items()
+        }
+
+    def __call__(self, x: np.ndarray) -> np.ndarray:
+        trial = _with(self.fields, _values(self.free, x))
+        try:
+            sim = _measure(trial, self.card, self.dt)
+        except ValueError:
+            return np.full(len(self.card_values) + len(self.free), MISSED)
+        res = [
+            self.weights[k] * (sim[k] / v - 1.0 if math.isfinite(sim[k]) else MISSED)
+            for k, (_, v, _) in self.card_values.items()
+        ]
+        for c, xi in zip(self.free, x, strict=True):
+            if c.prior is not None:
+                res.append(PRIOR_WEIGHT * (_from_x(c, float(xi)) - c.prior) / c.prior_scale)
+            else:
+                res.append(0.0)
+        return np.asarray(res)
+
+
+def _rounded(
+    free: Sequence[FreeCoefficient], values: Mapping[str, float], digits: int
+) -> dict[str, float]:
+    """The fitted values to ``digits`` significant digits; one on its bound is the bound."""
+    coef = {}
+    for c, (k, v) in zip(free, values.items(), strict=True):
+        for bound in (c.lower, c.upper):  # a coefficient on its bound is written as the bound
+            if abs(v - bound) <= 1e-8 * max(1.0, abs(bound)):
+                v = bound
+        coef[k] = _significant(v, digits)
+    return coef

@@ -40,7 +40,8 @@ def pair_arrays(
 
     Args:
         stack: ``(n_steps, F.COUNT, n_ships)`` stacked states.
-        own, target: ``(n_pairs,)`` or ``(n_steps, n_pairs)`` ship indices.
+        own: ``(n_pairs,)`` or ``(n_steps, n_pairs)`` own-ship indices.
+        target: ``(n_pairs,)`` or ``(n_steps, n_pairs)`` target-ship indices.
         sectors: COLREG sector limits.
 
     Returns:

@@ -18,13 +18,15 @@ the horizon; its type is fixed at that first moment, Rule 13(d)):
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
+from shiplab.core.angles import wrap_pi
 from shiplab.core.layout import C, F
 from shiplab.core.state import ShipParams, ShipStatus
-from shiplab.rules.colreg import ColregSectors, Encounter, classify, relative_bearing, wrap_pi
+from shiplab.rules.colreg import ColregSectors, Encounter, classify, relative_bearing
 from shiplab.rules.cpa import cpa_tcpa, velocity_over_ground
 
 __all__ = ["RULES", "episode_metrics"]
@@ -80,60 +82,122 @@ def episode_metrics(
     """
     i = index
     st = stack[:, F.STATUS, i]
-    sailing = st == ShipStatus.SAILING
-    last = int(np.nonzero(sailing)[0][-1]) + 1 if sailing.any() else 0
-    end = min(last + 1, stack.shape[0])  # include the step that arrived or collided
+    end = _episode_end(st)
     seg = stack[:end]
     arrived = bool(np.any(st[:end] == ShipStatus.ARRIVED))
     collided = bool(np.any(st[:end] == ShipStatus.COLLIDED))
     scen = params.scenario
     others = np.nonzero((scen == scen[i]) & (np.arange(params.n_ships) != i))[0]
-    xy = seg[:, F.X : F.Y + 1, i]
-    path = float(np.hypot(*np.diff(xy, axis=0).T).sum()) if end > 1 else 0.0
     out: dict[str, Any] = {
         "success": arrived and not collided,
         "collision": False,
         "grounding": False,
         "min_distance_m": math.nan,
         "min_cpa_m": math.nan,
-        "time_to_goal_s": float(times[end - 1] - times[0]) if arrived else math.nan,
-        "path_length_m": path,
-        "extra_distance_m": path - _route_length(params, i, xy[0]) if arrived else math.nan,
-        "rudder_travel_deg": float(np.degrees(np.abs(np.diff(seg[:, F.DELTA, i])).sum())),
-        "mean_abs_rudder_deg": float(np.degrees(np.abs(seg[:, F.DELTA, i]).mean())),
+        **_efficiency(seg, times, params, i, arrived),
         **{r: 0 for r in RULES},
         "colreg_violations": 0,
         "n_encounters": 0,
     }
     if collided:
-        k = int(np.argmax(st == ShipStatus.COLLIDED))
-        hit = others[(stack[k, F.STATUS, others] == ShipStatus.COLLIDED)]
-        hit = hit[stack[k - 1, F.STATUS, hit] != ShipStatus.COLLIDED] if k > 0 else hit
-        out["collision"] = hit.size > 0
-        out["grounding"] = hit.size == 0
+        out |= _what_was_hit(stack, st, others)
     if others.size == 0:
         return out
-    p_o = xy[:, None, :]
-    p_t = np.moveaxis(seg[:, F.X : F.Y + 1][:, :, others], 1, 2)  # (T, n_t, 2)
-    v_o = velocity_over_ground(seg[:, F.PSI, i], seg[:, F.U, i], seg[:, F.V, i])[:, None, :]
-    v_t = velocity_over_ground(
-        seg[:, F.PSI][:, others], seg[:, F.U][:, others], seg[:, F.V][:, others]
-    )
-    v_t = v_t * (seg[:, F.STATUS][:, others] == ShipStatus.SAILING)[..., None]
-    rel = p_t - p_o
-    dist = np.hypot(rel[..., 0], rel[..., 1])  # (T, n_t)
-    dcpa, tcpa = cpa_tcpa(rel, v_t - v_o)
-    out["min_distance_m"] = float(dist.min())
+    g = _Geometry.of(seg, i, others)
     length = params.table[C.LENGTH]
     u = max(float(np.abs(seg[0, F.U, i])), 0.1)
-    soon = (tcpa >= 0.0) & (tcpa <= imminent_lengths * length[i] / u)
-    out["min_cpa_m"] = float(np.where(soon, dcpa, dist).min())
+    soon = (g.tcpa >= 0.0) & (g.tcpa <= imminent_lengths * length[i] / u)
+    out["min_distance_m"] = float(g.dist.min())
+    out["min_cpa_m"] = float(np.where(soon, g.dcpa, g.dist).min())
     safe = (
         np.full(others.size, float(safe_distance_m))
         if safe_distance_m is not None
         else safe_lengths * np.maximum(length[i], length[others])
     )
     horizon = horizon_lengths * length[i] / u
+    out |= _colreg_conduct(g, seg, i, others, length, safe, horizon, out["collision"], sectors)
+    out["colreg_violations"] = int(sum(out[r] for r in RULES))
+    return out
+
+
+def _episode_end(status: np.ndarray) -> int:
+    """Steps of the ship's episode: while it sails, and the step that arrived or collided."""
+    sailing = status == ShipStatus.SAILING
+    last = int(np.nonzero(sailing)[0][-1]) + 1 if sailing.any() else 0
+    return min(last + 1, status.shape[0])
+
+
+def _efficiency(
+    seg: np.ndarray, times: np.ndarray, params: ShipParams, i: int, arrived: bool
+) -> dict[str, float]:
+    """Time to the goal, path length, extra distance over the route, rudder use."""
+    end = seg.shape[0]
+    xy = seg[:, F.X : F.Y + 1, i]
+    path = float(np.hypot(*np.diff(xy, axis=0).T).sum()) if end > 1 else 0.0
+    return {
+        "time_to_goal_s": float(times[end - 1] - times[0]) if arrived else math.nan,
+        "path_length_m": path,
+        "extra_distance_m": path - _route_length(params, i, xy[0]) if arrived else math.nan,
+        "rudder_travel_deg": float(np.degrees(np.abs(np.diff(seg[:, F.DELTA, i])).sum())),
+        "mean_abs_rudder_deg": float(np.degrees(np.abs(seg[:, F.DELTA, i]).mean())),
+    }
+
+
+def _what_was_hit(stack: np.ndarray, status: np.ndarray, others: np.ndarray) -> dict[str, bool]:
+    """``collision`` when another ship was wrecked at the same step, else ``grounding``."""
+    k = int(np.argmax(status == ShipStatus.COLLIDED))
+    hit = others[(stack[k, F.STATUS, others] == ShipStatus.COLLIDED)]
+    hit = hit[stack[k - 1, F.STATUS, hit] != ShipStatus.COLLIDED] if k > 0 else hit
+    return {"collision": hit.size > 0, "grounding": hit.size == 0}
+
+
+@dataclass(frozen=True, eq=False)
+class _Geometry:
+    """The ship against the others of its scenario over its episode.
+
+    The episode has ``T`` steps and there are ``n_t`` others.
+
+    Attributes:
+        rel: ``(T, n_t, 2)`` the others' positions relative to the ship [m] (north, east).
+        dist: ``(T, n_t)`` distances [m].
+        dcpa: ``(T, n_t)`` distances at the closest point of approach [m].
+        tcpa: ``(T, n_t)`` times to it [s] (an arrived or wrecked other counts as still).
+    """
+
+    rel: np.ndarray
+    dist: np.ndarray
+    dcpa: np.ndarray
+    tcpa: np.ndarray
+
+    @classmethod
+    def of(cls, seg: np.ndarray, i: int, others: np.ndarray) -> _Geometry:
+        p_o = seg[:, F.X : F.Y + 1, i][:, None, :]
+        p_t = np.moveaxis(seg[:, F.X : F.Y + 1][:, :, others], 1, 2)  # (T, n_t, 2)
+        v_o = velocity_over_ground(seg[:, F.PSI, i], seg[:, F.U, i], seg[:, F.V, i])[:, None, :]
+        v_t = velocity_over_ground(
+            seg[:, F.PSI][:, others], seg[:, F.U][:, others], seg[:, F.V][:, others]
+        )
+        v_t = v_t * (seg[:, F.STATUS][:, others] == ShipStatus.SAILING)[..., None]
+        rel = p_t - p_o
+        dist = np.hypot(rel[..., 0], rel[..., 1])  # (T, n_t)
+        dcpa, tcpa = cpa_tcpa(rel, v_t - v_o)
+        return cls(rel, dist, dcpa, tcpa)
+
+
+def _colreg_conduct(
+    g: _Geometry,
+    seg: np.ndarray,
+    i: int,
+    others: np.ndarray,
+    length: np.ndarray,
+    safe: np.ndarray,
+    horizon: float,
+    collided: bool,
+    sectors: ColregSectors | None,
+) -> dict[str, int]:
+    """Violations of each rule of :data:`RULES` and ``n_encounters``, encounter by encounter."""
+    out = {**{r: 0 for r in RULES}, "n_encounters": 0}
+    rel, dist, dcpa, tcpa = g.rel, g.dist, g.dcpa, g.tcpa
     beta = relative_bearing(rel, seg[:, F.PSI, i][:, None])
     alpha = relative_bearing(-rel, seg[:, F.PSI][:, others])
     kinds = classify(beta, alpha, sectors)
@@ -156,18 +220,23 @@ def episode_metrics(
         elif kind == Encounter.OVERTAKING:
             out["colreg_13"] += int(dist[window, k].min() < safe[k])
         elif kind == Encounter.CROSSING_GIVE_WAY:
-            h = np.stack(
-                [np.cos(seg[window, F.PSI, others[k]]), np.sin(seg[window, F.PSI, others[k]])], -1
-            )
-            r_ot = -rel[window, k]
-            along = np.sum(r_ot * h, axis=-1)
-            cross = r_ot[:, 0] * -h[:, 1] + r_ot[:, 1] * h[:, 0]
-            flipped = np.sign(cross) != np.sign(cross[0])
-            out["colreg_15"] += int(np.any(flipped & (along > 0.0)))
+            psi_t = seg[window, F.PSI, others[k]]
+            out["colreg_15"] += int(_crossed_ahead(-rel[window, k], psi_t))
         elif kind in (Encounter.CROSSING_STAND_ON, Encounter.OVERTAKEN):
             on_port = wrap_pi(beta[k0, k]) < 0.0
             touch = 0.5 * (length[i] + length[others[k]])
-            struck = out["collision"] and bool(np.any(dist[window, k] < touch))
+            struck = collided and bool(np.any(dist[window, k] < touch))
             out["colreg_17"] += int((first_port and on_port) or struck)
-    out["colreg_violations"] = int(sum(out[r] for r in RULES))
     return out
+
+
+def _crossed_ahead(r_ot: np.ndarray, psi_t: np.ndarray) -> bool:
+    """Whether the ship crossed the other's heading line ahead of it.
+
+    The ship is at ``r_ot`` ``(W, 2)`` from the other, whose heading is ``psi_t``.
+    """
+    h = np.stack([np.cos(psi_t), np.sin(psi_t)], -1)
+    along = np.sum(r_ot * h, axis=-1)
+    cross = r_ot[:, 0] * -h[:, 1] + r_ot[:, 1] * h[:, 0]
+    flipped = np.sign(cross) != np.sign(cross[0])
+    return bool(np.any(flipped & (along > 0.0)))

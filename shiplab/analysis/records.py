@@ -40,6 +40,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from shiplab.core.angles import heading_deg
 from shiplab.core.layout import F
 from shiplab.core.state import ShipParams, ShipStatus
 from shiplab.core.units import KNOT
@@ -91,6 +92,8 @@ def records_frame(
     psi = stack[:, F.PSI]
     dist, bearing, closest = _closest(stack, scenario)
     closest_id = np.where(closest >= 0, ids[np.maximum(closest, 0)], "")
+    with np.errstate(invalid="ignore"):  # NaN: no other ship (numba's ufunc loops flag NaN)
+        bearing_deg = heading_deg(bearing)
     cols: dict[str, np.ndarray] = {
         "step": np.repeat(steps.astype(np.int64), n),
         "t": np.repeat(times.astype(np.float64), n),
@@ -98,8 +101,8 @@ def records_frame(
         "ship": np.tile(ids, t_len),
         "x": stack[:, F.X].ravel(),
         "y": stack[:, F.Y].ravel(),
-        "heading_deg": np.mod(np.degrees(psi), 360.0).ravel(),
-        "course_deg": np.mod(np.degrees(psi + np.arctan2(v, u)), 360.0).ravel(),
+        "heading_deg": heading_deg(psi).ravel(),
+        "course_deg": heading_deg(psi + np.arctan2(v, u)).ravel(),
         "sog_kn": (np.hypot(u, v) / KNOT).ravel(),
         "speed_kn": (u / KNOT).ravel(),
         "u": u.ravel(),
@@ -118,7 +121,7 @@ def records_frame(
             dest[:, 0] - stack[:, F.X], dest[:, 1] - stack[:, F.Y]
         ).ravel(),
         "dist_closest_ship": dist.ravel(),
-        "bearing_closest_ship_deg": np.mod(np.degrees(bearing), 360.0).ravel(),
+        "bearing_closest_ship_deg": bearing_deg.ravel(),
         "closest_ship": closest_id.ravel(),
         "status": np.array(STATUS_NAMES, dtype=object)[stack[:, F.STATUS].astype(np.int64)].ravel(),
     }
@@ -137,7 +140,10 @@ def records_frame(
 
 
 def save_records(df: pd.DataFrame, path: str | Path) -> Path:
-    """Write records to ``path``: Parquet for ``.parquet``, CSV for ``.csv`` (full float precision)."""
+    """Write records to ``path``: Parquet for ``.parquet``, CSV for ``.csv``.
+
+    CSV is written with full float precision.
+    """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     if path.suffix == ".parquet":

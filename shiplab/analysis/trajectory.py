@@ -87,9 +87,12 @@ class Trajectory:
 
     @cached_property
     def events(self) -> pd.DataFrame:
-        """Status changes (arrivals, collisions): ``t``, ``step``, ``scenario``, ``ship``, ``event``,
-        ``x``, ``y``, and for collisions ``with``: what the ship hit, the ship ids and land names
-        within the scenario's collision distance of its hull (``land``: the land names alone)."""
+        """Status changes of the ships: arrivals and collisions, one row each.
+
+        Columns ``t``, ``step``, ``scenario``, ``ship``, ``event``, ``x``, ``y``, and for collisions
+        ``with``: what the ship hit, the ship ids and land names within the scenario's collision
+        distance of its hull (``land``: the land names alone).
+        """
         from shiplab.sensors.impact import contacts
 
         touching: dict[int, tuple[tuple[str, ...], ...]] = {}
@@ -131,8 +134,12 @@ class Trajectory:
         return pd.DataFrame(rows, columns=cols)
 
     def summary(self) -> pd.DataFrame:
-        """Per ship: final status, time to complete [s] (NaN if it did not arrive), distance sailed
-        [m], minimum distance to another ship [m] and when, minimum distance to destination [m]."""
+        """Per ship: final status, time to complete, distance sailed and minimum distances.
+
+        The columns are the final status, time to complete [s] (NaN if it did not arrive),
+        distance sailed [m], minimum distance to another ship [m] and when, and minimum distance
+        to destination [m].
+        """
         df = self.to_dataframe()
         rows = []
         for (scen, ship), g in df.groupby(["scenario", "ship"], sort=False):

@@ -1,5 +1,6 @@
-"""Command line: ``shiplab run SCENARIO.yaml``, ``shiplab demo`` and the commands of
-:mod:`shiplab.commands` (each module there adds its own sub-command).
+"""Command line: ``shiplab run SCENARIO.yaml``, ``shiplab demo`` and the other sub-commands.
+
+The other sub-commands come from :mod:`shiplab.commands`: each module there adds its own.
 
 Exit codes: 0 done, 2 bad input (unreadable or invalid scenario, bad arguments).
 """
@@ -44,8 +45,11 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def _command_modules() -> list[Any]:
-    """The modules of :mod:`shiplab.commands`; each has ``add_parser(subparsers)`` (which sets
-    ``func`` on its parser: ``func(args) -> int``). They import heavy packages only when run."""
+    """The modules of :mod:`shiplab.commands`, each with an ``add_parser(subparsers)``.
+
+    ``add_parser`` sets ``func`` on its parser: ``func(args) -> int``. The modules import heavy
+    packages only when run.
+    """
     import importlib
     import pkgutil
 
@@ -67,8 +71,11 @@ def run_scenario_file(
     plot: bool = True,
     progress: bool = True,
 ) -> dict[str, Path]:
-    """Run one scenario of ``path`` and write ``records.<fmt>``, ``summary.csv``, ``events.csv``
-    and ``trajectory.png`` into ``out/<scenario name>/``; returns the written paths."""
+    """Run one scenario of ``path`` and write its outputs; returns the written paths.
+
+    The outputs are ``records.<fmt>``, ``summary.csv``, ``events.csv`` and ``trajectory.png``, in
+    ``out/<scenario name>/``.
+    """
     import pandas as pd
 
     from shiplab.run import simulate

@@ -1,7 +1,10 @@
 """Angle wrapping, written once: every layer (compiled kernels included) calls these.
 
 Each is a numba ufunc: it takes a float or an array in Python and a float inside compiled code,
-and gives the same bits either way (``(a + pi) % 2 pi - pi`` with Python's float modulo).
+and gives the same bits either way (``(a + pi) % 2 pi - pi`` with Python's float modulo).  A ufunc
+call on one Python float costs a few microseconds; :func:`wrap_pi_float` and
+:func:`wrap_2pi_float` are the same definitions as plain Python functions for code that wraps one
+float at a time.
 
 Examples:
     >>> import math
@@ -17,21 +20,33 @@ import math
 
 from numba import vectorize
 
-__all__ = ["TWO_PI", "heading_deg", "wrap_2pi", "wrap_deg", "wrap_pi"]
+__all__ = [
+    "TWO_PI",
+    "heading_deg",
+    "wrap_2pi",
+    "wrap_2pi_float",
+    "wrap_deg",
+    "wrap_pi",
+    "wrap_pi_float",
+]
 
 TWO_PI = 2.0 * math.pi
 
 
-@vectorize(["float64(float64)"], cache=True)
-def wrap_pi(a: float) -> float:  # pragma: no cover - compiled
-    """Angle [rad] wrapped to [-pi, pi)."""
+def wrap_pi_float(a: float) -> float:
+    """Angle [rad] wrapped to [-pi, pi) (one Python float)."""
     return (a + math.pi) % TWO_PI - math.pi
 
 
-@vectorize(["float64(float64)"], cache=True)
-def wrap_2pi(a: float) -> float:  # pragma: no cover - compiled
-    """Angle [rad] wrapped to [0, 2 pi)."""
+def wrap_2pi_float(a: float) -> float:
+    """Angle [rad] wrapped to [0, 2 pi) (one Python float)."""
     return a % TWO_PI
+
+
+wrap_pi = vectorize(["float64(float64)"], cache=True)(wrap_pi_float)
+"""Angle [rad] wrapped to [-pi, pi) (ufunc; callable in compiled code)."""
+wrap_2pi = vectorize(["float64(float64)"], cache=True)(wrap_2pi_float)
+"""Angle [rad] wrapped to [0, 2 pi) (ufunc; callable in compiled code)."""
 
 
 @vectorize(["float64(float64)"], cache=True)

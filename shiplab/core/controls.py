@@ -13,6 +13,7 @@ Examples:
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Any
 
@@ -37,6 +38,8 @@ def telegraph_revolutions(engine: float, n_max: float, n_min: float) -> float:  
         >>> float(telegraph_revolutions(0.5, 2.0, -1.0)), float(telegraph_revolutions(-1.0, 2.0, -1.0))
         (1.0, -1.0)
     """
+    if math.isnan(engine):  # no order (tested first: a NaN comparison would flag 'invalid')
+        return engine
     return engine * n_max if engine >= 0.0 else -engine * n_min
 
 

@@ -16,22 +16,14 @@ constructors (``__reduce__``), so the copies are read-only too.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from enum import IntEnum
 from typing import Any
 
 import numpy as np
 
-from shiplab.core.layout import C, F
+from shiplab.core.angles import wrap_2pi
+from shiplab.core.layout import C, F, ShipStatus
 
 __all__ = ["C", "F", "ShipParams", "ShipStatus", "SimState"]
-
-
-class ShipStatus(IntEnum):
-    """Status of a ship: ``SAILING`` ships move; ``ARRIVED`` and ``COLLIDED`` ships are frozen."""
-
-    SAILING = 0
-    ARRIVED = 1
-    COLLIDED = 2
 
 
 def _frozen(a: Any, dtype: Any) -> np.ndarray:
@@ -275,7 +267,7 @@ class SimState:
     @property
     def course(self) -> np.ndarray:
         """``(n_ships,)`` course over ground [rad], clockwise from north, in [0, 2 pi)."""
-        return np.mod(self.data[F.PSI] + np.arctan2(self.data[F.V], self.data[F.U]), 2 * np.pi)
+        return wrap_2pi(self.data[F.PSI] + np.arctan2(self.data[F.V], self.data[F.U]))
 
     @property
     def status(self) -> np.ndarray:

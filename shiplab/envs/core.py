@@ -8,10 +8,13 @@ The ships of a slot carry the slot's scenario index, so ships only see ships of 
 A step is one call of each compiled stage for the whole batch: actions -> orders
 (:func:`~shiplab.observation.kernels.decode_discrete`), ``shiplab.step``, observation and reward
 (:func:`~shiplab.observation.kernels.task_rows`), then, only with sensors on (lidar beams or a
-configured AIS), the sensor slots from :mod:`shiplab.sensors` (:mod:`shiplab.observation.sensing`).  A slot that ends is reset by splicing its initial
-columns (one candidate scenario drawn with the slot's generator, optionally perturbed) into the
-batch data (``SimState.replace(data=...)``); the static table is rebuilt only when a slot
-switches to another candidate scenario (routes live in :class:`~shiplab.ShipParams`).
+configured AIS), the sensor slots from :mod:`shiplab.sensors`
+(:mod:`shiplab.observation.sensing`).  A slot that ends is reset by splicing its initial columns
+(one candidate scenario drawn with the slot's generator, optionally perturbed) into the batch data
+(``SimState.replace(data=...)``); the static table is rebuilt only when a slot switches to another
+candidate scenario (routes live in :class:`~shiplab.ShipParams`).  The candidates are compiled
+once (:func:`make_templates`); the mutable parts of the batch are a few named records
+(:class:`LearnerRows`, :class:`SlotArrays`, :class:`BatchTable`, :class:`StepBuffers`).
 
 The single environment, the vector environment and the PettingZoo environment all run on this
 class, so they compute the same numbers column by column.
@@ -21,9 +24,13 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import Any, NamedTuple
 
 import numpy as np
 
+from shiplab.core.angles import wrap_2pi
+from shiplab.core.controls import merge_orders
 from shiplab.core.layout import C, F, K
 from shiplab.core.state import ShipParams, ShipStatus, SimState
 from shiplab.core.units import KNOT
@@ -35,7 +42,14 @@ from shiplab.scenario.compile import make_params
 from shiplab.scenario.schema import Scenario
 from shiplab.sim.engine import step
 
-__all__ = ["BatchSim", "StepResult", "learner_indices"]
+__all__ = [
+    "BatchSim",
+    "SlotBlock",
+    "SlotTemplates",
+    "StepResult",
+    "learner_indices",
+    "make_templates",
+]
 
 PARK_X = 1.0e9  # north position of the parked padding ships [m]
 
@@ -44,8 +58,10 @@ OtherPolicy = Callable[[SimState], np.ndarray | None]
 
 
 def learner_indices(scenario: Scenario, ships: Sequence[str] | None = None) -> list[int]:
-    """Indices of the learning ships of ``scenario``: those named in ``ships``, else the ships
-    with ``train: true``, else the first ship."""
+    """Indices of the learning ships of ``scenario``.
+
+    They are the ships named in ``ships``, else the ships with ``train: true``, else the first ship.
+    """
     ids = [s.id for s in scenario.ships]
     if ships is not None:
         missing = [s for s in ships if s not in ids]
@@ -54,6 +70,343 @@ def learner_indices(scenario: Scenario, ships: Sequence[str] | None = None) -> l
         return [ids.index(s) for s in ships]
     trained = [k for k, s in enumerate(scenario.ships) if s.train]
     return trained or [0]
+
+
+# --- the candidate scenarios, compiled once ---------------------------------------------------
+class SlotBlock(NamedTuple):
+    """One candidate scenario padded to a slot's ``m`` columns: what a reset splices in.
+
+    Attributes:
+        table: ``(C.COUNT, m)`` static table (padding: copies of ship 0 without a route).
+        data: ``(F.COUNT, m)`` initial dynamic data (padding: parked ships, status arrived).
+        route: ``(m, n_pts, 2)`` route points [m], north and east (padding: zeros).
+    """
+
+    table: np.ndarray
+    data: np.ndarray
+    route: np.ndarray
+
+
+@dataclass(frozen=True, eq=False, kw_only=True)
+class SlotTemplates:
+    """The candidate scenarios compiled once; entry ``c`` of each tuple is candidate ``c``'s.
+
+    Attributes:
+        params: the candidate's own (unpadded) static parameters.
+        blocks: its :class:`SlotBlock` of ``m`` columns.
+        learners: ``(n_per_slot,)`` int64 columns of its learning ships in the block.
+        goals: ``(n_per_slot, 2)`` each learner's goal, its last route point [m] (north, east).
+        max_steps: its episode step limit at the batch's step length.
+        m: columns per slot, the largest ship count of the candidates.
+    """
+
+    params: tuple[ShipParams, ...]
+    blocks: tuple[SlotBlock, ...]
+    learners: tuple[np.ndarray, ...]
+    goals: tuple[np.ndarray, ...]
+    max_steps: tuple[int, ...]
+    m: int
+
+    @property
+    def n_per_slot(self) -> int:
+        """Learning ships per slot (the same in every candidate)."""
+        return int(self.learners[0].size)
+
+    @property
+    def n_pts(self) -> int:
+        """Route points per ship of the padded blocks."""
+        return int(self.blocks[0].route.shape[1])
+
+
+def make_templates(
+    scenarios: Sequence[Scenario],
+    learners: Sequence[Sequence[int]],
+    config: EnvConfig,
+    dt: float,
+) -> SlotTemplates:
+    """Compile the candidate ``scenarios`` once: padded blocks, learners, goals, step limits.
+
+    Raises:
+        ValueError: when a learning ship has no destination.
+    """
+    compiled = [make_params([sc]) for sc in scenarios]
+    params = tuple(p for p, _ in compiled)
+    m = max(p.n_ships for p in params)
+    n_pts = max(p.route.shape[1] for p in params)
+    learn = tuple(np.array(x, dtype=np.int64) for x in learners)
+    return SlotTemplates(
+        params=params,
+        blocks=tuple(_padded(p, data, m, n_pts) for p, data in compiled),
+        learners=learn,
+        goals=tuple(_goals(sc, p, k) for sc, p, k in zip(scenarios, params, learn, strict=True)),
+        max_steps=tuple(_step_limit(sc, config, dt) for sc in scenarios),
+        m=m,
+    )
+
+
+def _padded(params: ShipParams, data: np.ndarray, m: int, n_pts: int) -> SlotBlock:
+    """A candidate's table, data and route padded to ``m`` columns and ``n_pts`` points."""
+    table, route = params.table, params.route
+    n = params.n_ships
+    tb = np.repeat(table[:, :1], m, axis=1)
+    tb[:, :n] = table
+    tb[C.N_ROUTE, n:] = 0.0
+    dd = np.repeat(data[:, :1], m, axis=1)
+    dd[:, :n] = data
+    for k in range(n, m):
+        dd[:, k] = 0.0
+        dd[F.X, k] = PARK_X + 1.0e4 * k
+        dd[F.HEADING_ORDER, k] = np.nan
+        dd[F.SPEED_ORDER, k] = np.nan
+        dd[F.STATUS, k] = float(ShipStatus.ARRIVED)
+    rt = np.zeros((m, n_pts, 2))
+    rt[:n, : route.shape[1]] = route
+    return SlotBlock(tb, dd, rt)
+
+
+def _goals(sc: Scenario, p: ShipParams, learners: np.ndarray) -> np.ndarray:
+    """``(n_per_slot, 2)`` the learners' goals: their last valid route points [m]."""
+    for k in learners:
+        if p.n_route[k] == 0:
+            raise ValueError(f"learning ship {p.ids[k]!r} of {sc.name!r} needs a destination")
+    return np.array([p.route[k, p.n_route[k] - 1] for k in learners], dtype=np.float64)
+
+
+def _step_limit(sc: Scenario, config: EnvConfig, dt: float) -> int:
+    """Episode step limit of ``sc``: the config's, else the scenario's time at step ``dt``."""
+    if config.max_steps is not None:
+        return int(config.max_steps)
+    return max(1, math.ceil(sc.simulation.max_steps * sc.simulation.dt_s / dt))
+
+
+def _batch_dt(scenarios: Sequence[Scenario], config: EnvConfig) -> float:
+    """The batch's step length [s]: the config's, else the candidates' common one."""
+    sc_dts = {s.simulation.dt_s for s in scenarios}
+    if config.dt_s is None and len(sc_dts) > 1:
+        raise ValueError("candidate scenarios have different dt_s; set EnvConfig.dt_s")
+    return float(config.dt_s or sc_dts.pop())
+
+
+def _learner_lists(
+    scenarios: Sequence[Scenario], learners: Sequence[Sequence[int]] | None
+) -> list[list[int]]:
+    """Per candidate, its learners' indices (default :func:`learner_indices`), checked."""
+    lidx = [list(x) for x in (learners or [learner_indices(s) for s in scenarios])]
+    if len(lidx) != len(scenarios) or len({len(x) for x in lidx}) != 1:
+        raise ValueError("give the same number of learning ships for every candidate scenario")
+    return lidx
+
+
+# --- the batch's mutable parts ----------------------------------------------------------------
+@dataclass(frozen=True, eq=False)
+class TaskArrays:
+    """The environment settings as the compiled kernels read them.
+
+    Attributes:
+        packed: ``(8,)`` :meth:`EnvConfig.packed`.
+        weights: ``(len(REWARD_TERMS),)`` reward weights.
+        heading_changes: ``(n_h,)`` discrete heading changes [rad].
+        speed_changes: ``(n_s,)`` discrete speed changes [m/s].
+        discrete: whether actions are discrete.
+    """
+
+    packed: np.ndarray
+    weights: np.ndarray
+    heading_changes: np.ndarray
+    speed_changes: np.ndarray
+    discrete: bool
+
+    @classmethod
+    def of(cls, config: EnvConfig) -> TaskArrays:
+        return cls(
+            config.packed(),
+            config.weights.array(),
+            config.heading_changes(),
+            config.speed_changes(),
+            config.action == "discrete",
+        )
+
+
+@dataclass(frozen=True, eq=False)
+class LearnerRows:
+    """Per learner (``n_l = n_envs * n_per_slot`` rows, slot by slot), written at each reset.
+
+    Attributes:
+        slot: ``(n_l,)`` int64 the learner's slot.
+        col: ``(n_l,)`` int64 its column in the batch.
+        span: ``(n_l, 2)`` int64 first and past-the-last column of its slot.
+        goal: ``(n_l, 2)`` its goal [m] (north, east).
+        d0: ``(n_l,)`` its start distance to the goal [m], at least 1.
+        prev_d: ``(n_l,)`` its distance to the goal after the last step [m].
+        every: ``(n_l,)`` int64 ``0 .. n_l - 1`` (all rows).
+    """
+
+    slot: np.ndarray
+    col: np.ndarray
+    span: np.ndarray
+    goal: np.ndarray
+    d0: np.ndarray
+    prev_d: np.ndarray
+    every: np.ndarray
+
+    @classmethod
+    def empty(cls, n_envs: int, n_per_slot: int, m: int) -> LearnerRows:
+        n_l = n_envs * n_per_slot
+        slot = np.repeat(np.arange(n_envs), n_per_slot)
+        return cls(
+            slot=slot,
+            col=np.zeros(n_l, dtype=np.int64),
+            span=np.stack([slot * m, (slot + 1) * m], axis=1),
+            goal=np.zeros((n_l, 2)),
+            d0=np.ones(n_l),
+            prev_d=np.zeros(n_l),
+            every=np.arange(n_l, dtype=np.int64),
+        )
+
+
+@dataclass(frozen=True, eq=False)
+class SlotArrays:
+    """Per slot (``n_envs``), written at each reset.
+
+    Attributes:
+        candidate: ``(n_envs,)`` int64 the candidate scenario of its episode (-1: none yet).
+        steps: ``(n_envs,)`` int64 steps of its episode so far.
+        max_steps: ``(n_envs,)`` int64 its episode's step limit.
+    """
+
+    candidate: np.ndarray
+    steps: np.ndarray
+    max_steps: np.ndarray
+
+    @classmethod
+    def empty(cls, n_envs: int) -> SlotArrays:
+        return cls(
+            candidate=np.full(n_envs, -1, dtype=np.int64),
+            steps=np.zeros(n_envs, dtype=np.int64),
+            max_steps=np.ones(n_envs, dtype=np.int64),
+        )
+
+
+@dataclass(frozen=True, eq=False)
+class BatchTable:
+    """The batch's static parameters as assembled from each slot's candidate.
+
+    Attributes:
+        table: ``(C.COUNT, n_envs * m)`` static table.
+        route: ``(n_envs * m, n_pts, 2)`` route points [m].
+        ids: ship ids, one per column (padding: ``_parked<k>``).
+        models: model names, one per column.
+        names: scenario names, one per slot.
+    """
+
+    table: np.ndarray
+    route: np.ndarray
+    ids: list[str]
+    models: list[str]
+    names: list[str]
+
+    @classmethod
+    def empty(cls, n_envs: int, m: int, n_pts: int) -> BatchTable:
+        n_cols = n_envs * m
+        return cls(
+            np.zeros((C.COUNT, n_cols)),
+            np.zeros((n_cols, n_pts, 2)),
+            [""] * n_cols,
+            [""] * n_cols,
+            [""] * n_envs,
+        )
+
+    def put(self, s: int, block: SlotBlock, own: ShipParams, name: str) -> None:
+        """Write a candidate's padded ``block`` (its parameters ``own``) into slot ``s``."""
+        m = block.data.shape[1]
+        n = own.n_ships
+        cols = slice(s * m, (s + 1) * m)
+        self.table[:, cols] = block.table
+        self.table[C.SCENARIO, cols] = s
+        self.route[cols] = block.route
+        for k in range(m):
+            self.ids[s * m + k] = own.ids[k] if k < n else f"_parked{k}"
+            self.models[s * m + k] = own.models[min(k, n - 1)]
+        self.names[s] = name
+
+    def params(self, world: object, dt: float) -> ShipParams:
+        """The :class:`ShipParams` of the batch as it stands."""
+        return ShipParams(
+            ids=tuple(self.ids),
+            scenario_names=tuple(self.names),
+            table=self.table,
+            route=self.route,
+            models=tuple(self.models),
+            world=world,
+            dt=dt,
+        )
+
+
+@dataclass(frozen=True, eq=False)
+class StepBuffers:
+    """The arrays each step writes, reused (views of them are a :class:`StepResult`).
+
+    Attributes:
+        obs: ``(n_l, obs_size)`` float32 observations.
+        terms: ``(n_l, len(REWARD_TERMS))`` weighted reward terms.
+        reward: ``(n_l,)`` rewards.
+        flags: ``(n_l,)`` int64, 0 sailing, 1 arrived, 2 collided.
+        no_orders: ``(K.COUNT, n_cols)`` all NaN, the template of the packed controls.
+    """
+
+    obs: np.ndarray
+    terms: np.ndarray
+    reward: np.ndarray
+    flags: np.ndarray
+    no_orders: np.ndarray
+
+    @classmethod
+    def empty(cls, n_l: int, n_cols: int, config: EnvConfig) -> StepBuffers:
+        return cls(
+            obs=np.zeros((n_l, obs_size(config)), dtype=np.float32),
+            terms=np.zeros((n_l, len(REWARD_TERMS))),
+            reward=np.zeros(n_l),
+            flags=np.zeros(n_l, dtype=np.int64),
+            no_orders=np.full((K.COUNT, n_cols), np.nan),
+        )
+
+
+@dataclass(frozen=True, eq=False)
+class SensorReadings:
+    """The sensor part of the observations (lidar, configured AIS) of :mod:`shiplab.sensors`.
+
+    Attributes:
+        reader: the slots' sensor set-up.
+        held: the last AIS reports of each learner (``SlotSensing.new_held``).
+        seed: ``(n_envs,)`` int64 each slot's episode noise seed, drawn at reset.
+    """
+
+    reader: SlotSensing
+    held: dict[str, np.ndarray]
+    seed: np.ndarray
+
+
+def make_sensors(
+    scenarios: Sequence[Scenario],
+    templates: SlotTemplates,
+    config: EnvConfig,
+    dt: float,
+    n_envs: int,
+) -> SensorReadings | None:
+    """The sensor readings of the learners, or None when no sensor is read (the default)."""
+    if not SlotSensing.needed(scenarios, [k.tolist() for k in templates.learners], config):
+        return None
+    reader = SlotSensing(
+        scenarios,
+        templates.blocks,
+        templates.params,
+        templates.learners,
+        templates.m,
+        config,
+        dt,
+    )
+    held = reader.new_held(n_envs * templates.n_per_slot)
+    return SensorReadings(reader, held, np.zeros(n_envs, dtype=np.int64))
 
 
 class StepResult:
@@ -84,6 +437,7 @@ class StepResult:
         self.truncated = truncated
 
 
+# --- the batch ----------------------------------------------------------------------------
 class BatchSim:
     """``n_envs`` slots of the candidate ``scenarios`` stepped as one batched state.
 
@@ -96,6 +450,12 @@ class BatchSim:
             every candidate); default :func:`learner_indices`.
         policy: orders of the other ships each step (default: their autopilots and standing
             orders, inside ``shiplab.step``); learners' orders override it.
+
+    Attributes:
+        templates: the candidates compiled once (:class:`SlotTemplates`).
+        rows: the learners' columns, goals and distances (:class:`LearnerRows`).
+        slots: each slot's candidate and step count (:class:`SlotArrays`).
+        state: the batched state (None before the first reset); ``params`` its parameters.
     """
 
     def __init__(
@@ -114,275 +474,167 @@ class BatchSim:
         self.config = config or EnvConfig()
         self.n_envs = int(n_envs)
         self.policy = policy
-        sc_dts = {s.simulation.dt_s for s in self.scenarios}
-        if self.config.dt_s is None and len(sc_dts) > 1:
-            raise ValueError("candidate scenarios have different dt_s; set EnvConfig.dt_s")
-        self.dt = float(self.config.dt_s or sc_dts.pop())
-        lidx = [list(x) for x in (learners or [learner_indices(s) for s in self.scenarios])]
-        if len(lidx) != len(self.scenarios) or len({len(x) for x in lidx}) != 1:
-            raise ValueError("give the same number of learning ships for every candidate scenario")
-        self.n_per_slot = len(lidx[0])
-        self._tmpl: list[tuple[np.ndarray, np.ndarray, np.ndarray, ShipParams]] = []
-        for sc in self.scenarios:
-            params, data = make_params([sc])
-            self._tmpl.append((params.table, data, params.route, params))
-        self.m = max(t[3].n_ships for t in self._tmpl)
-        n_pts = max(t[2].shape[1] for t in self._tmpl)
-        self._blocks = [self._padded(c, n_pts) for c in range(len(self.scenarios))]
-        self._learn = [np.array(x, dtype=np.int64) for x in lidx]
-        self._goals: list[np.ndarray] = []
-        for c, sc in enumerate(self.scenarios):
-            p = self._tmpl[c][3]
-            for k in self._learn[c]:
-                if p.n_route[k] == 0:
-                    raise ValueError(
-                        f"learning ship {p.ids[k]!r} of {sc.name!r} needs a destination"
-                    )
-            # the goal is the last valid route point
-            self._goals.append(
-                np.array([p.route[k, p.n_route[k] - 1] for k in self._learn[c]], dtype=np.float64)
-            )
-        self._max_steps = [
-            int(self.config.max_steps)
-            if self.config.max_steps is not None
-            else max(1, math.ceil(sc.simulation.max_steps * sc.simulation.dt_s / self.dt))
-            for sc in self.scenarios
-        ]
-        n_cols = self.n_envs * self.m
-        n_l = self.n_envs * self.n_per_slot
-        self.slot_of = np.repeat(np.arange(self.n_envs), self.n_per_slot)
-        self.lcol = np.zeros(n_l, dtype=np.int64)
-        self.span = np.stack([self.slot_of * self.m, (self.slot_of + 1) * self.m], axis=1)
-        self.goal = np.zeros((n_l, 2))
-        self.d0 = np.ones(n_l)
-        self.prev_d = np.zeros(n_l)
-        self.steps = np.zeros(self.n_envs, dtype=np.int64)
-        self.max_steps = np.ones(self.n_envs, dtype=np.int64)
-        self.candidate = np.full(self.n_envs, -1, dtype=np.int64)
-        self._table = np.zeros((C.COUNT, n_cols))
-        self._route = np.zeros((n_cols, n_pts, 2))
-        self._ids: list[str] = [""] * n_cols
-        self._models: list[str] = [""] * n_cols
-        self._names: list[str] = [""] * self.n_envs
-        self._cfg = self.config.packed()
-        self._weights = self.config.weights.array()
-        self._dh = self.config.heading_changes()
-        self._ds = self.config.speed_changes()
-        self._discrete = self.config.action == "discrete"
-        self._nan_controls = np.full((K.COUNT, n_cols), np.nan)
-        self._obs = np.zeros((n_l, obs_size(self.config)), dtype=np.float32)
-        self._terms = np.zeros((n_l, len(REWARD_TERMS)))
-        self._reward = np.zeros(n_l)
-        self._flags = np.zeros(n_l, dtype=np.int64)
+        self.dt = _batch_dt(self.scenarios, self.config)
+        lidx = _learner_lists(self.scenarios, learners)
+        self.templates = tp = make_templates(self.scenarios, lidx, self.config, self.dt)
+        self.n_per_slot = tp.n_per_slot
+        self.task = TaskArrays.of(self.config)
+        self.rows = LearnerRows.empty(self.n_envs, tp.n_per_slot, tp.m)
+        self.slots = SlotArrays.empty(self.n_envs)
+        self.batch = BatchTable.empty(self.n_envs, tp.m, tp.n_pts)
+        self.out = StepBuffers.empty(self.rows.every.size, self.n_envs * tp.m, self.config)
+        self.sensors = make_sensors(self.scenarios, tp, self.config, self.dt, self.n_envs)
         self.state: SimState | None = None
         self.params: ShipParams | None = None
-        # sensor readings (lidar, configured AIS) of shiplab.sensors; None: sensors off
-        self.sensing: SlotSensing | None = None
-        if SlotSensing.needed(self.scenarios, lidx, self.config):
-            self.sensing = SlotSensing(
-                self.scenarios,
-                self._blocks,
-                [t[3] for t in self._tmpl],
-                self._learn,
-                self.m,
-                self.config,
-                self.dt,
-            )
-        self._sense_seed = np.zeros(self.n_envs, dtype=np.int64)
-        self._held = self.sensing.new_held(n_l) if self.sensing is not None else {}
-        self._all_rows = np.arange(n_l, dtype=np.int64)
-
-    # --- templates -------------------------------------------------------------------------
-    def _padded(self, c: int, n_pts: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Candidate ``c``'s table, data and route padded to ``m`` columns and ``n_pts`` points."""
-        table, data, route, params = self._tmpl[c]
-        n = params.n_ships
-        tb = np.repeat(table[:, :1], self.m, axis=1)
-        tb[:, :n] = table
-        tb[C.N_ROUTE, n:] = 0.0
-        dd = np.repeat(data[:, :1], self.m, axis=1)
-        dd[:, :n] = data
-        for k in range(n, self.m):
-            dd[:, k] = 0.0
-            dd[F.X, k] = PARK_X + 1.0e4 * k
-            dd[F.HEADING_ORDER, k] = np.nan
-            dd[F.SPEED_ORDER, k] = np.nan
-            dd[F.STATUS, k] = float(ShipStatus.ARRIVED)
-        rt = np.zeros((self.m, n_pts, 2))
-        rt[:n, : route.shape[1]] = route
-        return tb, dd, rt
-
-    def ship_ids(self, slot: int) -> tuple[str, ...]:
-        """Ids of the ships of ``slot``'s current scenario (without padding)."""
-        c = int(self.candidate[slot])
-        return self._tmpl[c][3].ids
 
     # --- resets ----------------------------------------------------------------------------
     def reset_slots(self, slots: Sequence[int], rngs: Sequence[np.random.Generator]) -> None:
         """Start new episodes in ``slots``, each drawn and perturbed with its generator."""
+        m = self.templates.m
         data = (
             np.array(self.state.data)
             if self.state is not None
-            else np.zeros((F.COUNT, self.n_envs * self.m))
+            else np.zeros((F.COUNT, self.n_envs * m))
         )
         table_changed = self.state is None
-        rand = self.config.randomize
         for s, rng in zip(slots, rngs, strict=True):
             c = int(rng.integers(len(self.scenarios))) if len(self.scenarios) > 1 else 0
-            tb, dd, rt = self._blocks[c]
-            block = dd.copy()
-            n = self._tmpl[c][3].n_ships
-            if rand.active:
-                self._perturb(block, n, rand.position_m, rand.heading_deg, rand.speed_kn, rng)
-            if self.sensing is not None:
-                # the episode's sensor noise, from the slot's generator (so seeds reproduce it)
-                self._sense_seed[s] = int(rng.integers(2**62))
-            cols = slice(s * self.m, (s + 1) * self.m)
-            data[:, cols] = block
-            if self.candidate[s] != c:
-                self._table[:, cols] = tb
-                self._table[C.SCENARIO, cols] = s
-                self._route[cols] = rt
-                ids = self._tmpl[c][3].ids
-                models = self._tmpl[c][3].models
-                for k in range(self.m):
-                    self._ids[s * self.m + k] = ids[k] if k < n else f"_parked{k}"
-                    self._models[s * self.m + k] = models[min(k, n - 1)]
-                self._names[s] = self.scenarios[c].name
-                self.candidate[s] = c
+            block = self._start_block(s, c, rng)
+            data[:, s * m : (s + 1) * m] = block
+            if self.slots.candidate[s] != c:
+                own = self.templates.params[c]
+                self.batch.put(s, self.templates.blocks[c], own, self.scenarios[c].name)
+                self.slots.candidate[s] = c
                 table_changed = True
-            lo, hi = s * self.n_per_slot, (s + 1) * self.n_per_slot
-            self.lcol[lo:hi] = s * self.m + self._learn[c]
-            self.goal[lo:hi] = self._goals[c]
-            pos = block[F.X : F.Y + 1, self._learn[c]].T
-            dist = np.hypot(*(self._goals[c] - pos).T)
-            self.d0[lo:hi] = np.maximum(dist, 1.0)
-            self.prev_d[lo:hi] = dist
-            self.steps[s] = 0
-            self.max_steps[s] = self._max_steps[c]
+            self._start_rows(s, c, block)
         if table_changed or self.params is None:
-            self.params = ShipParams(
-                ids=tuple(self._ids),
-                scenario_names=tuple(self._names),
-                table=self._table,
-                route=self._route,
-                models=tuple(self._models),
-                world=self._environment(),
-                dt=self.dt,
-            )
-        if self.state is None or table_changed or len(slots) == self.n_envs:
-            # a fresh batch restarts the clock; a partial reset keeps the batch's clock
-            every = self.state is None or len(slots) == self.n_envs
-            t = 0.0 if every or self.state is None else self.state.t
-            k = 0 if every or self.state is None else self.state.step_index
-            self.state = SimState(data=data, t=t, step_index=k, params=self.params)
-        else:
-            self.state = self.state.replace(data=data)
+            self.params = self.batch.params(self._environment(), self.dt)
+        self.state = self._restarted(data, table_changed, len(slots) == self.n_envs)
+
+    def _start_block(self, s: int, c: int, rng: np.random.Generator) -> np.ndarray:
+        """Candidate ``c``'s initial columns for slot ``s``, perturbed with ``rng``.
+
+        Draws the slot's sensor noise seed after the perturbation (so seeds reproduce it).
+        """
+        block = self.templates.blocks[c].data.copy()
+        rand = self.config.randomize
+        if rand.active:
+            n = self.templates.params[c].n_ships
+            _perturb(block, n, rand.position_m, rand.heading_deg, rand.speed_kn, rng)
+        if self.sensors is not None:
+            self.sensors.seed[s] = int(rng.integers(2**62))
+        return block
+
+    def _start_rows(self, s: int, c: int, block: np.ndarray) -> None:
+        """Slot ``s``'s learner rows and step count for a new episode of candidate ``c``."""
+        rows, learn, goals = self.rows, self.templates.learners[c], self.templates.goals[c]
+        lo, hi = s * self.n_per_slot, (s + 1) * self.n_per_slot
+        rows.col[lo:hi] = s * self.templates.m + learn
+        rows.goal[lo:hi] = goals
+        pos = block[F.X : F.Y + 1, learn].T
+        dist = np.hypot(*(goals - pos).T)
+        rows.d0[lo:hi] = np.maximum(dist, 1.0)
+        rows.prev_d[lo:hi] = dist
+        self.slots.steps[s] = 0
+        self.slots.max_steps[s] = self.templates.max_steps[c]
+
+    def _restarted(self, data: np.ndarray, table_changed: bool, every: bool) -> SimState:
+        """The batch state with the new ``data``.
+
+        A fresh batch (every slot reset) restarts the clock, a partial reset keeps the batch's
+        clock.
+        """
+        assert self.params is not None
+        if self.state is None or table_changed or every:
+            fresh = self.state is None or every
+            t = 0.0 if fresh or self.state is None else self.state.t
+            k = 0 if fresh or self.state is None else self.state.step_index
+            return SimState(data=data, t=t, step_index=k, params=self.params)
+        return self.state.replace(data=data)
 
     def _environment(self) -> object:
-        """The batch's world environment (land, collision thresholds, sensors) of
-        :mod:`shiplab.world`, one world per slot; ``None`` when no candidate has any."""
-        tmpl_worlds = [t[3].world for t in self._tmpl]
+        """The batch's world environment (land, collision thresholds, sensors), one world per slot.
+
+        An environment of :mod:`shiplab.world`; ``None`` when no candidate has any.
+        """
+        tmpl_worlds: list[Any] = [p.world for p in self.templates.params]
         if not any(getattr(w, "active", False) for w in tmpl_worlds):
             return None
         from shiplab.sim.environment import Environment
 
-        cands = [int(c) for c in self.candidate]
+        m = self.templates.m
+        cands = [int(c) for c in self.slots.candidate]
         sensors = []
         for c in cands:
             own = tmpl_worlds[c].sensors
-            sensors += [own[min(k, len(own) - 1)] for k in range(self.m)]
+            sensors += [own[min(k, len(own) - 1)] for k in range(m)]
         return Environment(
             worlds=tuple(tmpl_worlds[c].worlds[0] for c in cands),
-            scenario=self._table[C.SCENARIO].astype(np.int64),
+            scenario=self.batch.table[C.SCENARIO].astype(np.int64),
             land_range=np.array([tmpl_worlds[c].land_range[0] for c in cands]),
             seeds=tuple(int(self.scenarios[c].simulation.seed) for c in cands),
             sensors=tuple(sensors),
         )
 
-    @staticmethod
-    def _perturb(
-        block: np.ndarray,
-        n: int,
-        position_m: float,
-        heading_deg: float,
-        speed_kn: float,
-        rng: np.random.Generator,
-    ) -> None:
-        """Uniform perturbations of the first ``n`` ships of a slot block (in place)."""
-        shift = rng.uniform(-1.0, 1.0, size=(4, n))
-        block[F.X, :n] += position_m * shift[0]
-        block[F.Y, :n] += position_m * shift[1]
-        block[F.PSI, :n] = np.mod(
-            block[F.PSI, :n] + math.radians(heading_deg) * shift[2], 2 * np.pi
-        )
-        u0 = block[F.U, :n].copy()
-        u1 = np.maximum(u0 + speed_kn * KNOT * shift[3], 0.0)
-        ratio = np.where(u0 > 0.0, u1 / np.where(u0 > 0.0, u0, 1.0), 1.0)
-        block[F.U, :n] = u1
-        block[F.N, :n] *= ratio
-        block[F.N_ORDER, :n] *= ratio
-        block[F.SPEED_ORDER, :n] *= ratio
-
     # --- steps -----------------------------------------------------------------------------
     def observe(self, learners: np.ndarray | None = None) -> np.ndarray:
         """Current observations ``(n, obs_size)`` of all learners, or of ``learners`` (indices)."""
         assert self.state is not None
+        rows = self.rows
         if learners is None:
-            out = np.empty_like(self._obs)
-            KR.observe_rows(
-                self.state.data, self.params_table, self.lcol, self.span, self.goal, self._cfg, out
-            )
-            self._sense(out, self._all_rows)
-            return out
-        idx = np.asarray(learners, dtype=np.int64)
-        out = np.empty((len(idx), self._obs.shape[1]), dtype=np.float32)
-        KR.observe_rows(
-            self.state.data,
-            self.params_table,
-            np.ascontiguousarray(self.lcol[idx]),
-            np.ascontiguousarray(self.span[idx]),
-            np.ascontiguousarray(self.goal[idx]),
-            self._cfg,
-            out,
-        )
+            idx, col, span, goal = rows.every, rows.col, rows.span, rows.goal
+        else:
+            idx = np.asarray(learners, dtype=np.int64)
+            col = np.ascontiguousarray(rows.col[idx])
+            span = np.ascontiguousarray(rows.span[idx])
+            goal = np.ascontiguousarray(rows.goal[idx])
+        out = np.empty((len(idx), self.out.obs.shape[1]), dtype=np.float32)
+        KR.observe_rows(self.state.data, self.params_table, col, span, goal, self.task.packed, out)
         self._sense(out, idx)
         return out
 
     def _sense(self, out: np.ndarray, rows: np.ndarray) -> None:
         """Overwrite the sensor slots of the observations ``out`` of learners ``rows``."""
-        if self.sensing is None:
+        if self.sensors is None:
             return
         assert self.state is not None
-        self.sensing.fill(
+        self.sensors.reader.fill(
             out,
             rows,
             self.state.data,
-            self.slot_of,
-            self.candidate,
-            self.steps,
-            self._sense_seed,
-            self._held,
+            self.rows.slot,
+            self.slots.candidate,
+            self.slots.steps,
+            self.sensors.seed,
+            self.sensors.held,
         )
 
     @property
     def params_table(self) -> np.ndarray:
+        """The static table ``(C.COUNT, n_envs * m)`` of the batch."""
         assert self.params is not None
         return self.params.table
 
     def controls(self, actions: np.ndarray, active: np.ndarray | None = None) -> np.ndarray:
         """Packed controls ``(K.COUNT, n_cols)`` of the learners' ``actions`` (others NaN)."""
         assert self.state is not None
-        ctl = self._nan_controls.copy()
-        lcol = self.lcol if active is None else np.ascontiguousarray(self.lcol[active])
-        if self._discrete:
+        ctl = self.out.no_orders.copy()
+        col = self.rows.col if active is None else np.ascontiguousarray(self.rows.col[active])
+        task = self.task
+        if task.discrete:
             a = actions if actions.dtype == np.int64 else actions.astype(np.int64)
             KR.decode_discrete(
-                a.reshape(-1), self.state.data, self.params_table, lcol, self._dh, self._ds, ctl
+                a.reshape(-1),
+                self.state.data,
+                self.params_table,
+                col,
+                task.heading_changes,
+                task.speed_changes,
+                ctl,
             )
         else:
             a = np.ascontiguousarray(actions, dtype=np.float64).reshape(-1, 2)
-            KR.decode_continuous(a, self.params_table, lcol, ctl)
+            KR.decode_continuous(a, self.params_table, col, ctl)
         return ctl
 
     def step(self, actions: np.ndarray, active: np.ndarray | None = None) -> StepResult:
@@ -398,32 +650,53 @@ class BatchSim:
         """
         state = self.state
         assert state is not None
-        ctl = self.controls(actions, active)
-        if self.policy is not None:
-            other = self.policy(state)
-            if other is not None:
-                ctl = np.where(np.isnan(ctl), other, ctl)
-        state = self.state = step(state, ctl, self.dt)
-        steps = self.steps
+        orders: np.ndarray | None = self.controls(actions, active)
+        if self.policy is not None:  # the learners' orders over the other ships' policy
+            orders = merge_orders(self.policy(state), orders)
+        state = self.state = step(state, orders, self.dt)
+        steps = self.slots.steps
         steps += 1
+        rows, out = self.rows, self.out
         KR.task_rows(
             state.data,
             state.params.table,
-            self.lcol,
-            self.span,
-            self.goal,
-            self.d0,
-            self.prev_d,
-            self._cfg,
-            self._weights,
+            rows.col,
+            rows.span,
+            rows.goal,
+            rows.d0,
+            rows.prev_d,
+            self.task.packed,
+            self.task.weights,
             self.dt,
-            self._obs,
-            self._terms,
-            self._reward,
-            self._flags,
+            out.obs,
+            out.terms,
+            out.reward,
+            out.flags,
         )
-        self._sense(self._obs, self._all_rows)
-        truncated = steps >= self.max_steps
+        self._sense(out.obs, rows.every)
+        truncated = steps >= self.slots.max_steps
         if self.n_per_slot != 1:
-            truncated = truncated[self.slot_of]
-        return StepResult(self._obs, self._reward, self._terms, self._flags, truncated)
+            truncated = truncated[rows.slot]
+        return StepResult(out.obs, out.reward, out.terms, out.flags, truncated)
+
+
+def _perturb(
+    block: np.ndarray,
+    n: int,
+    position_m: float,
+    heading_deg: float,
+    speed_kn: float,
+    rng: np.random.Generator,
+) -> None:
+    """Uniform perturbations of the first ``n`` ships of a slot block (in place)."""
+    shift = rng.uniform(-1.0, 1.0, size=(4, n))
+    block[F.X, :n] += position_m * shift[0]
+    block[F.Y, :n] += position_m * shift[1]
+    block[F.PSI, :n] = wrap_2pi(block[F.PSI, :n] + math.radians(heading_deg) * shift[2])
+    u0 = block[F.U, :n].copy()
+    u1 = np.maximum(u0 + speed_kn * KNOT * shift[3], 0.0)
+    ratio = np.where(u0 > 0.0, u1 / np.where(u0 > 0.0, u0, 1.0), 1.0)
+    block[F.U, :n] = u1
+    block[F.N, :n] *= ratio
+    block[F.N_ORDER, :n] *= ratio
+    block[F.SPEED_ORDER, :n] *= ratio

@@ -25,7 +25,6 @@ import numpy as np
 from gymnasium.utils.seeding import np_random
 from pettingzoo import ParallelEnv
 
-from shiplab.core.state import SimState
 from shiplab.envs.core import BatchSim, OtherPolicy, learner_indices
 from shiplab.envs.single import make_config
 from shiplab.envs.sources import ScenarioSource, as_scenarios
@@ -45,7 +44,11 @@ class ShipParallelEnv(ParallelEnv):
         policy: orders of the other ships, ``policy(state) -> packed controls or None``.
     """
 
-    metadata = {"name": "shiplab_parallel_v0", "render_modes": [], "is_parallelizable": True}  # noqa: RUF012
+    metadata = {  # noqa: RUF012 (pettingzoo)
+        "name": "shiplab_parallel_v0",
+        "render_modes": [],
+        "is_parallelizable": True,
+    }
 
     def __init__(
         self,
@@ -70,21 +73,17 @@ class ShipParallelEnv(ParallelEnv):
         self.render_mode = None
 
     def observation_space(self, agent: str) -> Any:
+        """The observation space of ``agent`` (the same for every agent)."""
         return self._obs_space
 
     def action_space(self, agent: str) -> Any:
+        """The action space of ``agent`` (the same for every agent)."""
         return self._act_space
-
-    @property
-    def state_(self) -> SimState:
-        """The simulation state."""
-        if self.sim.state is None:
-            raise RuntimeError("call reset() first")
-        return self.sim.state
 
     def reset(
         self, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[dict[str, np.ndarray], dict[str, dict[str, Any]]]:
+        """Start a new episode (reseeded if ``seed`` is given): observations and infos by agent."""
         if seed is not None:
             self._rng = np_random(seed)[0]
         self.sim.reset_slots([0], [self._rng])
@@ -96,6 +95,12 @@ class ShipParallelEnv(ParallelEnv):
         )
 
     def step(self, actions: dict[str, Any]) -> tuple[dict[str, Any], ...]:
+        """Apply the agents' actions for one step.
+
+        Returns:
+            ``(observations, rewards, terminations, truncations, infos)``, dicts keyed by agent;
+            agents that arrived, collided or were truncated leave :attr:`agents`.
+        """
         live = [a for a in self.agents if a in actions]
         active = np.array([self._index[a] for a in live], dtype=np.int64)
         if self.config.action == "discrete":
@@ -124,6 +129,7 @@ class ShipParallelEnv(ParallelEnv):
         return obs, rewards, terms, truncs, infos
 
     def close(self) -> None:
+        """Close the env (it holds no external resources, so nothing is released)."""
         pass
 
 

@@ -15,10 +15,10 @@ term           raw value per step                                               
 ``rudder``     ``|delta| / delta_max * dt / 60 s``                                    -0.05
 =============  =====================================================================  =========
 
-The weights are :class:`~shiplab.observation.config.RewardWeights`; the per-minute terms scale with the
-step length so that an episode's total does not depend on it.  The COLREG rule here is a simple
-sector test (head-on: relative bearing within 10 deg and course difference within 20 deg of
-reciprocal; crossing: target between 10 deg and 112.5 deg on the starboard side, course
+The weights are :class:`~shiplab.observation.config.RewardWeights`; the per-minute terms scale
+with the step length so that an episode's total does not depend on it.  The COLREG rule here is a
+simple sector test (head-on: relative bearing within 10 deg and course difference within 20 deg
+of reciprocal; crossing: target between 10 deg and 112.5 deg on the starboard side, course
 difference above 67.5 deg).
 
 Examples:

@@ -94,11 +94,15 @@ class ShipEnv(gym.Env):
     @property
     def scenario_name(self) -> str:
         """Name of the scenario of the current episode."""
-        return self.scenarios[int(self.sim.candidate[0])].name
+        return self.scenarios[int(self.sim.slots.candidate[0])].name
 
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[np.ndarray, dict[str, Any]]:
+        """Start a new episode (reseeded if ``seed`` is given): first observation and info.
+
+        The info dict holds the ``scenario`` name of the episode.
+        """
         super().reset(seed=seed)
         self.sim.reset_slots([0], [self.np_random])
         self._started = True
@@ -106,6 +110,15 @@ class ShipEnv(gym.Env):
         return self.sim.observe()[0], {"scenario": self._scenario_name}
 
     def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        """Apply ``action`` for one step.
+
+        Returns:
+            ``(observation, reward, terminated, truncated, info)``; ``info`` holds the named
+            ``reward_terms``, ``arrived``, ``collided`` and ``scenario``.
+
+        Raises:
+            RuntimeError: if :meth:`reset` has not been called.
+        """
         if not self._started:
             raise RuntimeError("call reset() before step()")
         if self._discrete:
@@ -126,6 +139,7 @@ class ShipEnv(gym.Env):
         return r.obs[0].copy(), float(r.reward[0]), terminated, truncated, info
 
     def render(self) -> np.ndarray | None:
+        """A top view of the hulls and goals as an RGB array, or None unless ``rgb_array``."""
         if self.render_mode != "rgb_array":
             return None
         import matplotlib
@@ -144,7 +158,7 @@ class ShipEnv(gym.Env):
         corners = state_hull_corners(st)[real]
         for poly in corners:
             ax.fill(poly[:, 1], poly[:, 0], alpha=0.7)
-        ax.plot(self.sim.goal[:, 1], self.sim.goal[:, 0], "k*")
+        ax.plot(self.sim.rows.goal[:, 1], self.sim.rows.goal[:, 0], "k*")
         ax.set_aspect("equal")
         fig.canvas.draw()
         buf = np.asarray(fig.canvas.buffer_rgba())  # type: ignore[attr-defined]

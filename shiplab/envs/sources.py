@@ -49,8 +49,11 @@ def family(name: str) -> list[Scenario]:
 
 
 def as_scenarios(source: ScenarioSource, allowed_agents: Sequence[str] = ()) -> list[Scenario]:
-    """Scenarios of ``source``: a scenario, a scenario file (all its scenarios), a family name
-    (``"family:Crossing"``), or a sequence of these."""
+    """Scenarios of ``source``.
+
+    ``source`` is a scenario, a scenario file (all its scenarios), a family name
+    (``"family:Crossing"``), or a sequence of these.
+    """
     if isinstance(source, Scenario):
         return [source]
     if isinstance(source, str | os.PathLike):

@@ -81,23 +81,38 @@ class ShipVecEnv(VecEnv):
 
     # --- VecEnv API --------------------------------------------------------------------------
     def reset(self) -> np.ndarray:
+        """Start a new episode in every env (with the seeds set by ``seed()``): the observations.
+
+        The scenario name of each episode goes to ``reset_infos``.
+        """
         for i, seed in enumerate(self._seeds):
             if seed is not None:
                 self._rngs[i] = np_random(seed)[0]
         self._reset_seeds()
         self._reset_options()
         self.sim.reset_slots(range(self.num_envs), self._rngs)
-        names = [self.scenarios[int(c)].name for c in self.sim.candidate]
+        names = [self.scenarios[int(c)].name for c in self.sim.slots.candidate]
         self.reset_infos = [{"scenario": n} for n in names]
         return self.sim.observe()
 
     def step_async(self, actions: np.ndarray) -> None:
+        """Store ``actions`` (one per env) for the next :meth:`step_wait`."""
         if self._discrete:
             self._actions = np.asarray(actions, dtype=np.int64).reshape(self.num_envs)
         else:
             self._actions = np.asarray(actions, dtype=np.float64).reshape(self.num_envs, 2)
 
     def step_wait(self) -> VecEnvStepReturn:
+        """Step every env with the stored actions; envs that finish are reset at once.
+
+        Returns:
+            ``(observations, rewards, dones, infos)``; a finished env's info holds its
+            ``terminal_observation``, ``TimeLimit.truncated``, ``arrived``, ``collided`` and
+            ``scenario``, and its observation is the first of its next episode.
+
+        Raises:
+            RuntimeError: if :meth:`step_async` was not called first.
+        """
         if self._actions is None:
             raise RuntimeError("step_async must be called before step_wait")
         r = self.sim.step(self._actions)
@@ -122,12 +137,13 @@ class ShipVecEnv(VecEnv):
                 info["TimeLimit.truncated"] = bool(r.truncated[i] and not terminated[i])
                 info["arrived"] = bool(r.flags[i] == 1)
                 info["collided"] = bool(r.flags[i] == 2)
-                info["scenario"] = self.scenarios[int(self.sim.candidate[i])].name
+                info["scenario"] = self.scenarios[int(self.sim.slots.candidate[i])].name
             self.sim.reset_slots(idx.tolist(), [self._rngs[i] for i in idx])
             obs[idx] = self.sim.observe(idx)
         return obs, rewards, dones, infos
 
     def close(self) -> None:
+        """Close the envs (they hold no external resources, so nothing is released)."""
         pass
 
     def _indices(self, indices: VecEnvIndices) -> list[int]:
@@ -138,22 +154,27 @@ class ShipVecEnv(VecEnv):
         return list(indices)
 
     def get_attr(self, attr_name: str, indices: VecEnvIndices = None) -> list[Any]:
+        """The attribute ``attr_name`` of this object, once per selected env."""
         value = getattr(self, attr_name)
         return [value for _ in self._indices(indices)]
 
     def set_attr(self, attr_name: str, value: Any, indices: VecEnvIndices = None) -> None:
+        """Set the attribute ``attr_name`` of this object (shared by all envs)."""
         setattr(self, attr_name, value)
 
     def env_method(
         self, method_name: str, *method_args: Any, indices: VecEnvIndices = None, **kwargs: Any
     ) -> list[Any]:
+        """Call the method ``method_name`` of this object once per selected env: the results."""
         method = getattr(self, method_name)
         return [method(*method_args, **kwargs) for _ in self._indices(indices)]
 
     def env_is_wrapped(self, wrapper_class: type, indices: VecEnvIndices = None) -> list[bool]:
+        """False for every selected env (the envs are never wrapped)."""
         return [False for _ in self._indices(indices)]
 
     def get_images(self) -> Sequence[np.ndarray | None]:
+        """None for every env (the vectorised env does not render)."""
         return [None for _ in range(self.num_envs)]
 
 

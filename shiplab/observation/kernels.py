@@ -15,33 +15,9 @@ import math
 import numpy as np
 from numba import njit
 
+from shiplab.core.angles import wrap_2pi, wrap_pi
 from shiplab.core.controls import telegraph_revolutions
-from shiplab.core.layout import (
-    ARRIVED,
-    COLLIDED,
-    DELTA,
-    K_HEADING,
-    K_N,
-    K_RUDDER,
-    K_SPEED,
-    LENGTH,
-    N_MAX,
-    N_MIN,
-    PSI,
-    RUDDER_MAX,
-    SCENARIO,
-    STATUS,
-    U_MAX,
-    U_MIN,
-    N,
-    R,
-    U,
-    V,
-    X,
-    Y,
-)
-
-TWO_PI = 2.0 * math.pi
+from shiplab.core.layout import C, F, K, ShipStatus
 
 # rows of EnvConfig.packed()
 CFG_N_TARGETS = 0
@@ -72,11 +48,6 @@ STERN_SECTOR = math.radians(112.5)  # 22.5 deg abaft the beam (Rule 13)
 
 
 @njit(cache=True, inline="always")
-def _wrap(a: float) -> float:
-    return (a + math.pi) % TWO_PI - math.pi
-
-
-@njit(cache=True, inline="always")
 def _clip1(a: float) -> float:
     return min(max(a, -1.0), 1.0)
 
@@ -84,9 +55,9 @@ def _clip1(a: float) -> float:
 @njit(cache=True, inline="always")
 def _velocity(d: np.ndarray, i: int) -> tuple[float, float]:
     """Velocity over ground of ship ``i`` (north, east) [m/s]."""
-    c = math.cos(d[PSI, i])
-    s = math.sin(d[PSI, i])
-    return d[U, i] * c - d[V, i] * s, d[U, i] * s + d[V, i] * c
+    c = math.cos(d[F.PSI, i])
+    s = math.sin(d[F.PSI, i])
+    return d[F.U, i] * c - d[F.V, i] * s, d[F.U, i] * s + d[F.V, i] * c
 
 
 @njit(cache=True, inline="always")
@@ -103,7 +74,9 @@ def _cpa(px: float, py: float, wx: float, wy: float) -> tuple[float, float]:
 @njit(cache=True, inline="always")
 def _visible(d: np.ndarray, tb: np.ndarray, i: int, j: int) -> bool:
     """Whether ship ``j`` is a target of ship ``i``: same scenario, another ship, not arrived."""
-    return j != i and tb[SCENARIO, j] == tb[SCENARIO, i] and d[STATUS, j] != ARRIVED
+    return (
+        j != i and tb[C.SCENARIO, j] == tb[C.SCENARIO, i] and d[F.STATUS, j] != ShipStatus.ARRIVED
+    )
 
 
 @njit(cache=True)
@@ -120,24 +93,24 @@ def observe_into(
 ) -> None:
     """Write ship ``i``'s observation (goal ``(gx, gy)`` [m]) into the float32 row ``out``;
     its possible targets are the columns ``lo:hi`` (its scenario's block)."""
-    c = math.cos(d[PSI, i])
-    s = math.sin(d[PSI, i])
-    u_max = tb[U_MAX, i]
+    c = math.cos(d[F.PSI, i])
+    s = math.sin(d[F.PSI, i])
+    u_max = tb[C.U_MAX, i]
     out[0] = c
     out[1] = s
-    out[2] = _clip1(d[U, i] / u_max)
-    out[3] = _clip1(d[V, i] / u_max)
-    out[4] = _clip1(d[R, i] * tb[LENGTH, i] / u_max)
-    out[5] = _clip1(d[DELTA, i] / tb[RUDDER_MAX, i])
-    out[6] = _clip1(d[N, i] / tb[N_MAX, i])
-    dx = gx - d[X, i]
-    dy = gy - d[Y, i]
+    out[2] = _clip1(d[F.U, i] / u_max)
+    out[3] = _clip1(d[F.V, i] / u_max)
+    out[4] = _clip1(d[F.R, i] * tb[C.LENGTH, i] / u_max)
+    out[5] = _clip1(d[F.DELTA, i] / tb[C.RUDDER_MAX, i])
+    out[6] = _clip1(d[F.N, i] / tb[C.N_MAX, i])
+    dx = gx - d[F.X, i]
+    dy = gy - d[F.Y, i]
     if math.isnan(dx) or math.isnan(dy):
         out[7] = 0.0
         out[8] = 0.0
         out[9] = 1.0
     else:
-        b = _wrap(math.atan2(dy, dx) - d[PSI, i])
+        b = wrap_pi(math.atan2(dy, dx) - d[F.PSI, i])
         out[7] = min(math.hypot(dx, dy) / cfg[CFG_GOAL_RANGE], 1.0)
         out[8] = math.sin(b)
         out[9] = math.cos(b)
@@ -153,7 +126,7 @@ def observe_into(
         for j in range(lo, hi):
             if not _visible(d, tb, i, j):
                 continue
-            dist = math.hypot(d[X, j] - d[X, i], d[Y, j] - d[Y, i])
+            dist = math.hypot(d[F.X, j] - d[F.X, i], d[F.Y, j] - d[F.Y, i])
             if dist > rng or dist >= best_d[n_t - 1]:
                 continue
             k = n_t - 1
@@ -170,13 +143,13 @@ def observe_into(
             if j < 0:
                 break
             o = base + k * N_TARGET
-            px = d[X, j] - d[X, i]
-            py = d[Y, j] - d[Y, i]
+            px = d[F.X, j] - d[F.X, i]
+            py = d[F.Y, j] - d[F.Y, i]
             vtx, vty = _velocity(d, j)
             wx = vtx - vox
             wy = vty - voy
             cpa, tcpa = _cpa(px, py, wx, wy)
-            dc = d[PSI, j] - d[PSI, i]
+            dc = d[F.PSI, j] - d[F.PSI, i]
             out[o] = 1.0
             out[o + 1] = _clip1((px * c + py * s) / rng)
             out[o + 2] = _clip1((-px * s + py * c) / rng)
@@ -215,17 +188,17 @@ def _gives_way(
 ) -> bool:
     """Whether ship ``i`` must alter to starboard for ship ``j``: a head-on situation (Rule 14)
     or a crossing with ``j`` on ``i``'s starboard side (Rule 15), with risk of collision."""
-    px = d[X, j] - d[X, i]
-    py = d[Y, j] - d[Y, i]
+    px = d[F.X, j] - d[F.X, i]
+    py = d[F.Y, j] - d[F.Y, i]
     if math.hypot(px, py) > cfg[CFG_COLREG_RANGE]:
         return False
     vtx, vty = _velocity(d, j)
     cpa, tcpa = _cpa(px, py, vtx - vox, vty - voy)
     if tcpa <= 0.0 or cpa >= cfg[CFG_COLREG_CPA]:
         return False
-    beta = _wrap(math.atan2(py, px) - d[PSI, i])  # relative bearing of j, + to starboard
-    course = _wrap(d[PSI, j] - d[PSI, i])
-    if abs(beta) <= HEAD_ON_BEARING and abs(_wrap(course - math.pi)) <= HEAD_ON_COURSE:
+    beta = wrap_pi(math.atan2(py, px) - d[F.PSI, i])  # relative bearing of j, + to starboard
+    course = wrap_pi(d[F.PSI, j] - d[F.PSI, i])
+    if abs(beta) <= HEAD_ON_BEARING and abs(wrap_pi(course - math.pi)) <= HEAD_ON_COURSE:
         return True
     # crossing from starboard: j forward of 22.5 deg abaft i's starboard beam, on a crossing course
     return HEAD_ON_BEARING < beta < STERN_SECTOR and abs(course) > math.radians(67.5)
@@ -253,27 +226,27 @@ def reward_rows(
     per_min = dt / 60.0
     for k in range(lcol.shape[0]):
         i = lcol[k]
-        dist = math.hypot(goal[k, 0] - d[X, i], goal[k, 1] - d[Y, i])
+        dist = math.hypot(goal[k, 0] - d[F.X, i], goal[k, 1] - d[F.Y, i])
         if math.isnan(dist):
             dist = prev_d[k]
         t_prog = (prev_d[k] - dist) / d0[k]
         prev_d[k] = dist
-        status = d[STATUS, i]
-        t_arr = 1.0 if status == ARRIVED else 0.0
-        t_col = 1.0 if status == COLLIDED else 0.0
+        status = d[F.STATUS, i]
+        t_arr = 1.0 if status == ShipStatus.ARRIVED else 0.0
+        t_col = 1.0 if status == ShipStatus.COLLIDED else 0.0
         near = math.inf
         colreg = 0.0
         vox, voy = _velocity(d, i)
-        yaw = d[R, i] * tb[LENGTH, i] / tb[U_MAX, i]
+        yaw = d[F.R, i] * tb[C.LENGTH, i] / tb[C.U_MAX, i]
         for j in range(span[k, 0], span[k, 1]):
             if not _visible(d, tb, i, j):
                 continue
-            near = min(near, math.hypot(d[X, j] - d[X, i], d[Y, j] - d[Y, i]))
+            near = min(near, math.hypot(d[F.X, j] - d[F.X, i], d[F.Y, j] - d[F.Y, i]))
             if yaw < 0.0 and colreg == 0.0 and _gives_way(d, tb, i, j, cfg, vox, voy):
                 colreg = min(-yaw, 1.0)
         t_near = max(0.0, 1.0 - near / cfg[CFG_NEAR_MISS]) * per_min
         t_colreg = colreg * per_min
-        t_rud = abs(d[DELTA, i]) / tb[RUDDER_MAX, i] * per_min
+        t_rud = abs(d[F.DELTA, i]) / tb[C.RUDDER_MAX, i] * per_min
         terms[k, T_PROGRESS] = weights[T_PROGRESS] * t_prog
         terms[k, T_ARRIVAL] = weights[T_ARRIVAL] * t_arr
         terms[k, T_COLLISION] = weights[T_COLLISION] * t_col
@@ -284,7 +257,9 @@ def reward_rows(
         for m in range(N_TERMS):
             total += terms[k, m]
         reward[k] = total
-        flags[k] = 1 if status == ARRIVED else (2 if status == COLLIDED else 0)
+        flags[k] = (
+            1 if status == ShipStatus.ARRIVED else (2 if status == ShipStatus.COLLIDED else 0)
+        )
 
 
 @njit(cache=True)
@@ -331,9 +306,9 @@ def decode_discrete(
         a = int(actions[k])
         h = dh[a // n_s]
         sp = ds[a % n_s]
-        out[K_HEADING, i] = (d[PSI, i] + h) % TWO_PI
+        out[K.HEADING, i] = wrap_2pi(d[F.PSI, i] + h)
         if sp != 0.0:
-            out[K_SPEED, i] = min(max(d[U, i] + sp, tb[U_MIN, i]), tb[U_MAX, i])
+            out[K.SPEED, i] = min(max(d[F.U, i] + sp, tb[C.U_MIN, i]), tb[C.U_MAX, i])
 
 
 @njit(cache=True)
@@ -347,12 +322,11 @@ def decode_continuous(
         i = lcol[k]
         a0 = _clip1(float(actions[k, 0]))
         a1 = _clip1(float(actions[k, 1]))
-        out[K_RUDDER, i] = a0 * tb[RUDDER_MAX, i]
-        out[K_N, i] = telegraph_revolutions(a1, tb[N_MAX, i], tb[N_MIN, i])
+        out[K.RUDDER, i] = a0 * tb[C.RUDDER_MAX, i]
+        out[K.N, i] = telegraph_revolutions(a1, tb[C.N_MAX, i], tb[C.N_MIN, i])
 
 
 __all__ = [
-    "COLLIDED",
     "N_GOAL",
     "N_OWN",
     "N_TARGET",

@@ -5,8 +5,8 @@ where their branches meet.  Models registered from outside use ``kind = -1`` and
 from Python between ``begin_step`` and ``end_step`` (see :func:`shiplab.sim.engine.step`).
 
 numba's on-disk cache (``cache=True``) keys each function on its own file only: after editing a
-kernel in another module (``_kernels.py``, ``models/*.py``), touch this file or delete
-``__pycache__`` so the fused kernel is recompiled.
+kernel in another module (``bridge.py``, ``contact.py``, ``integrate.py``, ``models/*.py``), touch
+this file or delete ``__pycache__`` so the fused kernel is recompiled.
 """
 
 from __future__ import annotations
@@ -14,9 +14,10 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
-from shiplab.core.layout import MODEL_KIND, SAILING, STATUS
+from shiplab.core.layout import C, F, ShipStatus
+from shiplab.physics.bridge import begin_step
+from shiplab.physics.contact import end_step
 from shiplab.physics.models import mmg, nomoto, thesis
-from shiplab.physics.stages import begin_step, end_step
 
 __all__ = ["advance_compiled", "advance_compiled_parallel", "step_kernel"]
 
@@ -25,9 +26,9 @@ __all__ = ["advance_compiled", "advance_compiled_parallel", "step_kernel"]
 def advance_compiled(d: np.ndarray, tb: np.ndarray, dt: float) -> None:
     """Advance every sailing ship of a built-in model (in place on the fresh array ``d``)."""
     for i in range(d.shape[1]):
-        if d[STATUS, i] != SAILING:
+        if d[F.STATUS, i] != ShipStatus.SAILING:
             continue
-        kind = tb[MODEL_KIND, i]
+        kind = tb[C.MODEL_KIND, i]
         if kind == thesis.KIND:
             thesis.advance_ship(d, tb, i, dt)
         elif kind == mmg.KIND:
@@ -44,9 +45,9 @@ def advance_compiled_parallel(d: np.ndarray, tb: np.ndarray, dt: float) -> None:
     the serial kernel whatever the number of threads.
     """
     for i in prange(d.shape[1]):
-        if d[STATUS, i] != SAILING:
+        if d[F.STATUS, i] != ShipStatus.SAILING:
             continue
-        kind = tb[MODEL_KIND, i]
+        kind = tb[C.MODEL_KIND, i]
         if kind == thesis.KIND:
             thesis.advance_ship(d, tb, i, dt)
         elif kind == mmg.KIND:

@@ -2,8 +2,8 @@
 
 Every plot takes a :class:`~shiplab.Trajectory` or a records DataFrame (``to_dataframe()`` /
 :func:`shiplab.load_records`), an optional matplotlib ``ax`` to draw into, and returns the ``ax``.
-(The top-down overview with hull outlines, :func:`shiplab.plots.trajectory.plot_trajectory`, stays in
-:mod:`shiplab.plots.trajectory`.)
+(The top-down overview with hull outlines, :func:`shiplab.plots.trajectory.plot_trajectory`, stays
+in :mod:`shiplab.plots.trajectory`.)
 """
 
 from shiplab.core.svg import trajectory_svg

@@ -133,8 +133,11 @@ def plot_series(
     *,
     ships: Sequence[str] | None = None,
 ) -> Axes:
-    """A quantity over time: ``heading``, ``rudder``, ``rpm``, ``speed``, ``yaw_rate`` (see
-    :data:`SERIES`) or any numeric records column."""
+    """A quantity over time.
+
+    The quantity is ``heading``, ``rudder``, ``rpm``, ``speed``, ``yaw_rate`` (see
+    :data:`SERIES`) or any numeric records column.
+    """
     df = as_records(data)
     ax = _axes(ax)
     col, ylabel = SERIES.get(quantity, (quantity, quantity))
@@ -152,8 +155,11 @@ def plot_series(
 def plot_cpa(
     data: Any, ship_a: str, ship_b: str, ax: Axes | None = None, *, scenario: str | None = None
 ) -> Axes:
-    """Encounter of ships a and b: present distance and DCPA [m] over time, TCPA [s] on a right
-    axis, and a star at the closest approach that happened."""
+    """Encounter of ships a and b: distance, DCPA and TCPA over time.
+
+    Present distance and DCPA [m] over time, TCPA [s] on a right axis, and a star at the closest
+    approach that happened.
+    """
     r = cpa(data, ship_a, ship_b, scenario)
     ax = _axes(ax)
     ax.plot(r["t"], r["distance_m"], "-", label="distance")

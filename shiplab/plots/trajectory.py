@@ -86,8 +86,11 @@ def plot_trajectory(
 
 
 def _land_outlines(traj: Trajectory) -> list[np.ndarray]:
-    """Exterior outlines ``(k, 2)`` [m] of the first scenario's land: the World's polygons (map
-    image, obstacles, GeoJSON files) when there is one, else the scenario's ``land:`` polygons."""
+    """Exterior outlines ``(k, 2)`` [m] of the first scenario's land.
+
+    They are the World's polygons (map image, obstacles, GeoJSON files) when there is one, else
+    the scenario's ``land:`` polygons.
+    """
     from shiplab.sim.environment import world_of
 
     world = world_of(traj.params, 0)

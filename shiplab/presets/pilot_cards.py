@@ -167,8 +167,10 @@ _CARD_KEYS = ("turning_circle", "stopping", "telegraph", "length_overall_m")
 
 
 def _is_card(raw: Mapping[str, Any]) -> bool:
-    """Whether a preset's ``pilot_card`` section is a whole card (turning, stopping, telegraph);
-    other presets keep published figures of another kind there (e.g. a paper's turning circle)."""
+    """Whether a preset's ``pilot_card`` section is a whole card (turning, stopping, telegraph).
+
+    Other presets keep published figures of another kind there (e.g. a paper's turning circle).
+    """
     return all(k in raw for k in _CARD_KEYS) and "transfer_m" in raw["turning_circle"]
 
 

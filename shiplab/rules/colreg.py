@@ -31,12 +31,13 @@ Examples:
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from enum import IntEnum
 
 import numpy as np
 from numpy.typing import ArrayLike
+
+from shiplab.core.angles import wrap_pi  # re-exported: the COLREG geometry's wrap
 
 __all__ = [
     "ENCOUNTER_NAMES",
@@ -98,11 +99,6 @@ class ColregSectors:
     def teaching(cls) -> ColregSectors:
         """A 6 deg head-on cone, the usual teaching value (no primary source)."""
         return cls(head_on_deg=6.0, crossing_deg=6.0)
-
-
-def wrap_pi(a: ArrayLike) -> np.ndarray:
-    """Angles [rad] wrapped to [-pi, pi)."""
-    return np.mod(np.asarray(a, dtype=np.float64) + math.pi, 2.0 * math.pi) - math.pi
 
 
 def relative_bearing(rel_pos: ArrayLike, psi: ArrayLike) -> np.ndarray:

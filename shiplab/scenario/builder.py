@@ -2,9 +2,9 @@
 
 :class:`ScenarioBuilder` collects the same data a scenario file holds (ships with the file's field
 names, land obstacles, map and simulation settings) and :meth:`ScenarioBuilder.build` validates it
-through the loader of scenario files (:func:`shiplab.scenario.io.parse_scenarios`), so a builder and a file of the same scenario
-give equal :class:`~shiplab.scenario.schema.Scenario` objects and the same errors (located at
-``<builder>`` instead of a file).
+through the loader of scenario files (:func:`shiplab.scenario.io.parse_scenarios`), so a builder
+and a file of the same scenario give equal :class:`~shiplab.scenario.schema.Scenario` objects
+and the same errors (located at ``<builder>`` instead of a file).
 """
 
 from __future__ import annotations
@@ -58,7 +58,10 @@ class ScenarioBuilder:
         True
         >>> from shiplab.scenario import ScenarioError
         >>> try:
-        ...     ScenarioBuilder("bad").ship("a", preset="lifeboat", position=(0, 0), mass_t=-5).build()
+        ...     bad = ScenarioBuilder("bad").ship(
+        ...         "a", preset="lifeboat", position=(0, 0), mass_t=-5
+        ...     )
+        ...     bad.build()
         ... except ScenarioError as err:
         ...     print(err)
         <builder>: scenario 'bad', ship 'a', field 'mass_t': expected a value > 0 [t], got -5
@@ -200,4 +203,5 @@ class ScenarioBuilder:
         """
         scenarios, found = _parse(self.to_dict(), SOURCE, allowed_agents)
         _emit((text for _, text in found), stacklevel=2)
-        return scenarios[str(self.name)]
+        (scenario,) = scenarios.values()  # its name as validated (normalised)
+        return scenario

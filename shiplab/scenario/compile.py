@@ -1,10 +1,12 @@
-"""The scenario compiler: validated :class:`~shiplab.scenario.schema.Scenario` objects in,
-the simulation's static :class:`~shiplab.core.state.ShipParams` and initial
-:class:`~shiplab.core.state.SimState` out.
+"""The scenario compiler: validated scenarios in, static parameters and initial state out.
 
-This is the one place where the scenario schema meets the simulation: each ship's fields are
-resolved once (preset, model defaults), its land is built into a :class:`~shiplab.world.World`,
-its sensors become :class:`~shiplab.sensors.params.SensorParams`, and the batch's
+Validated :class:`~shiplab.scenario.schema.Scenario` objects go in; the simulation's static
+:class:`~shiplab.core.state.ShipParams` and initial :class:`~shiplab.core.state.SimState` come out.
+
+This is the one place where the scenario schema meets the simulation: each ship's fields (resolved
+once, when the ship was validated: :attr:`~shiplab.scenario.schema.ShipSpec.resolved`) become a
+column of the parameter table, its land is built into a :class:`~shiplab.world.World`, its
+sensors become :class:`~shiplab.sensors.params.SensorParams`, and the batch's
 :class:`~shiplab.sim.environment.Environment` is made.  ``step`` never sees a scenario.
 """
 
@@ -16,11 +18,11 @@ from typing import Any
 
 import numpy as np
 
+from shiplab.core.angles import wrap_2pi_float
 from shiplab.core.layout import C, F
 from shiplab.core.state import ShipParams, SimState
 from shiplab.core.units import KNOT, TONNE
 from shiplab.physics.models import get_model
-from shiplab.scenario.resolve import resolve_ship
 from shiplab.scenario.schema import Scenario, SensorsSpec
 from shiplab.sensors.params import AisParams, CameraParams, ImpactParams, LidarParams, SensorParams
 from shiplab.sim.environment import Environment
@@ -62,7 +64,8 @@ def make_state(scenarios: Scenario | Sequence[Scenario], world: object = None) -
 
     Examples:
         >>> import shiplab
-        >>> sc = shiplab.ScenarioBuilder("demo").ship("a", preset="lifeboat", position=(0, 0)).build()
+        >>> sc = shiplab.ScenarioBuilder("demo").ship("a", preset="lifeboat", position=(0, 0))
+        >>> sc = sc.build()
         >>> s0 = shiplab.make_state(sc)
         >>> s0.n_ships, s0.t
         (1, 0.0)
@@ -88,7 +91,7 @@ def make_params(
     route = np.zeros((n, max_pts, 2))
     model_names: list[str] = []
     for i, (k, sc, spec) in enumerate(ships):
-        f = resolve_ship(spec, scenario=sc.name)
+        f = spec.resolved  # resolved once, when the ship was validated
         model = get_model(f["model"])
         coef = model.coefficients(f)
         length = float(f["length_m"])
@@ -143,7 +146,7 @@ def make_params(
         n0 = min(max(n0, n_min), n_max)
         dcol = data[:, i]
         dcol[F.X], dcol[F.Y] = spec.position
-        dcol[F.PSI] = math.radians(spec.heading_deg) % (2 * math.pi)
+        dcol[F.PSI] = wrap_2pi_float(math.radians(spec.heading_deg))
         dcol[F.U] = speed
         dcol[F.DELTA] = math.radians(spec.rudder_deg)
         dcol[F.RUDDER_ORDER] = dcol[F.DELTA]

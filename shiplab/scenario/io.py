@@ -21,6 +21,8 @@ Files are read with ``yaml.safe_load`` only, and nothing a file names is ever im
 must be a registered agent (:mod:`shiplab.agents`) or be in the caller's ``allowed_agents``;
 ``preset`` and ``model`` must be registered names too.
 
+The checks are the pydantic validators of :class:`~shiplab.scenario.schema.ScenarioFile` and the
+models below it; :func:`~shiplab.scenario.errors.format_errors` turns their errors into text.
 Every problem of a file is reported at once, in one :class:`ScenarioError` whose message has one
 line per problem (also in ``.problems``), each naming the file and line, the scenario, the ship
 (by id, or ``ship #n`` counted from 1 when it has none) and the field, and what was expected::
@@ -35,7 +37,6 @@ one the scenario is open water without bounds.
 from __future__ import annotations
 
 import difflib
-import math
 import os
 import warnings
 from collections.abc import Iterable, Mapping, Sequence
@@ -43,21 +44,10 @@ from pathlib import Path
 from typing import Any
 
 import yaml
-from pydantic import BaseModel, ValidationError
+from pydantic import ValidationError
 
-from shiplab import presets
-from shiplab.core.registry import AGENTS
-from shiplab.scenario.errors import ScenarioError, ScenarioWarning
-from shiplab.scenario.resolve import resolve_ship
-from shiplab.scenario.schema import (
-    MapSpec,
-    OrderSpec,
-    PaletteSpec,
-    Scenario,
-    SensorsSpec,
-    ShipSpec,
-    SimulationSpec,
-)
+from shiplab.scenario.errors import Locator, ScenarioError, ScenarioWarning, format_errors
+from shiplab.scenario.schema import ROOT_KEYS, Scenario, ScenarioFile, clean_id
 
 __all__ = [
     "ROOT_KEYS",
@@ -68,131 +58,8 @@ __all__ = [
     "parse_scenarios",
 ]
 
-#: The roots a scenario file may have (``scenarios`` is mandatory).
-ROOT_KEYS: tuple[str, ...] = ("scenarios", "map", "land", "simulation")
-
-_SCENARIO_KEYS: tuple[str, ...] = ("ships",)
-_BOOL_FIELDS = frozenset({"autopilot", "train"})
-_TEXT_FIELDS = frozenset({"id", "preset", "model", "agent", "weights", "image"})
-_POINT_FIELDS = frozenset({"position", "destination", "offset"})
-_UNITS: tuple[tuple[str, str], ...] = (
-    ("_per_s", "1/s"),
-    ("_m2", "m^2"),
-    ("_deg", "deg"),
-    ("_kn", "kn"),
-    ("_m", "m"),
-    ("_t", "t"),
-    ("_s", "s"),
-)
-
 PathLike = str | os.PathLike[str]
 Path_ = tuple[Any, ...]
-
-
-def _unit(field: str | None) -> str:
-    """The unit a field's name carries (``mass_t`` -> ``t``), or ``""``."""
-    if not field:
-        return ""
-    if field.startswith("rpm"):
-        return "rev/min"
-    for suffix, unit in _UNITS:
-        if field.endswith(suffix):
-            return unit
-    if field in ("position", "destination", "waypoints", "offset"):
-        return "m"
-    return ""
-
-
-def _short(value: Any, limit: int = 60) -> str:
-    text = repr(value)
-    return text if len(text) <= limit else text[: limit - 3] + "..."
-
-
-def _suggest(key: Any, valid: Iterable[str]) -> str:
-    """``"; did you mean 'x'?"`` for the closest valid key, else the list of valid keys."""
-    valid = list(valid)
-    close = difflib.get_close_matches(str(key), valid, n=1, cutoff=0.6)
-    if close:
-        return f"; did you mean {close[0]!r}?"
-    return "; valid keys: " + ", ".join(valid)
-
-
-def _field_text(rest: Sequence[Any]) -> str:
-    """A field's location as text: ``('orders', 0, 'at_s')`` -> ``orders[0].at_s``."""
-    out = ""
-    for part in rest:
-        if isinstance(part, int) and not isinstance(part, bool):
-            out += f"[{part}]"
-        else:
-            out += f".{part}" if out else str(part)
-    return out
-
-
-def _explain(err: Mapping[str, Any], field: str | None, valid: Iterable[str]) -> str:
-    """A pydantic error as ``expected ..., got ...``, with the unit from the field's name."""
-    kind = err["type"]
-    value = err.get("input")
-    ctx = err.get("ctx") or {}
-    unit = _unit(field)
-    in_unit = f" [{unit}]" if unit else ""
-    got = f", got {_short(value)}"
-    if kind == "missing":
-        return "missing mandatory field"
-    if kind == "extra_forbidden":
-        return "unknown key" + _suggest(field, valid)
-    if kind in ("float_parsing", "float_type"):
-        return f"expected a number{in_unit}{got}"
-    if kind in ("int_parsing", "int_type", "int_from_float"):
-        return f"expected a whole number{in_unit}{got}"
-    if kind == "finite_number":
-        return f"expected a finite number{in_unit}{got}"
-    if kind in ("bool_parsing", "bool_type"):
-        return f"expected true or false{got}"
-    if kind in ("string_type", "string_too_short"):
-        return f"expected a non-empty text{got}"
-    if kind in ("dict_type", "model_type", "model_attributes_type"):
-        return f"expected a mapping of keys to values{got}"
-    bounds = {"gt": ">", "ge": ">=", "lt": "<", "le": "<="}
-    for key, sign in bounds.items():
-        if kind.startswith(("greater_than", "less_than")) and key in ctx:
-            hint = ""
-            if key == "le" and ctx[key] == 0 and field in ("speed_min_kn", "rpm_min"):
-                hint = " (an astern limit is written as a negative number)"
-            return f"expected a value {sign} {ctx[key]:g}{in_unit}{got}{hint}"
-    if field in _POINT_FIELDS and kind in ("tuple_type", "too_short", "too_long", "list_type"):
-        return f"expected a point [x, y] in metres{got}"
-    if kind in ("tuple_type", "list_type", "too_short", "too_long"):
-        return f"expected a list: {err['msg']}{got}"
-    if kind == "value_error":
-        return str(err["msg"]).removeprefix("Value error, ")
-    return f"{err['msg']}{got}"
-
-
-def _model_fields(model: type[BaseModel]) -> tuple[str, ...]:
-    return tuple(model.model_fields)
-
-
-def _sensor_keys(loc: Sequence[Any]) -> tuple[str, ...]:
-    """Valid keys at a location under a ship's ``sensors`` (for suggestions)."""
-    if len(loc) >= 3 and loc[1] in SensorsSpec.model_fields:
-        ann = SensorsSpec.model_fields[str(loc[1])].annotation
-        if isinstance(ann, type) and issubclass(ann, BaseModel):
-            return _model_fields(ann)
-    return _model_fields(SensorsSpec)
-
-
-def _stray_bools(raw: Mapping[str, Any], bool_fields: frozenset[str]) -> list[tuple[str, str]]:
-    """Fields given ``true``/``false`` where a number is due (pydantic would read them as 1/0)."""
-    out = []
-    for key, value in raw.items():
-        if isinstance(value, bool) and key not in bool_fields and key not in _TEXT_FIELDS:
-            out.append((key, f"expected a number{_in_unit(key)}, got {value!r}"))
-    return out
-
-
-def _in_unit(field: str) -> str:
-    unit = _unit(field)
-    return f" [{unit}]" if unit else ""
 
 
 # --------------------------------------------------------------------------------------------
@@ -201,8 +68,9 @@ def _in_unit(field: str) -> str:
 
 
 def _node_lines(text: str) -> tuple[dict[Path_, int], list[tuple[Path_, int, int]]]:
-    """Line (1-based) of every key and list item of ``text``, by its path from the root; and the
-    duplicate keys as ``(path, line, first_line)``.
+    """Line (1-based) of every key and list item of ``text``, by path; and the duplicate keys.
+
+    Paths run from the root; the duplicate keys come as ``(path, line, first_line)``.
 
     Composition only builds the node graph; no Python object is constructed from it.
     """
@@ -237,505 +105,78 @@ def _node_lines(text: str) -> tuple[dict[Path_, int], list[tuple[Path_, int, int
 
 
 # --------------------------------------------------------------------------------------------
-# Parsing
+# Parsing: the models validate, the formatter locates
 # --------------------------------------------------------------------------------------------
 
 
-class _Parser:
-    """Validates one file's data, collecting every problem with its location."""
+def _ship_labels(data: Any) -> dict[tuple[str, int], str]:
+    """``ship 'own'`` (or ``ship #n`` without a valid id) for each ship of the raw data."""
+    labels: dict[tuple[str, int], str] = {}
+    scenarios = data.get("scenarios") if isinstance(data, Mapping) else None
+    if not isinstance(scenarios, Mapping):
+        return labels
+    for key, body in scenarios.items():
+        ships = body.get("ships") if isinstance(body, Mapping) else body
+        if not isinstance(ships, list | tuple):
+            continue
+        for i, raw in enumerate(ships):
+            ident = clean_id(raw.get("id")) if isinstance(raw, Mapping) else None
+            labels[(str(key), i)] = f"ship {ident!r}" if ident else f"ship #{i + 1}"
+    return labels
 
-    def __init__(
-        self,
-        data: Any,
-        source: str,
-        allowed_agents: Iterable[str],
-        lines: Mapping[Path_, int] | None = None,
-        base_dir: Path | None = None,
-    ) -> None:
-        self.data = data
-        self.source = source
-        self.base_dir = base_dir if base_dir is not None else Path.cwd()
-        self.land_files: tuple[str, ...] = ()
-        self.land_file_items: tuple[int, ...] = ()
-        self.land_polygon_items: tuple[int, ...] = ()
-        self.allowed = (
-            frozenset([allowed_agents])
-            if isinstance(allowed_agents, str)
-            else frozenset(allowed_agents)
-        )
-        self.lines = dict(lines or {})
-        self.problems: list[tuple[int, int, str]] = []  # (line, order, text)
-        self.warnings: list[tuple[str | None, str]] = []  # (scenario or None, text)
-        self.ship_labels: dict[tuple[str, int], str] = {}
 
-    # -- locations -------------------------------------------------------------------------
+def _warnings(
+    spec: ScenarioFile, data: Mapping[str, Any], where: Locator
+) -> list[tuple[str | None, str]]:
+    """Suspicious but usable input, as ``(scenario or None, located text)``.
 
-    def line(self, path: Path_) -> int | None:
-        """Line of ``path`` in the file (or of its nearest parent that the file has)."""
-        key = tuple(p if isinstance(p, int) and not isinstance(p, bool) else str(p) for p in path)
-        keys = [key]
-        if len(key) >= 4 and key[0] == "scenarios" and key[2] == "ships":
-            keys.append(key[:2] + key[3:])  # a scenario written as a bare list of ships
-        best, best_n = None, 0
-        for k in keys:
-            for n in range(len(k), best_n, -1):
-                if k[:n] in self.lines:
-                    best, best_n = self.lines[k[:n]], n
-                    break
-        return best
-
-    def where(self, path: Path_, line: int | None = None) -> str:
-        """``file:line: scenario 'a', ship 'b', field 'c'`` for a path into the file's data."""
-        line = self.line(path) if line is None else line
-        head = f"{self.source}:{line}" if line is not None else self.source
-        parts: list[str] = []
-        rest: Sequence[Any] = ()
-        if path and path[0] == "scenarios" and len(path) >= 2:
-            parts.append(f"scenario {str(path[1])!r}")
-            rest = path[2:]
-            if len(rest) >= 2 and rest[0] == "ships" and isinstance(rest[1], int):
-                parts.append(self.ship_labels.get((str(path[1]), rest[1]), f"ship #{rest[1] + 1}"))
-                rest = rest[2:]
-        elif path and path[0] == "land":
-            if len(path) >= 2 and isinstance(path[1], int):
-                parts.append(f"land obstacle #{path[1] + 1}")
-                if len(path) >= 3 and isinstance(path[2], int):
-                    parts.append(f"corner #{path[2] + 1}")
-                elif len(path) >= 3:
-                    parts.append(f"field {str(path[2])!r}")
-            else:
-                parts.append("land root")
-        elif path and path[0] in ("map", "simulation"):
-            parts.append(f"{path[0]} root")
-            rest = path[1:]
-        if rest:
-            parts.append(f"field {_field_text(rest)!r}")
-        return f"{head}: {', '.join(parts)}" if parts else head
-
-    def problem(self, path: Path_, message: str, *, line: int | None = None) -> None:
-        line = self.line(path) if line is None else line
-        self.problems.append(
-            (line or 0, len(self.problems), f"{self.where(path, line)}: {message}")
-        )
-
-    def raw_problem(self, line: int | None, text: str) -> None:
-        self.problems.append((line or 0, len(self.problems), text))
-
-    def warn(self, scenario: str | None, path: Path_, message: str) -> None:
-        self.warnings.append((scenario, f"{self.where(path)}: {message}"))
-
-    def validation(self, prefix: Path_, exc: ValidationError, valid: Iterable[str]) -> None:
-        """Translate pydantic's error locations (``('ships', 1, 'mass_t')``) into located lines."""
-        valid = tuple(valid)
-        for err in exc.errors(include_url=False):
-            loc = tuple(err["loc"])
-            if not loc and "destination" in str(err.get("msg", "")):
-                loc = ("destination",)
-            names = [p for p in loc if isinstance(p, str)]
-            field = names[-1] if names else None  # the innermost key: its name carries the unit
-            keys = valid
-            if len(loc) == 3 and loc[0] == "orders":
-                keys = _model_fields(OrderSpec)
-            elif loc and loc[0] == "sensors":
-                keys = _sensor_keys(loc)
-            elif loc and loc[0] == "palette":
-                keys = _model_fields(PaletteSpec)
-            self.problem((*prefix, *loc), _explain(err, field, keys))
-
-    # -- the file ---------------------------------------------------------------------------
-
-    def run(self) -> dict[str, Scenario]:
-        data = self.data
-        if data is None:
-            self.problem((), "the file is empty; expected a mapping with a 'scenarios' root")
-            return {}
-        if not isinstance(data, Mapping):
-            self.problem(
-                (),
-                f"expected a mapping of roots ({', '.join(ROOT_KEYS)}) at the top level, "
-                f"got {type(data).__name__}",
-            )
-            return {}
-        for key in data:
-            if key not in ROOT_KEYS:
-                self.problem(
-                    (str(key),),
-                    f"unknown root key {str(key)!r}" + _suggest(key, ROOT_KEYS),
-                )
-        map_spec = self.section("map", MapSpec)
-        if map_spec is not None and map_spec.image is not None:
-            map_spec = self.map_image(map_spec)
-        simulation = self.section("simulation", SimulationSpec)
-        land = self.land(data.get("land"))
-        if map_spec is not None and land is not None:
-            self.check_world(map_spec, land)
-        scenarios = self.scenarios(data, map_spec, land, simulation)
-        if map_spec is not None and land is not None and "map" in data:
-            self.check_land_extent(map_spec, land)
-        return scenarios
-
-    def map_image(self, map_spec: MapSpec) -> MapSpec | None:
-        """The map root with its image path made absolute and its size read from the image."""
-        assert map_spec.image is not None
-        path = Path(os.path.expanduser(map_spec.image))
-        if not path.is_absolute():
-            path = self.base_dir / path
-        path = Path(os.path.normpath(path))
-        try:
-            from PIL import Image, UnidentifiedImageError
-
-            with Image.open(path) as im:
-                size = (int(im.size[0]), int(im.size[1]))
-        except FileNotFoundError:
-            self.problem(("map", "image"), f"map image {str(path)!r} not found")
-            return None
-        except (UnidentifiedImageError, OSError, ValueError) as exc:
-            self.problem(("map", "image"), f"cannot read map image {str(path)!r}: {exc}")
-            return None
-        raw = self.data.get("map") or {}
-        if "size" in raw and tuple(map_spec.size) != size:
-            self.warn(
-                None,
-                ("map", "size"),
-                f"size {list(map_spec.size)} differs from the image's {list(size)} pixels; "
-                "the image's is used",
-            )
-        return map_spec.model_copy(update={"image": str(path), "size": size})
-
-    def check_world(
-        self, map_spec: MapSpec, land: tuple[tuple[tuple[float, float], ...], ...]
-    ) -> None:
-        """Build the land once (it is cached for ``make_state``) so that bad images, palettes,
-        polygons and GeoJSON files are reported now, located."""
-        if map_spec.image is None and not self.land_files:
-            return
-        from shiplab.world.build import LandError, build_world
-
-        try:
-            world = build_world(map_spec, land, self.land_files)
-        except LandError as exc:
-            item = exc.item
-            if item and item[0] == "land_files":
-                item = ("land", self.land_file_items[item[1]], "file")
-            elif item and item[0] == "land":
-                item = ("land", self.land_polygon_items[item[1]])
-            self.problem(item, exc.message)
-            return
-        if world is None or "map" not in self.data:
-            return
-        x0, x1, y0, y1 = map_spec.extent_m
-        for k, f in zip(self.land_file_items, self.land_files, strict=True):
-            stem = Path(f).name
-            for j, name in enumerate(world.names):
-                if not name.startswith(f"{stem} #"):
-                    continue
-                bx0, by0, bx1, by1 = world.polygons[j].bounds
-                if bx0 < x0 or bx1 > x1 or by0 < y0 or by1 > y1:
-                    self.warn(
-                        None,
-                        ("land", k),
-                        f"polygon {name} reaches outside the map "
-                        f"(x {x0:g}..{x1:g} m, y {y0:g}..{y1:g} m)",
-                    )
-
-    def section(self, root: str, model: type[BaseModel]) -> Any:
-        raw = self.data.get(root)
-        if raw is None:
-            return model()
-        if not isinstance(raw, Mapping):
-            self.problem((root,), f"expected a mapping of {root} settings, got {_short(raw)}")
-            return None
-        bad = _stray_bools(raw, frozenset())
-        for key, message in bad:
-            self.problem((root, key), message)
-        try:
-            spec = model.model_validate(dict(raw))
-        except ValidationError as exc:
-            self.validation((root,), exc, _model_fields(model))
-            return None
-        return None if bad else spec
-
-    def land(self, raw: Any) -> tuple[tuple[tuple[float, float], ...], ...] | None:
-        if raw is None:
-            return ()
-        if not isinstance(raw, list):
-            self.problem(("land",), f"expected a list of obstacle polygons, got {_short(raw)}")
-            return None
-        from shiplab.world.build import check_polygon
-
-        ok = True
-        polygons = []
-        files: list[str] = []
-        file_items: list[int] = []
-        polygon_items: list[int] = []
-        for k, poly in enumerate(raw):
-            if isinstance(poly, Mapping):
-                path = self.land_file(k, poly)
-                if path is None:
-                    ok = False
-                else:
-                    files.append(path)
-                    file_items.append(k)
-                continue
-            if not isinstance(poly, list):
-                self.problem(
-                    ("land", k),
-                    "expected a list of corners [[x, y], ...] [m] or {file: path.geojson}, "
-                    f"got {_short(poly)}",
-                )
-                ok = False
-                continue
-            corners = []
-            for c, corner in enumerate(poly):
-                point = _point(corner)
-                if point is None:
-                    self.problem(
-                        ("land", k, c),
-                        f"expected a corner [x, y] of finite numbers [m], got {_short(corner)}",
-                    )
-                    ok = False
-                else:
-                    corners.append(point)
-            distinct = len(set(corners))
-            if len(corners) == len(poly) and distinct < 3:
-                self.problem(
-                    ("land", k),
-                    f"an obstacle needs at least 3 distinct corners, got {distinct}: "
-                    f"{_short(poly)}",
-                )
-                ok = False
-            elif len(corners) == len(poly):
-                why = check_polygon(corners)
-                if why is not None:
-                    self.problem(("land", k), why)
-                    ok = False
-            polygons.append(tuple(corners))
-            polygon_items.append(k)
-        self.land_files = tuple(files)
-        self.land_file_items = tuple(file_items)
-        self.land_polygon_items = tuple(polygon_items)
-        return tuple(polygons) if ok else None
-
-    def land_file(self, k: int, item: Mapping[str, Any]) -> str | None:
-        """The absolute path of a ``{file: path.geojson}`` land item, or None (reported)."""
-        extra = [key for key in item if key != "file"]
-        if extra:
-            self.problem(
-                ("land", k),
-                f"unknown key {str(extra[0])!r} in a land file item; expected {{file: path.geojson}}",
-            )
-            return None
-        value = item.get("file")
-        if not isinstance(value, str) or not value:
-            self.problem(("land", k, "file"), f"expected a file path, got {_short(value)}")
-            return None
-        path = Path(os.path.expanduser(value))
-        if not path.is_absolute():
-            path = self.base_dir / path
-        return os.path.normpath(path)
-
-    def check_land_extent(
-        self, map_spec: MapSpec, land: tuple[tuple[tuple[float, float], ...], ...]
-    ) -> None:
-        x0, x1, y0, y1 = map_spec.extent_m
-        for k, poly in enumerate(land):
-            outside = [c for c, (x, y) in enumerate(poly) if not (x0 <= x <= x1 and y0 <= y <= y1)]
-            if outside:
-                corners = ", ".join(f"#{c + 1} {list(poly[c])}" for c in outside)
-                self.warn(
+    That is a map size that the image overrides, and (with a ``map`` root) land or a ship's start
+    outside the map.
+    """
+    out: list[tuple[str | None, str]] = []
+    raw_map = data.get("map")
+    if spec.map.image is not None and isinstance(raw_map, Mapping) and "size" in raw_map:
+        given = [int(v) for v in raw_map["size"]]
+        if tuple(given) != spec.map.size:
+            out.append(
+                (
                     None,
-                    ("land", k),
-                    f"corner(s) {corners} outside the map (x {x0:g}..{x1:g} m, y {y0:g}..{y1:g} m)",
+                    f"{where.where(('map', 'size'))}: size {given} differs from the image's "
+                    f"{list(spec.map.size)} pixels; the image's is used",
                 )
+            )
+    if "map" not in spec.model_fields_set:
+        return out  # open water without bounds
+    x0, x1, y0, y1 = spec.map.extent_m
+    extent = f"(x {x0:g}..{x1:g} m, y {y0:g}..{y1:g} m)"
+    if spec.land_files:
+        from shiplab.world.build import build_world
 
-    def scenarios(
-        self,
-        data: Mapping[str, Any],
-        map_spec: MapSpec | None,
-        land: tuple[tuple[tuple[float, float], ...], ...] | None,
-        simulation: SimulationSpec | None,
-    ) -> dict[str, Scenario]:
-        if "scenarios" not in data:
-            self.problem((), "missing the mandatory 'scenarios' root (named scenarios with ships)")
-            return {}
-        raw = data["scenarios"]
-        if not isinstance(raw, Mapping) or not raw:
-            self.problem(
-                ("scenarios",),
-                f"expected a mapping of scenario names to scenarios, got {_short(raw)}",
-            )
-            return {}
-        out: dict[str, Scenario] = {}
-        bounded = "map" in data and map_spec is not None
-        for key, body in raw.items():
-            name = str(key)
-            ships = self.ships(name, body, map_spec if bounded else None)
-            if ships is None or map_spec is None or land is None or simulation is None:
-                continue
-            try:
-                out[name] = Scenario(
-                    name=name,
-                    ships=ships,
-                    map=map_spec,
-                    land=land,
-                    land_files=self.land_files,
-                    simulation=simulation,
-                )
-            except ValidationError as exc:  # e.g. an empty name
-                self.validation(("scenarios", name), exc, _model_fields(Scenario))
-        return out
-
-    def ships(self, name: str, body: Any, map_spec: MapSpec | None) -> tuple[ShipSpec, ...] | None:
-        prefix: Path_ = ("scenarios", name)
-        if isinstance(body, list):
-            raw_ships: Any = body
-            ships_path: Path_ = prefix
-        elif isinstance(body, Mapping):
-            for key in body:
-                if key in _SCENARIO_KEYS:
-                    continue
-                if key in ROOT_KEYS:
-                    message = (
-                        f"{key!r} is a file-level root shared by all scenarios; "
-                        "move it to the top level of the file"
-                    )
-                else:
-                    message = "unknown key" + _suggest(key, _SCENARIO_KEYS)
-                self.problem((*prefix, str(key)), message)
-            if "ships" not in body:
-                self.problem((*prefix, "ships"), "missing mandatory field (the list of ships)")
-                return None
-            raw_ships = body["ships"]
-            ships_path = (*prefix, "ships")
-        else:
-            self.problem(prefix, f"expected a mapping with a 'ships' list, got {_short(body)}")
-            return None
-        if not isinstance(raw_ships, list) or not raw_ships:
-            self.problem(ships_path, f"expected a non-empty list of ships, got {_short(raw_ships)}")
-            return None
-        # Ship labels first, so that every message names the ship by its id.
-        for i, raw in enumerate(raw_ships):
-            ident = raw.get("id") if isinstance(raw, Mapping) else None
-            if isinstance(ident, int) and not isinstance(ident, bool):
-                ident = str(ident)
-            label = f"ship {ident!r}" if isinstance(ident, str) and ident else f"ship #{i + 1}"
-            self.ship_labels[(name, i)] = label
-        specs: list[ShipSpec] = []
-        ok = True
-        first_seen: dict[str, int] = {}
-        for i, raw in enumerate(raw_ships):
-            path: Path_ = (*prefix, "ships", i)
-            ident = raw.get("id") if isinstance(raw, Mapping) else None
-            if isinstance(ident, int) and not isinstance(ident, bool):
-                ident = str(ident)
-            if isinstance(ident, str) and ident:
-                if ident in first_seen:
-                    self.problem(
-                        (*path, "id"),
-                        f"duplicate ship id {ident!r} (ship #{i + 1}; ship "
-                        f"#{first_seen[ident] + 1} has it already); ids must be unique "
-                        "within a scenario",
-                    )
-                    ok = False
-                else:
-                    first_seen[ident] = i
-            spec = self.ship(name, path, raw, map_spec)
-            if spec is None:
-                ok = False
-            else:
-                specs.append(spec)
-        return tuple(specs) if ok else None
-
-    def ship(self, name: str, path: Path_, raw: Any, map_spec: MapSpec | None) -> ShipSpec | None:
-        if not isinstance(raw, Mapping):
-            self.problem(path, f"expected a mapping of ship fields, got {_short(raw)}")
-            return None
-        raw = dict(raw)
-        ident = raw.get("id")
-        if isinstance(ident, int) and not isinstance(ident, bool):
-            raw["id"] = str(ident)  # ``id: 7`` names the ship "7"
-        bad = _stray_bools(raw, _BOOL_FIELDS)
-        if isinstance(raw.get("model_params"), Mapping):
-            bad += [
-                (f"model_params.{k}", f"expected a number, got {v!r}")
-                for k, v in raw["model_params"].items()
-                if isinstance(v, bool)
-            ]
-        for key, message in bad:
-            self.problem((*path, *key.split(".")), message)
-        # Names are checked on the raw data, so that they show even when other fields are wrong.
-        ok = not bad
-        preset = raw.get("preset")
-        if isinstance(preset, str) and preset not in presets.names():
-            # checked before resolve_ship, so that a preset name never reaches the file system
-            close = difflib.get_close_matches(preset, presets.names(), n=1)
-            hint = f"; did you mean {close[0]!r}?" if close else ""
-            self.problem(
-                (*path, "preset"),
-                f"unknown preset {preset!r}{hint} (available: {', '.join(presets.names())})",
-            )
-            ok = False
-        agent = raw.get("agent")
-        if isinstance(agent, str) and agent and not self.agent_known(agent):
-            known = sorted(set(AGENTS.names()) | self.allowed)
-            self.problem(
-                (*path, "agent"),
-                f"unknown agent {agent!r}; expected a registered agent ({', '.join(known)}) "
-                "or a name passed in allowed_agents (nothing named in a file is imported)",
-            )
-            ok = False
-        try:
-            spec = ShipSpec.model_validate(raw)
-        except ValidationError as exc:
-            self.validation(path, exc, _model_fields(ShipSpec))
-            return None
-        if not ok:
-            return None
-        line = self.line(path)
-        try:
-            resolve_ship(
-                spec, source=f"{self.source}:{line}" if line else self.source, scenario=name
-            )
-        except ScenarioError as exc:
-            for text in exc.problems:
-                self.raw_problem(line, text)
-            ok = False
-        if map_spec is not None:
-            x0, x1, y0, y1 = map_spec.extent_m
-            x, y = spec.position
+        world = build_world(spec.map, spec.polygons, spec.land_files)  # cached: built to check
+        for k, f in zip(spec.items(str), spec.land_files, strict=True):
+            stem = Path(f).name
+            for j, name in enumerate(world.names if world is not None else ()):
+                bx0, by0, bx1, by1 = world.polygons[j].bounds  # type: ignore[union-attr]
+                if name.startswith(f"{stem} #") and (bx0 < x0 or bx1 > x1 or by0 < y0 or by1 > y1):
+                    text = f"polygon {name} reaches outside the map {extent}"
+                    out.append((None, f"{where.where(('land', k))}: {text}"))
+    for name, body in spec.scenarios.items():
+        for i, ship in enumerate(body.ships):
+            x, y = ship.position
             if not (x0 <= x <= x1 and y0 <= y <= y1):
-                self.warn(
-                    name,
-                    (*path, "position"),
-                    f"the ship starts at [{x:g}, {y:g}], outside the map "
-                    f"(x {x0:g}..{x1:g} m, y {y0:g}..{y1:g} m)",
+                text = f"the ship starts at [{x:g}, {y:g}], outside the map {extent}"
+                out.append(
+                    (name, f"{where.where(('scenarios', name, 'ships', i, 'position'))}: {text}")
                 )
-        return spec if ok else None
-
-    def agent_known(self, agent: str) -> bool:
-        return AGENTS.is_registered(agent) or agent in self.allowed
-
-    def error(self) -> ScenarioError | None:
-        if not self.problems:
-            return None
-        lines = [text for _, _, text in sorted(self.problems)]
-        if len(lines) == 1:
-            message = lines[0]
-        else:
-            message = f"{len(lines)} problems in {self.source}:\n" + "\n".join(lines)
-        return ScenarioError(message, source=self.source, problems=lines)
-
-
-def _point(value: Any) -> tuple[float, float] | None:
-    """``[x, y]`` of two finite numbers as floats, else None."""
-    if not isinstance(value, list | tuple) or len(value) != 2:
-        return None
-    out = []
-    for v in value:
-        if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
-            return None
-        out.append(float(v))
-    return out[0], out[1]
+    for k, item in enumerate(spec.land):
+        if isinstance(item, str):
+            continue
+        outside = [c for c, (x, y) in enumerate(item) if not (x0 <= x <= x1 and y0 <= y <= y1)]
+        if outside:
+            corners = ", ".join(f"#{c + 1} {list(item[c])}" for c in outside)
+            text = f"corner(s) {corners} outside the map {extent}"
+            out.append((None, f"{where.where(('land', k))}: {text}"))
+    return out
 
 
 def _parse(
@@ -746,18 +187,27 @@ def _parse(
     duplicates: Iterable[tuple[Path_, int, int]] = (),
     base_dir: Path | None = None,
 ) -> tuple[dict[str, Scenario], list[tuple[str | None, str]]]:
-    parser = _Parser(data, source, allowed_agents, lines, base_dir)
-    scenarios = parser.run()
-    for path, line, first in duplicates:
-        parser.problem(
-            path,
-            f"duplicate key {str(path[-1])!r} (first at line {first}); a key may appear once",
-            line=line,
+    """The scenarios of a file's data and its warnings ``(scenario or None, text)``.
+
+    Raises:
+        ScenarioError: every problem of the data, located.
+    """
+    allowed = [allowed_agents] if isinstance(allowed_agents, str) else list(allowed_agents)
+    where = Locator(source, lines, _ship_labels(data))
+    found: list[tuple[int | None, str]] = []
+    spec = None
+    try:
+        spec = ScenarioFile.model_validate(
+            data, context={"allowed_agents": frozenset(allowed), "base_dir": base_dir}
         )
-    error = parser.error()
-    if error is not None:
-        raise error
-    return scenarios, parser.warnings
+    except ValidationError as exc:
+        found += format_errors(exc, ScenarioFile, where)
+    for path, line, first in duplicates:
+        message = f"duplicate key {str(path[-1])!r} (first at line {first}); a key may appear once"
+        found.append((line, f"{where.where(path, line)}: {message}"))
+    if found or spec is None:
+        raise where.error(found)
+    return spec.to_scenarios(), _warnings(spec, data, where)
 
 
 def _read(path: PathLike) -> tuple[Any, str, dict[Path_, int], list[tuple[Path_, int, int]]]:

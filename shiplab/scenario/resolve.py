@@ -23,6 +23,10 @@ def resolve_ship(
 ) -> dict[str, Any]:
     """All fields of ``ship`` with its preset and the defaults applied, checked for consistency.
 
+    This is the one place where a ship is resolved; a validated ship keeps the result in
+    :attr:`ShipSpec.resolved <shiplab.scenario.schema.ShipSpec.resolved>`, which is what the
+    scenario compiler reads.
+
     Raises:
         ScenarioError: a mandatory field is missing, the preset or model is unknown, or limits
             contradict each other (min speed above max, astern rpm above ahead rpm).
@@ -32,7 +36,10 @@ def resolve_ship(
 
     def fail(field: str | None, message: str) -> ScenarioError:
         return ScenarioError(
-            f"{locate(source, scenario, ship.id, field)}: {message}", source=source
+            f"{locate(source, scenario, ship.id, field)}: {message}",
+            source=source,
+            field=field,
+            detail=message,
         )
 
     given = ship.model_dump(exclude_none=True, exclude_unset=False)
@@ -67,26 +74,19 @@ def resolve_ship(
         raise fail(
             "model", f"unknown dynamics model {fields['model']!r}; registered: {models.names()}"
         )
-    if fields["speed_min_kn"] > fields["speed_max_kn"]:
-        raise fail(
-            "speed_min_kn",
-            f"minimum speed {fields['speed_min_kn']} kn is above the maximum {fields['speed_max_kn']} kn",
-        )
+    lo, hi = fields["speed_min_kn"], fields["speed_max_kn"]
+    if lo > hi:
+        raise fail("speed_min_kn", f"minimum speed {lo} kn is above the maximum {hi} kn")
     if fields["rpm_min"] > fields["rpm_max"]:
         raise fail(
             "rpm_min", f"minimum rpm {fields['rpm_min']} is above the maximum {fields['rpm_max']}"
         )
-    if (
-        fields.get("speed_kn", 0.0) > fields["speed_max_kn"]
-        or fields.get("speed_kn", 0.0) < fields["speed_min_kn"]
-    ):
+    speed = fields.get("speed_kn", 0.0)
+    if speed > hi or speed < lo:
+        raise fail("speed_kn", f"start speed {fields['speed_kn']} kn is outside [{lo}, {hi}] kn")
+    rudder, limit = fields.get("rudder_deg", 0.0), fields["rudder_max_deg"]
+    if abs(rudder) > limit:
         raise fail(
-            "speed_kn",
-            f"start speed {fields['speed_kn']} kn is outside [{fields['speed_min_kn']}, {fields['speed_max_kn']}] kn",
-        )
-    if abs(fields.get("rudder_deg", 0.0)) > fields["rudder_max_deg"]:
-        raise fail(
-            "rudder_deg",
-            f"start rudder {fields['rudder_deg']} deg is beyond the limit {fields['rudder_max_deg']} deg",
+            "rudder_deg", f"start rudder {fields['rudder_deg']} deg is beyond the limit {limit} deg"
         )
     return fields

@@ -9,16 +9,40 @@ Unknown keys are errors.
 
 from __future__ import annotations
 
-from typing import Annotated, Any
+import difflib
+import math
+import os
+import unicodedata
+from collections.abc import Mapping
+from pathlib import Path
+from types import MappingProxyType
+from typing import Annotated, Any, Literal, Self
 
-from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+from pydantic import (
+    BaseModel,
+    BeforeValidator,
+    ConfigDict,
+    Field,
+    PlainValidator,
+    PrivateAttr,
+    ValidationError,
+    ValidationInfo,
+    field_validator,
+    model_validator,
+)
+from pydantic_core import PydanticKnownError
 
+from shiplab.core.registry import AGENTS
+from shiplab.scenario.errors import ScenarioError, problem, problems, short
 from shiplab.sensors.params import DEFAULT as _SENSORS
 
 __all__ = [
+    "ID_MAX",
     "MANDATORY_PHYSICS",
+    "ROOT_KEYS",
     "AisSpec",
     "CameraSpec",
+    "Id",
     "ImpactSpec",
     "LidarSpec",
     "MapSpec",
@@ -26,13 +50,77 @@ __all__ = [
     "PaletteSpec",
     "Point",
     "Scenario",
+    "ScenarioFile",
     "SensorsSpec",
     "ShipSpec",
     "SimulationSpec",
+    "clean_id",
 ]
 
+
+def _not_bool(kind: Literal["float_type", "int_type"]) -> BeforeValidator:
+    """Refuse ``true``/``false`` where a number is due (pydantic would read them as 1/0)."""
+
+    def check(value: Any) -> Any:
+        if isinstance(value, bool):
+            raise PydanticKnownError(kind)
+        return value
+
+    return BeforeValidator(check)
+
+
+Float = Annotated[float, _not_bool("float_type")]
+Int = Annotated[int, _not_bool("int_type")]
+Positive = Annotated[Float, Field(gt=0)]
 Point = tuple[float, float]
-Positive = Annotated[float, Field(gt=0)]
+_XY = tuple[Float, Float]
+
+#: The longest ship id or scenario name.
+ID_MAX = 64
+_NOT_IN_ID = frozenset("<>&\"'")
+
+
+def _id(value: Any) -> Any:
+    """A ship id or scenario name, normalised.
+
+    A whole number names it too (``id: 7``), the text is stripped; control characters,
+    ``< > & " '`` and more than :data:`ID_MAX` characters are refused (ids reach HTML views and
+    file names).
+    """
+    if isinstance(value, int) and not isinstance(value, bool):
+        value = str(value)
+    if not isinstance(value, str):
+        return value  # pydantic says: expected a text
+    text = value.strip()
+    bad = sorted({c for c in text if c in _NOT_IN_ID or unicodedata.category(c)[0] == "C"})
+    if bad:
+        raise problem(
+            "a name may not hold control characters or any of < > & \" ' (found "
+            + ", ".join(repr(c) for c in bad)
+            + f"), got {short(value)}"
+        )
+    if len(text) > ID_MAX:
+        raise problem(f"a name has at most {ID_MAX} characters, got {len(text)}: {short(value)}")
+    return text
+
+
+#: A ship id or scenario name (see :func:`clean_id`).
+Id = Annotated[str, Field(min_length=1), BeforeValidator(_id)]
+
+
+def clean_id(value: Any) -> str | None:
+    """``value`` as a valid id (normalised), or None when it is not one.
+
+    Examples:
+        >>> clean_id(" own "), clean_id(7), clean_id("<b>"), clean_id("")
+        ('own', '7', None, None)
+    """
+    try:
+        text = _id(value)
+    except ValueError:
+        return None
+    return text if isinstance(text, str) and text else None
+
 
 # Fields the thesis makes mandatory for the physics (4.2, 4.3.1); a preset can supply them.
 MANDATORY_PHYSICS: tuple[str, ...] = (
@@ -72,18 +160,18 @@ class OrderSpec(_Strict):
         speed_kn: speed set-point [kn].
     """
 
-    at_s: Annotated[float, Field(ge=0)] | None = None
-    when_heading_change_deg: float | None = None
-    rudder_deg: float | None = None
-    engine: Annotated[float, Field(ge=-1, le=1)] | None = None
-    rpm: float | None = None
-    heading_deg: float | None = None
-    speed_kn: float | None = None
+    at_s: Annotated[Float, Field(ge=0)] | None = None
+    when_heading_change_deg: Float | None = None
+    rudder_deg: Float | None = None
+    engine: Annotated[Float, Field(ge=-1, le=1)] | None = None
+    rpm: Float | None = None
+    heading_deg: Float | None = None
+    speed_kn: Float | None = None
 
     @model_validator(mode="after")
     def _one_trigger(self) -> OrderSpec:
         if self.at_s is not None and self.when_heading_change_deg is not None:
-            raise ValueError("an order has either at_s or when_heading_change_deg, not both")
+            raise problem("an order has either at_s or when_heading_change_deg, not both")
         return self
 
 
@@ -109,16 +197,17 @@ class AisSpec(_Sensor):
         noise_speed_kn: standard deviation of the reported speed [kn].
     """
 
-    range_m: Annotated[float, Field(gt=0)] | None = _AIS.range_m
-    interval_s: Annotated[float, Field(ge=0)] = _AIS.interval_s
-    noise_position_m: Annotated[float, Field(ge=0)] = _AIS.noise_position_m
-    noise_heading_deg: Annotated[float, Field(ge=0)] = _AIS.noise_heading_deg
-    noise_speed_kn: Annotated[float, Field(ge=0)] = _AIS.noise_speed_kn
+    range_m: Annotated[Float, Field(gt=0)] | None = _AIS.range_m
+    interval_s: Annotated[Float, Field(ge=0)] = _AIS.interval_s
+    noise_position_m: Annotated[Float, Field(ge=0)] = _AIS.noise_position_m
+    noise_heading_deg: Annotated[Float, Field(ge=0)] = _AIS.noise_heading_deg
+    noise_speed_kn: Annotated[Float, Field(ge=0)] = _AIS.noise_speed_kn
 
 
 class LidarSpec(_Sensor):
-    """Lidar: ``n_beams`` rays all round from the ship's reference point, each reading the
-    distance to the first land or other hull, up to ``range_m``.
+    """Lidar: ``n_beams`` rays all round from the ship's reference point.
+
+    Each ray reads the distance to the first land or other hull, up to ``range_m``.
 
     Attributes:
         enabled: whether the ship has it (default off).
@@ -128,9 +217,9 @@ class LidarSpec(_Sensor):
     """
 
     enabled: bool = _LIDAR.enabled
-    n_beams: Annotated[int, Field(gt=0, le=4096)] = _LIDAR.n_beams
-    range_m: Annotated[float, Field(gt=0)] = _LIDAR.range_m
-    noise_m: Annotated[float, Field(ge=0)] = _LIDAR.noise_m
+    n_beams: Annotated[Int, Field(gt=0, le=4096)] = _LIDAR.n_beams
+    range_m: Annotated[Float, Field(gt=0)] = _LIDAR.range_m
+    noise_m: Annotated[Float, Field(ge=0)] = _LIDAR.noise_m
 
 
 class CameraSpec(_Sensor):
@@ -143,8 +232,8 @@ class CameraSpec(_Sensor):
     """
 
     enabled: bool = _CAMERA.enabled
-    half_angle_deg: Annotated[float, Field(gt=0, le=180)] = _CAMERA.half_angle_deg
-    range_m: Annotated[float, Field(gt=0)] = _CAMERA.range_m
+    half_angle_deg: Annotated[Float, Field(gt=0, le=180)] = _CAMERA.half_angle_deg
+    range_m: Annotated[Float, Field(gt=0)] = _CAMERA.range_m
 
 
 class ImpactSpec(_Sensor):
@@ -152,8 +241,10 @@ class ImpactSpec(_Sensor):
 
 
 def _flag(value: Any) -> Any:
-    """``true``/``false`` in a file stand for the sensor with its defaults, switched on/off; a
-    mapping of settings without ``enabled`` switches the sensor on."""
+    """``true``/``false`` in a file stand for the sensor with its defaults, switched on/off.
+
+    A mapping of settings without ``enabled`` switches the sensor on.
+    """
     if isinstance(value, bool):
         return {"enabled": value}
     if isinstance(value, dict) and "enabled" not in value:
@@ -162,9 +253,10 @@ def _flag(value: Any) -> Any:
 
 
 class SensorsSpec(_Strict):
-    """The sensors of a ship (``sensors:`` in a ship entry); each may be written as ``true`` or
-    ``false`` (its defaults, on or off) or as a mapping of its settings (which switches it on
-    unless it says ``enabled: false``).
+    """The sensors of a ship (``sensors:`` in a ship entry).
+
+    Each may be written as ``true`` or ``false`` (its defaults, on or off) or as a mapping of its
+    settings (which switches it on unless it says ``enabled: false``).
 
     Attributes:
         ais: :class:`AisSpec` (on by default).
@@ -220,17 +312,17 @@ class ShipSpec(_Strict):
         sensors: the ship's sensors and their settings (see :class:`SensorsSpec`).
     """
 
-    id: str = Field(min_length=1)
+    id: Id
     preset: str | None = None
     model: str | None = None
-    position: Point
-    heading_deg: float = 0.0
-    speed_kn: float = 0.0
-    rudder_deg: float = 0.0
-    rpm: float | None = None
-    target_speed_kn: float | None = None
-    destination: Point | None = None
-    waypoints: tuple[Point, ...] = ()
+    position: _XY
+    heading_deg: Float = 0.0
+    speed_kn: Float = 0.0
+    rudder_deg: Float = 0.0
+    rpm: Float | None = None
+    target_speed_kn: Float | None = None
+    destination: _XY | None = None
+    waypoints: tuple[_XY, ...] = ()
     autopilot: bool = False
     agent: str | None = None
     weights: str | None = None
@@ -240,39 +332,110 @@ class ShipSpec(_Strict):
     width_m: Positive | None = None
     mass_t: Positive | None = None
     speed_max_kn: Positive | None = None
-    speed_min_kn: Annotated[float, Field(le=0)] | None = None
-    rudder_max_deg: Annotated[float, Field(gt=0, le=90)] | None = None
+    speed_min_kn: Annotated[Float, Field(le=0)] | None = None
+    rudder_max_deg: Annotated[Float, Field(gt=0, le=90)] | None = None
     rudder_area_m2: Positive | None = None
     rudder_coef: Positive | None = None
     rudder_hard_over_s: Positive | None = None
     prop_coef: Positive | None = None
     prop_diameter_m: Positive | None = None
     rpm_max: Positive | None = None
-    rpm_min: Annotated[float, Field(le=0)] | None = None
+    rpm_min: Annotated[Float, Field(le=0)] | None = None
     engine_reversal_s: Positive | None = None
     drag_coef: Positive | None = None
     yaw_damping_per_s: Positive | None = None
-    model_params: dict[str, float] = Field(default_factory=dict)
+    model_params: dict[str, Float] = Field(default_factory=dict)
     orders: tuple[OrderSpec, ...] = ()
     sensors: SensorsSpec = Field(default_factory=SensorsSpec)
 
+    _resolved: dict[str, Any] | None = PrivateAttr(default=None)
+
+    @model_validator(mode="before")
+    @classmethod
+    def _a_mapping(cls, data: Any) -> Any:
+        if isinstance(data, Mapping | BaseModel):
+            return data
+        raise problem(f"expected a mapping of ship fields, got {short(data)}")
+
+    @field_validator("preset")
+    @classmethod
+    def _known_preset(cls, name: str | None) -> str | None:
+        from shiplab import presets  # checked here, so that a name never reaches the file system
+
+        known = presets.names()
+        if name is None or name in known:
+            return name
+        close = difflib.get_close_matches(name, known, n=1)
+        hint = f"; did you mean {close[0]!r}?" if close else ""
+        raise problem(f"unknown preset {name!r}{hint} (available: {', '.join(known)})")
+
+    @field_validator("agent")
+    @classmethod
+    def _known_agent(cls, name: str | None, info: ValidationInfo) -> str | None:
+        """With the loader's context: a registered agent or one of ``allowed_agents``."""
+        allowed = (info.context or {}).get("allowed_agents")
+        if not name or allowed is None or AGENTS.is_registered(name) or name in allowed:
+            return name
+        known = sorted(set(AGENTS.names()) | set(allowed))
+        raise problem(
+            f"unknown agent {name!r}; expected a registered agent ({', '.join(known)}) "
+            "or a name passed in allowed_agents (nothing named in a file is imported)"
+        )
+
     @model_validator(mode="after")
-    def _autopilot_needs_destination(self) -> ShipSpec:
+    def _check(self) -> Self:
+        if self._resolved is not None:
+            return self  # a validated ship passed on (pydantic runs this again): checked already
         if self.autopilot and self.destination is None:
-            raise ValueError("autopilot is on but no destination is given")
+            raise problems(
+                [(("destination",), "autopilot is on but no destination is given", None)]
+            )
+        self._resolved = _resolve(self)
         return self
+
+    @property
+    def resolved(self) -> Mapping[str, Any]:
+        """Every field with the preset and the defaults applied (read-only).
+
+        Resolved once, by :func:`~shiplab.scenario.resolve.resolve_ship`, when the ship is
+        validated.
+        """
+        if self._resolved is None:  # a ship made without validation (model_construct)
+            self._resolved = _resolve(self)
+        return MappingProxyType(self._resolved)
+
+    def model_copy(self, *, update: Mapping[str, Any] | None = None, deep: bool = False) -> Self:
+        """A copy; with ``update`` its fields are resolved again (a changed ship may not hold)."""
+        copy = super().model_copy(update=update, deep=deep)
+        if update:
+            from shiplab.scenario.resolve import resolve_ship
+
+            copy._resolved = resolve_ship(copy)
+        return copy
+
+
+def _resolve(ship: ShipSpec) -> dict[str, Any]:
+    """:func:`~shiplab.scenario.resolve.resolve_ship` of a ship, problems located at its field."""
+    from shiplab.scenario.resolve import resolve_ship
+
+    try:
+        return resolve_ship(ship)
+    except ScenarioError as exc:
+        at = (exc.field,) if exc.field else ()
+        raise problems([(at, exc.detail, getattr(ship, exc.field or "id", None))]) from None
 
 
 RGB = tuple[
-    Annotated[int, Field(ge=0, le=255)],
-    Annotated[int, Field(ge=0, le=255)],
-    Annotated[int, Field(ge=0, le=255)],
+    Annotated[Int, Field(ge=0, le=255)],
+    Annotated[Int, Field(ge=0, le=255)],
+    Annotated[Int, Field(ge=0, le=255)],
 ]
 
 
 class PaletteSpec(_Strict):
-    """Which map colours are land and which water (``map: {palette: ...}``); omitted fields keep
-    the default palette's (:data:`shiplab.world.DEFAULT_PALETTE`).
+    """Which map colours are land and which water (``map: {palette: ...}``).
+
+    Omitted fields keep the default palette's (:data:`shiplab.world.DEFAULT_PALETTE`).
 
     Attributes:
         land: land colours ``[[r, g, b], ...]`` (0..255).
@@ -282,7 +445,7 @@ class PaletteSpec(_Strict):
 
     land: tuple[RGB, ...] | None = Field(default=None, min_length=1)
     water: tuple[RGB, ...] | None = Field(default=None, min_length=1)
-    tolerance: Annotated[float, Field(ge=0)] | None = None
+    tolerance: Annotated[Float, Field(ge=0)] | None = None
 
 
 class MapSpec(_Strict):
@@ -302,13 +465,16 @@ class MapSpec(_Strict):
 
     image: str | None = None
     scale: Positive = 0.1
-    size: tuple[Annotated[int, Field(gt=0)], Annotated[int, Field(gt=0)]] = (800, 600)
-    offset: Point = (0.0, 0.0)
+    size: tuple[Annotated[Int, Field(gt=0)], Annotated[Int, Field(gt=0)]] = (800, 600)
+    offset: _XY = (0.0, 0.0)
     palette: PaletteSpec | None = None
 
     @property
     def extent_m(self) -> tuple[float, float, float, float]:
-        """``(x_min, x_max, y_min, y_max)`` of the map [m]: width spans y (east), height x (north)."""
+        """``(x_min, x_max, y_min, y_max)`` of the map [m].
+
+        The width spans y (east), the height x (north).
+        """
         width_m = self.size[0] / self.scale
         height_m = self.size[1] / self.scale
         x0, y0 = self.offset
@@ -328,9 +494,9 @@ class SimulationSpec(_Strict):
     """
 
     dt_s: Positive = 1.0
-    max_steps: Annotated[int, Field(gt=0)] = 3600
-    seed: int = 0
-    collision_distance_m: Annotated[float, Field(ge=0)] = 0.0
+    max_steps: Annotated[Int, Field(gt=0)] = 3600
+    seed: Int = 0
+    collision_distance_m: Annotated[Float, Field(ge=0)] = 0.0
     land_range_m: Positive = 2000.0
 
 
@@ -347,10 +513,10 @@ class Scenario(_Strict):
         simulation: run settings.
     """
 
-    name: str = Field(min_length=1)
+    name: Id
     ships: tuple[ShipSpec, ...] = Field(min_length=1)
     map: MapSpec = Field(default_factory=MapSpec)
-    land: tuple[tuple[Point, ...], ...] = ()
+    land: tuple[tuple[_XY, ...], ...] = ()
     land_files: tuple[str, ...] = ()
     simulation: SimulationSpec = Field(default_factory=SimulationSpec)
 
@@ -390,3 +556,266 @@ class Scenario(_Strict):
         if sim:
             out["simulation"] = sim
         return out
+
+
+# --------------------------------------------------------------------------------------------
+# The scenario file as written: its roots, each scenario's body and the land items
+# --------------------------------------------------------------------------------------------
+
+#: The roots a scenario file may have (``scenarios`` is mandatory).
+ROOT_KEYS: tuple[str, ...] = ("scenarios", "map", "land", "simulation")
+
+
+def _base_dir(info: ValidationInfo) -> Path:
+    """The folder that relative paths of the file start from (the loader's context)."""
+    base = (info.context or {}).get("base_dir")
+    return Path(base) if base is not None else Path.cwd()
+
+
+def _absolute(path: str, info: ValidationInfo) -> str:
+    p = Path(os.path.expanduser(path))
+    return os.path.normpath(p if p.is_absolute() else _base_dir(info) / p)
+
+
+def _point(value: Any) -> Point | None:
+    """``[x, y]`` of two finite numbers as floats, else None."""
+    if not isinstance(value, list | tuple) or len(value) != 2:
+        return None
+    out = []
+    for v in value:
+        if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
+            return None
+        out.append(float(v))
+    return out[0], out[1]
+
+
+def _land_item(value: Any, info: ValidationInfo) -> tuple[Point, ...] | str:
+    """A ``land`` item: an obstacle polygon ``[[x, y], ...]`` [m], or ``{file: path.geojson}``.
+
+    A file item is returned as the file's absolute path.
+    """
+    if isinstance(value, Mapping):
+        extra = [key for key in value if key != "file"]
+        if extra:
+            key = str(extra[0])
+            raise problem(
+                f"unknown key {key!r} in a land file item; expected {{file: path.geojson}}"
+            )
+        path = value.get("file")
+        if not isinstance(path, str) or not path:
+            raise problems([(("file",), f"expected a file path, got {short(path)}", path)])
+        return _absolute(path, info)
+    if not isinstance(value, list | tuple):
+        raise problem(
+            "expected a list of corners [[x, y], ...] [m] or {file: path.geojson}, "
+            f"got {short(value)}"
+        )
+    corners = [_point(corner) for corner in value]
+    bad = [
+        ((c,), f"expected a corner [x, y] of finite numbers [m], got {short(value[c])}", value[c])
+        for c, point in enumerate(corners)
+        if point is None
+    ]
+    if bad:
+        raise problems(bad)
+    points = [p for p in corners if p is not None]
+    distinct = len(set(points))
+    if distinct < 3:
+        raise problem(
+            f"an obstacle needs at least 3 distinct corners, got {distinct}: {short(value)}"
+        )
+    from shiplab.world.build import check_polygon
+
+    why = check_polygon(points)
+    if why is not None:
+        raise problem(why)
+    return tuple(points)
+
+
+LandItem = Annotated[tuple[Point, ...] | str, PlainValidator(_land_item)]
+
+
+class _Body(_Strict):
+    """One scenario as written: ``{ships: [...]}``, or the bare list of ships."""
+
+    ships: tuple[ShipSpec, ...] = Field(description="the list of ships")
+
+    @model_validator(mode="wrap")
+    @classmethod
+    def _shape(cls, data: Any, handler: Any) -> Any:
+        if isinstance(data, list | tuple):
+            data = {"ships": data}
+        elif not isinstance(data, Mapping):
+            raise problem(f"expected a mapping with a 'ships' list, got {short(data)}")
+        misplaced = [
+            (
+                (key,),
+                f"{key!r} is a file-level root shared by all scenarios; "
+                "move it to the top level of the file",
+                value,
+            )
+            for key, value in data.items()
+            if key in ROOT_KEYS
+        ]
+        if not misplaced:
+            return handler(data)
+        try:
+            handler({key: value for key, value in data.items() if key not in ROOT_KEYS})
+        except ValidationError as exc:
+            raise problems(misplaced, also=exc) from None
+        raise problems(misplaced)
+
+    @field_validator("ships", mode="wrap")
+    @classmethod
+    def _unique_ids(cls, value: Any, handler: Any) -> Any:
+        if not isinstance(value, list | tuple) or not value:
+            raise problem(f"expected a non-empty list of ships, got {short(value)}")
+        duplicates = []
+        first: dict[str, int] = {}
+        for i, raw in enumerate(value):
+            ident = clean_id(raw.get("id")) if isinstance(raw, Mapping) else None
+            if ident is None:
+                continue
+            if ident in first:
+                message = (
+                    f"duplicate ship id {ident!r} (ship #{i + 1}; ship #{first[ident] + 1} "
+                    "has it already); ids must be unique within a scenario"
+                )
+                duplicates.append(((i, "id"), message, ident))
+            else:
+                first[ident] = i
+        try:
+            ships = handler(value)
+        except ValidationError as exc:
+            if duplicates:
+                raise problems(duplicates, also=exc) from None
+            raise
+        if duplicates:
+            raise problems(duplicates)
+        return ships
+
+
+class ScenarioFile(_Strict):
+    """A scenario file's content (thesis 4.2): named scenarios and the roots they share.
+
+    Validating it checks everything a file may get wrong, located at the offending key (see
+    :func:`shiplab.scenario.errors.format_errors`); the validation context may give
+    ``base_dir`` (the folder relative paths start from; default the working folder) and
+    ``allowed_agents`` (agent names accepted besides the registered ones).
+
+    Attributes:
+        scenarios: each scenario's ships, by name in file order.
+        map: the map root (its image path absolute, its size the image's).
+        land: the land items: obstacle polygons, and GeoJSON files as absolute paths.
+        simulation: the simulation root.
+    """
+
+    scenarios: dict[Id, _Body] = Field(description="named scenarios with ships")
+    map: MapSpec = Field(default_factory=MapSpec)
+    land: tuple[LandItem, ...] = ()
+    simulation: SimulationSpec = Field(default_factory=SimulationSpec)
+
+    @model_validator(mode="before")
+    @classmethod
+    def _a_mapping(cls, data: Any) -> Any:
+        if data is None:
+            raise problem("the file is empty; expected a mapping with a 'scenarios' root")
+        if not isinstance(data, Mapping):
+            raise problem(
+                f"expected a mapping of roots ({', '.join(ROOT_KEYS)}) at the top level, "
+                f"got {type(data).__name__}"
+            )
+        return data
+
+    @field_validator("scenarios", mode="before")
+    @classmethod
+    def _named(cls, value: Any) -> Any:
+        if not isinstance(value, Mapping) or not value:
+            raise problem(f"expected a mapping of scenario names to scenarios, got {short(value)}")
+        return {key if isinstance(key, str) else str(key): body for key, body in value.items()}
+
+    @field_validator("map", "simulation", mode="before")
+    @classmethod
+    def _settings(cls, value: Any, info: ValidationInfo) -> Any:
+        if value is None:
+            return {}
+        if not isinstance(value, Mapping | BaseModel):
+            raise problem(f"expected a mapping of {info.field_name} settings, got {short(value)}")
+        return value
+
+    @field_validator("land", mode="before")
+    @classmethod
+    def _items(cls, value: Any) -> Any:
+        if value is None:
+            return ()
+        if not isinstance(value, list | tuple):
+            raise problem(f"expected a list of obstacle polygons, got {short(value)}")
+        return value
+
+    @field_validator("map")
+    @classmethod
+    def _image(cls, spec: MapSpec, info: ValidationInfo) -> MapSpec:
+        """The image path made absolute and the size read from the image."""
+        if spec.image is None:
+            return spec
+        path = _absolute(spec.image, info)
+        try:
+            from PIL import Image, UnidentifiedImageError
+
+            with Image.open(path) as im:
+                size = (int(im.size[0]), int(im.size[1]))
+        except FileNotFoundError:
+            raise problems([(("image",), f"map image {path!r} not found", spec.image)]) from None
+        except (UnidentifiedImageError, OSError, ValueError) as exc:
+            message = f"cannot read map image {path!r}: {exc}"
+            raise problems([(("image",), message, spec.image)]) from None
+        return spec.model_copy(update={"image": path, "size": size})
+
+    @model_validator(mode="after")
+    def _world(self) -> Self:
+        """Build the land once (it is cached for ``make_state``), to report bad items now.
+
+        Bad images, palettes and GeoJSON files are so reported at validation, at their item.
+        """
+        if self.map.image is None and not self.land_files:
+            return self
+        from shiplab.world.build import LandError, build_world
+
+        try:
+            build_world(self.map, self.polygons, self.land_files)
+        except LandError as exc:
+            item = exc.item
+            if item and item[0] == "land_files":
+                item = ("land", self.items(str)[item[1]], "file")
+            elif item and item[0] == "land":
+                item = ("land", self.items(tuple)[item[1]])
+            raise problems([(item, exc.message, None)]) from None
+        return self
+
+    def items(self, kind: type) -> tuple[int, ...]:
+        """Indices of the ``land`` items of ``kind``: ``tuple`` (polygons) or ``str`` (files)."""
+        return tuple(k for k, item in enumerate(self.land) if isinstance(item, kind))
+
+    @property
+    def polygons(self) -> tuple[tuple[Point, ...], ...]:
+        """The obstacle polygons of ``land`` [m]."""
+        return tuple(item for item in self.land if not isinstance(item, str))
+
+    @property
+    def land_files(self) -> tuple[str, ...]:
+        """The GeoJSON files of ``land`` (absolute paths)."""
+        return tuple(item for item in self.land if isinstance(item, str))
+
+    def to_scenarios(self) -> dict[str, Scenario]:
+        """The scenarios by name in file order, each with the file's map, land and simulation."""
+        return {
+            name: Scenario(
+                name=name,
+                ships=body.ships,
+                map=self.map,
+                land=self.polygons,
+                land_files=self.land_files,
+                simulation=self.simulation,
+            )
+            for name, body in self.scenarios.items()
+        }

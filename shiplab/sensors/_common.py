@@ -2,9 +2,6 @@
 
 from __future__ import annotations
 
-import math
-from typing import Any
-
 import numpy as np
 
 from shiplab.core.hull import hull_corners
@@ -60,11 +57,3 @@ def same_scenario(state: SimState) -> np.ndarray:
     m = sc[:, None] == sc[None, :]
     np.fill_diagonal(m, False)
     return m
-
-
-def wrap_deg(a: Any) -> Any:
-    """Angles [deg] wrapped to [0, 360)."""
-    return np.mod(a, 360.0)
-
-
-TWO_PI = 2.0 * math.pi

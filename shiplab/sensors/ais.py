@@ -24,6 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from shiplab.core.angles import heading_deg, wrap_deg
 from shiplab.core.state import SimState
 from shiplab.core.units import KNOT
 from shiplab.sensors._common import STREAM_AIS, rng_for, same_scenario, sensor_specs
@@ -90,7 +91,7 @@ def ais(state: SimState, rng: np.random.Generator | None = None) -> AisReading:
         e = np.zeros((4, n, n))
     rx = np.where(visible, x[None, :] + sig_p * e[0], np.nan)
     ry = np.where(visible, y[None, :] + sig_p * e[1], np.nan)
-    heading = np.where(visible, np.mod(np.degrees(psi)[None, :] + sig_h * e[2], 360.0), np.nan)
+    heading = np.where(visible, wrap_deg(np.degrees(psi)[None, :] + sig_h * e[2]), np.nan)
     speed = np.where(visible, np.maximum(sog[None, :] + sig_s * e[3], 0.0), np.nan)
     del cog
     rdx = rx - x[:, None]
@@ -105,6 +106,8 @@ def ais(state: SimState, rng: np.random.Generator | None = None) -> AisReading:
         )
     if state.step_index == 0:
         fresh = np.ones(n, dtype=bool)
+    with np.errstate(invalid="ignore"):  # NaN: not visible (numba's ufunc loops flag NaN)
+        bearing = heading_deg(np.arctan2(rdy, rdx))
     return AisReading(
         ids=state.params.ids,
         visible=visible,
@@ -113,7 +116,7 @@ def ais(state: SimState, rng: np.random.Generator | None = None) -> AisReading:
         heading_deg=heading,
         speed_kn=speed,
         distance=np.hypot(rdx, rdy),
-        bearing_deg=np.mod(np.degrees(np.arctan2(rdy, rdx)), 360.0),
+        bearing_deg=bearing,
         fresh=fresh & on,
     )
 

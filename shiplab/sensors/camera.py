@@ -23,6 +23,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from shiplab.core.angles import wrap_pi
 from shiplab.core.state import SimState
 from shiplab.sensors._common import environment, hulls, specs_of
 
@@ -73,7 +74,7 @@ def camera(state: SimState) -> tuple[tuple[CameraObject, ...], ...]:
             dx = p[..., 0] - x
             dy = p[..., 1] - y
             dist = np.hypot(dx, dy)
-            rel = np.angle(np.exp(1j * (np.arctan2(dy, dx) - psi)))
+            rel = wrap_pi(np.arctan2(dy, dx) - psi)
             inside = (dist <= spec.range_m) & (np.abs(rel) <= half)
             if world is not None and not world.empty and inside.any():
                 mi, ki = np.nonzero(inside)

@@ -18,6 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 import shapely
 
+from shiplab.core.angles import heading_deg
 from shiplab.core.state import SimState
 from shiplab.sensors._common import hulls, same_scenario
 
@@ -59,9 +60,7 @@ def pair_geometry(state: SimState) -> PairGeometry:
     return PairGeometry(
         distance=np.where(mask, np.hypot(dx, dy), nan),
         hull_distance=hd,
-        bearing_deg=np.where(mask, np.mod(np.degrees(bearing), 360.0), nan),
-        relative_bearing_deg=np.where(mask, np.mod(np.degrees(bearing - psi[:, None]), 360.0), nan),
-        heading_difference_deg=np.where(
-            mask, np.mod(np.degrees(psi[None, :] - psi[:, None]), 360.0), nan
-        ),
+        bearing_deg=np.where(mask, heading_deg(bearing), nan),
+        relative_bearing_deg=np.where(mask, heading_deg(bearing - psi[:, None]), nan),
+        heading_difference_deg=np.where(mask, heading_deg(psi[None, :] - psi[:, None]), nan),
     )

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from shiplab.core.angles import wrap_deg
 from shiplab.core.hull import hull_corners
 from shiplab.core.layout import C, F
 from shiplab.core.state import ShipParams, ShipStatus, SimState
@@ -113,9 +114,9 @@ def sensor_columns(
     dist, land_name = _land(stack, params, env)
     out: dict[str, np.ndarray] = {"dist_land": dist.ravel(), "closest_land": land_name.ravel()}
     if "bearing_closest_ship_deg" in cols and "heading_deg" in cols:
-        out["rel_bearing_closest_ship_deg"] = np.mod(
-            cols["bearing_closest_ship_deg"] - cols["heading_deg"], 360.0
-        )
+        with np.errstate(invalid="ignore"):  # NaN: no other ship (numba's ufunc loops flag NaN)
+            rel = wrap_deg(cols["bearing_closest_ship_deg"] - cols["heading_deg"])
+        out["rel_bearing_closest_ship_deg"] = rel
     count, ais_id, ais_d = _ais(stack, times, steps, params, env)
     out["ais_n_targets"] = count.ravel()
     out["ais_closest"] = ais_id.ravel()

@@ -24,9 +24,10 @@ import numpy as np
 from shiplab.core.controls import Controls
 from shiplab.core.layout import C, K
 from shiplab.core.state import ShipParams, SimState
+from shiplab.physics.bridge import begin_step
+from shiplab.physics.contact import end_step
 from shiplab.physics.kernel import advance_compiled, advance_compiled_parallel, step_kernel
 from shiplab.physics.models import DynamicsModel, get_model
-from shiplab.physics.stages import begin_step, end_step
 
 __all__ = ["step"]
 

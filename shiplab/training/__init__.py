@@ -32,6 +32,7 @@ from shiplab.agents.sb3 import (
 )
 from shiplab.envs.sources import ScenarioSource, as_scenarios
 from shiplab.observation.config import EnvConfig, RandomizeSpec
+from shiplab.scenario.schema import Scenario
 
 __all__ = [
     "ALGOS",
@@ -154,17 +155,8 @@ def train(
         A :class:`TrainResult` (the model, where it was saved, its last evaluation).
     """
     import torch
-    from stable_baselines3.common.callbacks import CallbackList
-    from stable_baselines3.common.vec_env import VecMonitor
 
-    from shiplab.envs.vector import ShipVecEnv
-    from shiplab.training.callbacks import (
-        CheckpointCallback,
-        EvalEncountersCallback,
-        TimeLimit,
-        TqdmProgress,
-        rollout_table,
-    )
+    from shiplab.training.callbacks import rollout_table
 
     key = algo.lower()
     cls = algo_class(key)
@@ -177,16 +169,94 @@ def train(
     folder = None if out is None else Path(out)
     if folder is not None:
         folder.mkdir(parents=True, exist_ok=True)
+    env = _training_env(scs, cfg, n_envs, seed)
+    params = _hyperparams(key, steps, n_envs, hyperparams)
+    model = cls("MlpPolicy", env, seed=seed, device="cpu", verbose=verbose, **params)
+    callbacks = _callbacks(
+        scs,
+        cfg,
+        key,
+        folder,
+        steps=steps,
+        n_envs=n_envs,
+        eval_freq=eval_freq,
+        checkpoint_freq=checkpoint_freq,
+        progress=progress,
+        time_limit_s=time_limit_s,
+    )
+    t0 = time.perf_counter()
+    model.learn(total_timesteps=steps, callback=callbacks)
+    seconds = time.perf_counter() - t0
+    table = rollout_table(model, scs, cfg)
+    path = None
+    if folder is not None:
+        meta = {
+            "algo": key,
+            "config": cfg.to_dict(),
+            "scenarios": [s.name for s in scs],
+            "steps": steps,
+            "steps_done": int(model.num_timesteps),
+            "seed": seed,
+            "seconds": seconds,
+        }
+        path = _save(model, folder, meta, table)
+    return TrainResult(
+        model=model,
+        path=path,
+        config=cfg,
+        evaluation=table,
+        seconds=seconds,
+        steps_done=int(model.num_timesteps),
+    )
+
+
+def _training_env(scs: list[Scenario], cfg: EnvConfig, n_envs: int, seed: int) -> Any:
+    """The batched environments of the training, seeded, under SB3's ``VecMonitor``."""
+    from stable_baselines3.common.vec_env import VecMonitor
+
+    from shiplab.envs.vector import ShipVecEnv
+
     venv = ShipVecEnv(scs, n_envs=n_envs, config=cfg, info_terms=False)
     venv.seed(seed)
-    env = VecMonitor(venv)
+    return VecMonitor(venv)
+
+
+def _hyperparams(
+    key: str, steps: int, n_envs: int, hyperparams: dict[str, Any] | None
+) -> dict[str, Any]:
+    """The algorithm's keyword arguments: the defaults fitted to the run, then the caller's."""
     params = dict(DEFAULT_HYPERPARAMS[key])
     if key == "ppo":
         params["batch_size"] = min(params["batch_size"], params["n_steps"] * n_envs)
     if key in ("dqn", "sac", "ddpg"):
         params["learning_starts"] = min(params["learning_starts"], max(steps // 10, 1))
     params.update(hyperparams or {})
-    model = cls("MlpPolicy", env, seed=seed, device="cpu", verbose=verbose, **params)
+    return params
+
+
+def _callbacks(
+    scs: list[Scenario],
+    cfg: EnvConfig,
+    key: str,
+    folder: Path | None,
+    *,
+    steps: int,
+    n_envs: int,
+    eval_freq: int | None,
+    checkpoint_freq: int | None,
+    progress: bool,
+    time_limit_s: float | None,
+) -> Any:
+    """Progress bar, periodic evaluation, the time limit and checkpoints (with ``folder``)."""
+    from stable_baselines3.common.callbacks import CallbackList
+
+    from shiplab.training.callbacks import (
+        CheckpointCallback,
+        EvalEncountersCallback,
+        TimeLimit,
+        TqdmProgress,
+    )
+
     evaluator = EvalEncountersCallback(scs, cfg, eval_freq or max(steps // 10, 1), folder)
     callbacks: list[Any] = [TqdmProgress(disable=not progress), evaluator]
     if time_limit_s is not None:
@@ -199,33 +269,16 @@ def train(
                 name_prefix=key,
             )
         )
-    t0 = time.perf_counter()
-    model.learn(total_timesteps=steps, callback=CallbackList(callbacks))
-    seconds = time.perf_counter() - t0
-    table = rollout_table(model, scs, cfg)
-    path = None
-    if folder is not None:
-        path = folder / "model.zip"
-        model.save(path)
-        meta = {
-            "algo": key,
-            "config": cfg.to_dict(),
-            "scenarios": [s.name for s in scs],
-            "steps": steps,
-            "steps_done": int(model.num_timesteps),
-            "seed": seed,
-            "seconds": seconds,
-        }
-        sidecar_path(path).write_text(json.dumps(meta, indent=2))
-        best = folder / "best_model.zip"
-        if best.exists():
-            sidecar_path(best).write_text(json.dumps(meta, indent=2))
-        table.to_csv(folder / "evaluation.csv", index=False)
-    return TrainResult(
-        model=model,
-        path=path,
-        config=cfg,
-        evaluation=table,
-        seconds=seconds,
-        steps_done=int(model.num_timesteps),
-    )
+    return CallbackList(callbacks)
+
+
+def _save(model: Any, folder: Path, meta: dict[str, Any], table: Any) -> Path:
+    """Write ``model.zip``, its sidecar (also beside ``best_model.zip``) and the evaluation."""
+    path = folder / "model.zip"
+    model.save(path)
+    sidecar_path(path).write_text(json.dumps(meta, indent=2))
+    best = folder / "best_model.zip"
+    if best.exists():
+        sidecar_path(best).write_text(json.dumps(meta, indent=2))
+    table.to_csv(folder / "evaluation.csv", index=False)
+    return path

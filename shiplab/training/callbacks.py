@@ -120,8 +120,8 @@ def rollout_table(
 def _nearest(env: Any) -> float:
     """Distance [m] from the learning ship to the nearest other real ship of its scenario."""
     st = env.sim.state
-    i = int(env.sim.lcol[0])
-    n = env.sim._tmpl[int(env.sim.candidate[0])][3].n_ships
+    i = int(env.sim.rows.col[0])
+    n = env.sim.templates.params[int(env.sim.slots.candidate[0])].n_ships
     others = [j for j in range(n) if j != i]
     if not others:
         return math.inf
@@ -129,9 +129,11 @@ def _nearest(env: Any) -> float:
 
 
 class EvalEncountersCallback(BaseCallback):
-    """Every ``eval_freq`` environment steps, run the model on every scenario deterministically,
-    log success rate and mean return, write ``evaluations.csv`` and keep ``best_model.zip``
-    (most successes, then highest mean return)."""
+    """Every ``eval_freq`` environment steps, run the model on every scenario deterministically.
+
+    Each evaluation logs success rate and mean return, writes ``evaluations.csv`` and keeps
+    ``best_model.zip`` (most successes, then highest mean return).
+    """
 
     def __init__(
         self,
@@ -157,6 +159,11 @@ class EvalEncountersCallback(BaseCallback):
         return True
 
     def evaluate(self) -> pd.DataFrame:
+        """Run the model once on every scenario, log and save the result: the rollout table.
+
+        Appends a row to :attr:`history`, records ``eval/success`` and ``eval/mean_return``, and
+        with ``out`` set writes ``evaluations.csv`` and saves ``best_model.zip`` on a new best.
+        """
         table = rollout_table(self.model, self.scenarios, self.config)
         success = float(table["success"].mean())
         mean_return = float(table["return"].mean())

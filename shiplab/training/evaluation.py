@@ -18,7 +18,7 @@ import math
 from collections.abc import Mapping, Sequence
 from importlib import resources
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
 import pandas as pd
@@ -86,8 +86,7 @@ def standard_scenarios(folder: str | Path | None = None) -> list[Scenario]:
 
 
 def agent_ship(scenario: Scenario) -> str:
-    """The ship an evaluated agent drives: the one with ``train: true``, else ``own``, else the
-    first ship."""
+    """The ship an evaluated agent drives: the ``train: true`` one, else ``own``, else the first."""
     for s in scenario.ships:
         if s.train:
             return s.id
@@ -104,8 +103,10 @@ def vary_scenario(
     heading_deg: float = 5.0,
     speed_fraction: float = 0.15,
 ) -> Scenario:
-    """A random variation of ``scenario``: every ship but the agent's is moved, turned and sped up
-    or slowed (uniformly within the given bounds), its route turned with it.
+    """A random variation of ``scenario``: every other ship moved, turned and sped up or slowed.
+
+    Every ship but the agent's is changed so, uniformly within the given bounds, its route turned
+    with it.
 
     Args:
         scenario: the scenario as written.
@@ -375,9 +376,40 @@ def evaluate(
         [['keep_course', False, True], ['colreg', True, False]]
     """
     table = _agent_table(agents)
-    base = _scenario_list(scenarios, tuple(allowed or ()))
+    runs = _episode_runs(_scenario_list(scenarios, tuple(allowed or ())), episodes, seed, steps)
+    rows: list[dict[str, Any]] = []
+    for label, agent in table.items():
+        for group in _by_dt(runs):
+            items = [runs[k].scenario for k in group]
+            over = {(sc.name, agent_ship(sc)): agent for sc in items}
+            loop = AgentLoop(items, agents=allowed, overrides=over)
+            traj = simulate(items, agents=loop, progress=progress)
+            for k in group:
+                rows.append(_episode_row(label, runs[k], traj, safe_distance_m, sectors))
+            if trajectories is not None:
+                for k, sc in enumerate(items):
+                    trajectories[(label, sc.name)] = _one_scenario(traj, k, sc)
+    return _episode_table(rows)
+
+
+class _Run(NamedTuple):
+    """One episode of :func:`evaluate`: its scenario, the family it varies, its number."""
+
+    scenario: Scenario
+    family: str
+    episode: int
+
+
+def _episode_runs(
+    base: Sequence[Scenario], episodes: int, seed: int, steps: int | None
+) -> list[_Run]:
+    """The episodes of every scenario, each with its step limit (see :func:`evaluate`).
+
+    The first episode is the scenario as written, the others seeded variations, named
+    ``<scenario>#<episode>``.
+    """
     rng = np.random.default_rng(seed)
-    runs: list[tuple[Scenario, str, int]] = []
+    runs: list[_Run] = []
     for sc in base:
         for e in range(episodes):
             name = f"{sc.name}{_VARIANT}{e}"
@@ -386,47 +418,51 @@ def evaluate(
                 if e == 0
                 else vary_scenario(sc, rng, name=name)
             )
-            runs.append((run, sc.name, e))
-    by_dt: dict[float, list[int]] = {}
-    for k, (sc, _, _) in enumerate(runs):
-        by_dt.setdefault(sc.simulation.dt_s, []).append(k)
-    if steps is None:
-        runs = [(_with_time_to_avoid(sc), fam, e) for sc, fam, e in runs]
-    else:
-        runs = [(_with_steps(sc, steps), fam, e) for sc, fam, e in runs]
-    rows: list[dict[str, Any]] = []
-    for label, agent in table.items():
-        for group in by_dt.values():
-            items = [runs[k][0] for k in group]
-            over = {(sc.name, agent_ship(sc)): agent for sc in items}
-            loop = AgentLoop(items, agents=allowed, overrides=over)
-            traj = simulate(items, agents=loop, progress=progress)
-            stack, times, p = traj.stack, traj.times, traj.params
-            for k, sc in zip(group, items, strict=True):
-                family, episode = runs[k][1], runs[k][2]
-                ship = agent_ship(sc)
-                limit = sc.simulation.max_steps + 1
-                m = episode_metrics(
-                    stack[:limit],
-                    times[:limit],
-                    p,
-                    p.index_of(ship, sc.name),
-                    safe_distance_m=safe_distance_m,
-                    sectors=sectors,
-                )
-                rows.append(
-                    {
-                        "agent": label,
-                        "scenario": family,
-                        "episode": episode,
-                        "variant": sc.name,
-                        "ship": ship,
-                        **m,
-                    }
-                )
-            if trajectories is not None:
-                for k, sc in enumerate(items):
-                    trajectories[(label, sc.name)] = _one_scenario(traj, k, sc)
+            limited = _with_time_to_avoid(run) if steps is None else _with_steps(run, steps)
+            runs.append(_Run(limited, sc.name, e))
+    return runs
+
+
+def _by_dt(runs: Sequence[_Run]) -> list[list[int]]:
+    """Indices of the runs grouped by step length (each group runs as one batch)."""
+    groups: dict[float, list[int]] = {}
+    for k, run in enumerate(runs):
+        groups.setdefault(run.scenario.simulation.dt_s, []).append(k)
+    return list(groups.values())
+
+
+def _episode_row(
+    label: str,
+    run: _Run,
+    traj: Trajectory,
+    safe_distance_m: float | None,
+    sectors: ColregSectors | None,
+) -> dict[str, Any]:
+    """The table row of one episode of a batch run: who, where, and its metrics."""
+    sc = run.scenario
+    ship = agent_ship(sc)
+    limit = sc.simulation.max_steps + 1
+    p = traj.params
+    m = episode_metrics(
+        traj.stack[:limit],
+        traj.times[:limit],
+        p,
+        p.index_of(ship, sc.name),
+        safe_distance_m=safe_distance_m,
+        sectors=sectors,
+    )
+    return {
+        "agent": label,
+        "scenario": run.family,
+        "episode": run.episode,
+        "variant": sc.name,
+        "ship": ship,
+        **m,
+    }
+
+
+def _episode_table(rows: list[dict[str, Any]]) -> pd.DataFrame:
+    """The rows as a DataFrame, the outcome flags as booleans."""
     df = pd.DataFrame(rows)
     for c in ("success", "collision", "grounding"):
         df[c] = df[c].astype(bool)
@@ -473,8 +509,11 @@ def summarize(df: pd.DataFrame) -> pd.DataFrame:
 
 
 def plot_evaluation(df: pd.DataFrame, ax: Sequence[Any] | None = None) -> Figure:
-    """Four panels comparing the agents: success rate and smallest distance per scenario, extra
-    distance, and COLREG violations by rule."""
+    """Four panels comparing the agents.
+
+    The panels show success rate and smallest distance per scenario, extra distance, and COLREG
+    violations by rule.
+    """
     import matplotlib.pyplot as plt
 
     if ax is None:

@@ -1,5 +1,8 @@
-"""Static export: a replay as one self-contained HTML file (viser's client and the recorded scene
-messages), which plays in a browser without Python, for sharing a run."""
+"""Static export: a replay as one self-contained HTML file, to share a run.
+
+The file holds viser's client and the recorded scene messages, and plays in a browser without
+Python.
+"""
 
 from __future__ import annotations
 
@@ -53,16 +56,15 @@ def export_html(
 
     from shiplab.viewer.server import free_port, resolve_source
 
-    fleet, timeline, live, title = resolve_source(source, scenario, agents)
-    if live is not None:
-        while live.step():
-            pass
+    timeline, title = resolve_source(source, scenario, agents)
+    if timeline.live:
+        timeline.extend_to(timeline.max_steps)
     n = len(timeline)
     frames = np.unique(np.linspace(0, n - 1, min(max_frames, n)).round().astype(np.int64))
     with contextlib.redirect_stdout(io.StringIO()):
         server = viser.ViserServer(host="127.0.0.1", port=free_port(), label=title, verbose=False)
     try:
-        view = SceneView(server, fleet, timeline)
+        view = SceneView(server, timeline.static, timeline)
         view.show(0)
         rec = server.get_scene_serializer()
         sleep = duration_s / max(len(frames), 1)

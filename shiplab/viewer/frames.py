@@ -40,20 +40,26 @@ def to_viewer_xyz(x: np.ndarray, y: np.ndarray, z: float | np.ndarray = 0.0) -> 
 
 
 def heading_yaw(psi: np.ndarray) -> np.ndarray:
-    """``(...)`` yaw [rad] about the viewer's ``Z`` (counter-clockwise from east) of headings
-    ``psi`` [rad] (clockwise from north)."""
+    """``(...)`` yaw [rad] about the viewer's ``Z`` of headings ``psi`` [rad].
+
+    The yaw is counter-clockwise from east, the heading clockwise from north.
+    """
     return 0.5 * np.pi - np.asarray(psi, dtype=np.float64)
 
 
 def heading_wxyz(psi: np.ndarray) -> np.ndarray:
-    """``(..., 4)`` unit quaternions ``(w, x, y, z)`` turning a bow along local ``+X`` onto the
-    heading ``psi`` [rad], clockwise from north."""
+    """``(..., 4)`` unit quaternions ``(w, x, y, z)`` turning a bow along local ``+X`` to ``psi``.
+
+    The heading ``psi`` [rad] is clockwise from north.
+    """
     half = 0.5 * heading_yaw(psi)
     zero = np.zeros_like(half)
     return np.stack([np.cos(half), zero, zero, np.sin(half)], axis=-1)
 
 
 def to_viewer_geometry(geom: Any) -> Any:
-    """A shapely geometry in shiplab's ``(x north, y east)`` as one in the viewer's ground plane
-    ``(east, north)`` [m] (holes and parts kept)."""
+    """A shapely geometry in shiplab's ``(x north, y east)`` moved to the viewer's ground plane.
+
+    The viewer's plane is ``(east, north)`` [m]; holes and parts are kept.
+    """
     return shapely.transform(geom, lambda c: to_viewer_xyz(c[:, 0], c[:, 1])[:, :2])

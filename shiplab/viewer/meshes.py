@@ -76,16 +76,20 @@ def hull_centres(
     width: np.ndarray,
     bow: np.ndarray,
 ) -> np.ndarray:
-    """``(n, 2)`` viewer ``(east, north)`` of each hull's midpoint (mean of its four
-    :func:`~shiplab.core.hull.hull_corners`) for ships at ``(x, y)`` heading ``psi`` [m, rad]."""
+    """``(n, 2)`` viewer ``(east, north)`` of each hull's midpoint.
+
+    The midpoint is the mean of the four :func:`~shiplab.core.hull.hull_corners` of a ship at
+    ``(x, y)`` heading ``psi`` [m, rad].
+    """
     mid = hull_corners(x, y, psi, length, width, bow).mean(axis=-2)
     return to_viewer_xyz(mid[..., 0], mid[..., 1])[..., :2]
 
 
 def extrude_polygons(polygons: Sequence[Any], height: float) -> tuple[np.ndarray, np.ndarray]:
-    """One mesh ``(vertices (V, 3) float32, faces (F, 3) uint32)`` of every polygon (shapely,
-    holes allowed, or ``(k, 2)`` corners; x north / y east [m]) extruded from ``z = 0`` up to
-    ``height`` [m].
+    """One mesh ``(vertices (V, 3) float32, faces (F, 3) uint32)`` of the polygons, extruded.
+
+    The polygons (shapely, holes allowed, or ``(k, 2)`` corners; x north / y east [m]) are
+    extruded from ``z = 0`` up to ``height`` [m].
 
     Polygons that are not valid (self-crossing) are repaired with ``shapely.make_valid``.
     """

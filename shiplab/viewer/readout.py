@@ -14,59 +14,54 @@ import numpy as np
 import shapely
 
 from shiplab.analysis.records import STATUS_NAMES
+from shiplab.core.angles import heading_deg
 from shiplab.core.layout import F
 from shiplab.core.units import KNOT
-from shiplab.viewer.timeline import Fleet
+from shiplab.replay.static import StaticInfo
 
-__all__ = ["land_geometry", "readout_markdown", "ship_readout"]
-
-
-def land_geometry(fleet: Fleet) -> Any:
-    """All land polygons of ``fleet`` as one shapely geometry (x north, y east), or None."""
-    polys = list(fleet.land)
-    return shapely.make_valid(shapely.union_all(polys)) if polys else None
+__all__ = ["readout_markdown", "ship_readout"]
 
 
 def ship_readout(
-    fleet: Fleet, frame: np.ndarray, t: float, i: int, land: Any = None
+    static: StaticInfo, frame: np.ndarray, t: float, i: int, land: Any = None
 ) -> dict[str, Any]:
     """Readout of ship ``i`` in ``frame`` (``(F.COUNT, n_ships)``) at time ``t`` [s].
 
     Args:
-        fleet: the static fleet.
+        static: the ships' static info.
         frame: the state array of the shown frame.
         t: its time [s].
         i: the ship's index.
-        land: the land geometry (:func:`land_geometry`), or None.
+        land: the land geometry (``static.land_geometry``), or None.
 
     Returns:
         A dict of named values (keys carry their units), NaN where a value does not apply.
     """
     x, y = frame[F.X], frame[F.Y]
-    same = np.nonzero((fleet.scenario == fleet.scenario[i]) & (np.arange(fleet.n_ships) != i))[0]
+    same = np.nonzero((static.scenario == static.scenario[i]) & (np.arange(static.n_ships) != i))[0]
     closest, d_ship = "", math.nan
     if same.size:
         d = np.hypot(x[same] - x[i], y[same] - y[i])
         j = int(np.argmin(d))
-        closest, d_ship = fleet.ids[same[j]], float(d[j])
-    route = fleet.routes[i]
+        closest, d_ship = static.ids[same[j]], float(d[j])
+    route = static.route[i, : int(static.n_route[i])]
     d_dest = float(np.hypot(*(route[-1] - (x[i], y[i])))) if len(route) else math.nan
     d_land = (
         float(shapely.distance(land, shapely.Point(x[i], y[i]))) if land is not None else math.nan
     )
     return {
-        "ship": fleet.labels[i],
+        "ship": static.labels[i],
         "t_s": float(t),
         "status": STATUS_NAMES[int(frame[F.STATUS, i])],
         "x_m": float(x[i]),
         "y_m": float(y[i]),
-        "heading_deg": math.degrees(frame[F.PSI, i]) % 360.0,
+        "heading_deg": float(heading_deg(frame[F.PSI, i])),
         "sog_kn": float(np.hypot(frame[F.U, i], frame[F.V, i]) / KNOT),
         "rudder_deg": math.degrees(frame[F.DELTA, i]),
         "rpm": float(frame[F.N, i] * 60.0),
         "rudder_order_deg": math.degrees(frame[F.RUDDER_ORDER, i]),
         "rpm_order": float(frame[F.N_ORDER, i] * 60.0),
-        "heading_order_deg": math.degrees(frame[F.HEADING_ORDER, i]) % 360.0,
+        "heading_order_deg": _compass(frame[F.HEADING_ORDER, i]),
         "speed_order_kn": float(frame[F.SPEED_ORDER, i] / KNOT),
         "autopilot": bool(frame[F.AUTOPILOT, i] != 0.0),
         "waypoint": int(frame[F.WAYPOINT, i]),
@@ -75,6 +70,11 @@ def ship_readout(
         "dist_closest_ship_m": d_ship,
         "dist_land_m": d_land,
     }
+
+
+def _compass(psi: float) -> float:
+    """A heading [rad] as compass degrees in [0, 360); NaN (no set-point) stays NaN."""
+    return math.nan if math.isnan(psi) else float(heading_deg(psi))
 
 
 def _f(v: float, fmt: str) -> str:

@@ -31,9 +31,10 @@ import numpy as np
 
 from shiplab.core.layout import F
 from shiplab.core.state import ShipStatus
+from shiplab.replay.static import StaticInfo
+from shiplab.replay.timeline import Timeline
 from shiplab.viewer.frames import VIEWER_UP, heading_wxyz, to_viewer_xyz
 from shiplab.viewer.meshes import extrude_polygons, hull_centres, hull_prism
-from shiplab.viewer.timeline import Fleet, Timeline
 
 __all__ = [
     "CONE_ARC_SEGMENTS",
@@ -76,54 +77,55 @@ def hull_height(length: np.ndarray) -> np.ndarray:
 
 
 def scene_extent(
-    fleet: Fleet, timeline: Timeline, margin: float = 0.15
+    static: StaticInfo, timeline: Timeline, margin: float = 0.15
 ) -> tuple[float, float, float, float]:
-    """``(x_min, x_max, y_min, y_max)`` [m] (x north, y east) around every recorded position,
-    route point and land corner, widened by ``margin`` of the span (at least 300 m each way)."""
+    """``(x_min, x_max, y_min, y_max)`` [m] (x north, y east) around everything recorded.
+
+    The bounds hold every recorded position, route point and land corner, widened by ``margin``
+    of the span (at least 300 m each way).
+    """
     st = timeline.window(0, len(timeline))
     pts = [np.stack([st[:, F.X].ravel(), st[:, F.Y].ravel()], axis=1)]
-    pts += [r for r in fleet.routes if len(r)]
-    pts += [np.asarray(p.exterior.coords) for p in fleet.land]
+    pts += [r for r in static.routes if len(r)]
+    pts += [np.asarray(p.exterior.coords) for p in static.land]
     allp = np.vstack(pts)
     lo, hi = allp.min(axis=0), allp.max(axis=0)
     pad = np.maximum(margin * (hi - lo), 300.0)
     return (lo[0] - pad[0], hi[0] + pad[0], lo[1] - pad[1], hi[1] + pad[1])
 
 
-def sensor_segments(fleet: Fleet, frame: np.ndarray, z: float = SENSOR_Z_M) -> np.ndarray:
+def sensor_segments(static: StaticInfo, frame: np.ndarray, z: float = SENSOR_Z_M) -> np.ndarray:
     """``(m, 2, 3)`` float64 viewer line segments of the ships' sensor shapes in ``frame``.
 
-    Per ship with a lidar (``fleet.lidar_range`` finite): :data:`LIDAR_SEGMENTS` chords of the
-    circle of that radius [m] about the reference point. Per ship with a camera (``fleet.camera``
+    Per ship with a lidar (``static.lidar_range`` finite): :data:`LIDAR_SEGMENTS` chords of the
+    circle of that radius [m] about the reference point. Per ship with a camera (``static.camera``
     finite): the two cone edges from the reference point out to the range at ``heading -+
     half-angle``, then :data:`CONE_ARC_SEGMENTS` chords of the arc between them, from port to
     starboard. Ships in shiplab's frame, converted by :func:`to_viewer_xyz`.
     """
     parts: list[np.ndarray] = []
     x, y, psi = frame[F.X], frame[F.Y], frame[F.PSI]
-    if fleet.lidar_range is not None:
-        a = np.linspace(0.0, 2.0 * np.pi, LIDAR_SEGMENTS + 1)
-        for i in np.nonzero(np.isfinite(fleet.lidar_range))[0]:
-            rng = float(fleet.lidar_range[i])
-            p = to_viewer_xyz(x[i] + rng * np.cos(a), y[i] + rng * np.sin(a), z)
-            parts.append(np.stack([p[:-1], p[1:]], axis=1))
-    if fleet.camera is not None:
-        for i in np.nonzero(np.isfinite(fleet.camera[:, 1]))[0]:
-            half, rng = float(fleet.camera[i, 0]), float(fleet.camera[i, 1])
-            b = psi[i] + np.linspace(-half, half, CONE_ARC_SEGMENTS + 1)
-            arc = to_viewer_xyz(x[i] + rng * np.cos(b), y[i] + rng * np.sin(b), z)
-            apex = to_viewer_xyz(x[i], y[i], z)
-            edges = np.stack([np.stack([apex, arc[0]]), np.stack([apex, arc[-1]])])
-            parts.append(np.concatenate([edges, np.stack([arc[:-1], arc[1:]], axis=1)]))
+    a = np.linspace(0.0, 2.0 * np.pi, LIDAR_SEGMENTS + 1)
+    for i in np.nonzero(np.isfinite(static.lidar_range))[0]:
+        rng = float(static.lidar_range[i])
+        p = to_viewer_xyz(x[i] + rng * np.cos(a), y[i] + rng * np.sin(a), z)
+        parts.append(np.stack([p[:-1], p[1:]], axis=1))
+    for i in np.nonzero(np.isfinite(static.camera[:, 1]))[0]:
+        half, rng = float(static.camera[i, 0]), float(static.camera[i, 1])
+        b = psi[i] + np.linspace(-half, half, CONE_ARC_SEGMENTS + 1)
+        arc = to_viewer_xyz(x[i] + rng * np.cos(b), y[i] + rng * np.sin(b), z)
+        apex = to_viewer_xyz(x[i], y[i], z)
+        edges = np.stack([np.stack([apex, arc[0]]), np.stack([apex, arc[-1]])])
+        parts.append(np.concatenate([edges, np.stack([arc[:-1], arc[1:]], axis=1)]))
     return np.concatenate(parts) if parts else np.zeros((0, 2, 3))
 
 
 class SceneView:
-    """The scene nodes of a fleet on a viser server, and their update to a frame.
+    """The scene nodes of a timeline's ships on a viser server, and their update to a frame.
 
     Args:
         server: a ``viser.ViserServer``.
-        fleet: the static fleet.
+        static: the ships' sizes, routes, land and sensor shapes.
         timeline: the frames to show.
         extent: ``(x_min, x_max, y_min, y_max)`` [m] to cover with water (default: around the
             timeline; live mode passes a wider one).
@@ -134,7 +136,7 @@ class SceneView:
     def __init__(
         self,
         server: Any,
-        fleet: Fleet,
+        static: StaticInfo,
         timeline: Timeline,
         *,
         extent: tuple[float, float, float, float] | None = None,
@@ -142,16 +144,16 @@ class SceneView:
         label_limit: int = 200,
     ):
         self.server = server
-        self.fleet = fleet
+        self.static = static
         self.timeline = timeline
         self.wake_s = float(wake_s)
         self.label_limit = int(label_limit)
-        self.extent = extent or scene_extent(fleet, timeline)
+        self.extent = extent or scene_extent(static, timeline)
         self.nodes: dict[str, Any] = {}
         self.labels: list[Any] = []
         self.index = -1
         self._show_sensors = True
-        self._height = hull_height(fleet.length)
+        self._height = hull_height(static.length)
         self._build()
 
     # --- static part -----------------------------------------------------------------------
@@ -159,7 +161,7 @@ class SceneView:
         scene = self.server.scene
         scene.set_up_direction("+z")
         scene.configure_environment_map(hdri=None)  # flat colours; software WebGL stays quick
-        fl = self.fleet
+        st = self.static
         x0, x1, y0, y1 = self.extent
         # water: centred on a whole kilometre, sized in whole 2 km, so lines fall on 100 m
         cx = 1000.0 * round(0.5 * (y0 + y1) / 1000.0)  # viewer X = east
@@ -186,17 +188,17 @@ class SceneView:
             shadow_opacity=0.0,
             position=(cx, cy, -0.2),
         )
-        if fl.land:
-            v, f = extrude_polygons(fl.land, LAND_HEIGHT_M)
+        if st.land:
+            v, f = extrude_polygons(st.land, LAND_HEIGHT_M)
             self.nodes["land"] = scene.add_mesh_simple(
                 "/land", vertices=v, faces=f, color=LAND_RGB, side="double", flat_shading=True
             )
         first = self.timeline.frame(0)
-        with_route = [i for i, r in enumerate(fl.routes) if len(r)]
+        with_route = [i for i, r in enumerate(st.routes) if len(r)]
         if with_route:
             segs = []
             for i in with_route:
-                path = np.vstack([[first[F.X, i], first[F.Y, i]], fl.routes[i]])
+                path = np.vstack([[first[F.X, i], first[F.Y, i]], st.routes[i]])
                 p = to_viewer_xyz(path[:, 0], path[:, 1], 0.3)
                 segs.append(np.stack([p[:-1], p[1:]], axis=1))
             self.nodes["routes"] = scene.add_line_segments(
@@ -206,8 +208,8 @@ class SceneView:
                 thickness=1.5,
                 thickness_units="screen",
             )
-            size = float(np.median(fl.length[with_route]))
-            dest = np.array([fl.routes[i][-1] for i in with_route])
+            size = float(np.median(st.length[with_route]))
+            dest = np.array([st.routes[i][-1] for i in with_route])
             self.nodes["destinations"] = scene.add_point_cloud(
                 "/destinations",
                 points=to_viewer_xyz(dest[:, 0], dest[:, 1], 0.5).astype(np.float32),
@@ -215,7 +217,7 @@ class SceneView:
                 point_size=max(size, 10.0),
                 point_shape="circle",
             )
-            wps = [fl.routes[i][:-1] for i in with_route if len(fl.routes[i]) > 1]
+            wps = [st.routes[i][:-1] for i in with_route if len(st.routes[i]) > 1]
             if wps:
                 wp = np.vstack(wps)
                 self.nodes["waypoints"] = scene.add_point_cloud(
@@ -248,20 +250,20 @@ class SceneView:
             thickness_units="screen",
             visible=False,
         )
-        if fl.has_sensor_shapes:
+        if st.has_sensor_shapes:
             self.nodes["sensors"] = scene.add_line_segments(
                 "/sensors",
-                points=sensor_segments(fl, first).astype(np.float32),
+                points=sensor_segments(st, first).astype(np.float32),
                 colors=SENSOR_RGB,
                 thickness=1.5,
                 thickness_units="screen",
             )
-        n_lab = min(fl.n_ships, self.label_limit)
+        n_lab = min(st.n_ships, self.label_limit)
         for i in range(n_lab):
             self.labels.append(
                 scene.add_label(
                     f"/labels/{i}",
-                    fl.labels[i],
+                    st.labels[i],
                     position=self._label_position(pos[i], i),
                     anchor="bottom-center",
                 )
@@ -291,18 +293,20 @@ class SceneView:
             positions ``(n, 3)`` [m] (hull midpoints on the water), wxyzs ``(n, 4)``, scales
             ``(n, 3)`` (length, width, height [m]) and colours ``(n, 3)`` uint8 by status.
         """
-        fl = self.fleet
-        c = hull_centres(frame[F.X], frame[F.Y], frame[F.PSI], fl.length, fl.width, fl.bow)
-        pos = np.column_stack([c, np.zeros(fl.n_ships)]).astype(np.float32)
+        st = self.static
+        c = hull_centres(frame[F.X], frame[F.Y], frame[F.PSI], st.length, st.width, st.bow)
+        pos = np.column_stack([c, np.zeros(st.n_ships)]).astype(np.float32)
         wxyz = heading_wxyz(frame[F.PSI]).astype(np.float32)
-        scale = np.column_stack([fl.length, fl.width, self._height]).astype(np.float32)
+        scale = np.column_stack([st.length, st.width, self._height]).astype(np.float32)
         table = np.array([STATUS_RGB[s] for s in ShipStatus], dtype=np.uint8)
         rgb = table[np.clip(frame[F.STATUS].astype(np.int64), 0, len(table) - 1)]
         return pos, wxyz, scale, rgb
 
     def wake_segments(self, k: int) -> np.ndarray:
-        """``(m, 2, 3)`` float32 wake segments of every ship over the ``wake_s`` before frame
-        ``k`` (at most 60 points per ship)."""
+        """``(m, 2, 3)`` float32 wake segments of every ship over the ``wake_s`` before frame ``k``.
+
+        At most 60 points per ship.
+        """
         t = self.timeline.time(k)
         k0 = self.timeline.index_at(t - self.wake_s)
         if k <= k0:
@@ -331,7 +335,7 @@ class SceneView:
         sensors = self.nodes.get("sensors")
         if sensors is not None:
             if self._show_sensors:
-                sensors.points = sensor_segments(self.fleet, frame).astype(np.float32)
+                sensors.points = sensor_segments(self.static, frame).astype(np.float32)
             sensors.visible = self._show_sensors
         for i, lab in enumerate(self.labels):
             lab.position = self._label_position(pos[i], i)
@@ -348,7 +352,7 @@ class SceneView:
 
     def _label_position(self, centre: np.ndarray, i: int) -> tuple[float, float, float]:
         """North of the whole hull (screen-up in the top-down view), whatever the heading."""
-        north = 0.5 * float(self.fleet.length[i]) + 5.0
+        north = 0.5 * float(self.static.length[i]) + 5.0
         return (float(centre[0]), float(centre[1]) + north, float(self._height[i]) + 1.0)
 
     def ship_position(self, k: int, i: int) -> np.ndarray:

@@ -17,25 +17,14 @@ import sys
 import threading
 import time
 import traceback
-from pathlib import Path
 from typing import Any
 
 import numpy as np
-import pandas as pd
 
-from shiplab.analysis.trajectory import Trajectory
-from shiplab.scenario.schema import Scenario
-from shiplab.viewer.live import LiveSim
-from shiplab.viewer.readout import land_geometry, readout_markdown, ship_readout
+from shiplab.replay.static import StaticInfo
+from shiplab.replay.timeline import Timeline
+from shiplab.viewer.readout import readout_markdown, ship_readout
 from shiplab.viewer.scene import SceneView, scene_extent
-from shiplab.viewer.timeline import (
-    Fleet,
-    Timeline,
-    fleet_from_params,
-    fleet_from_records,
-    timeline_from_records,
-    timeline_from_trajectory,
-)
 
 __all__ = ["SPEEDS", "ViewerHandle", "free_port", "resolve_source", "serve"]
 
@@ -64,52 +53,22 @@ def free_port(host: str = "127.0.0.1") -> int:
         return int(s.getsockname()[1])
 
 
-def resolve_source(
-    source: Any, scenario: Any = None, agents: Any = None
-) -> tuple[Fleet, Timeline, LiveSim | None, str]:
-    """What ``serve`` shows for ``source``: ``(fleet, timeline, live sim or None, title)``.
+def resolve_source(source: Any, scenario: Any = None, agents: Any = None) -> tuple[Timeline, str]:
+    """What ``serve`` shows for ``source``: ``(timeline, title)``.
 
     Args:
-        source: a :class:`~shiplab.scenario.Scenario` (live), a :class:`~shiplab.analysis.trajectory.Trajectory`
-            (replay), a records DataFrame (replay), or a path: ``.yaml``/``.yml`` scenario file
-            (live) or ``.parquet``/``.csv`` records file (replay).
+        source: a :class:`~shiplab.scenario.schema.Scenario` (live), a
+            :class:`~shiplab.analysis.trajectory.Trajectory` (replay), a records DataFrame
+            (replay), or a path: ``.yaml``/``.yml`` scenario file (live) or ``.parquet``/``.csv``
+            records file (replay).
         scenario: for a scenario file, the scenario's name (default the first); for records, the
             :class:`Scenario` (or scenario file) the run came from, for hull sizes, routes and land.
         agents: live mode: the caller's allowed agents ``{name: factory or agent}`` for the
             ships' ``agent:`` fields (as ``agents=`` of :func:`shiplab.simulate`).
     """
-    from shiplab.analysis.records import load_records
-    from shiplab.scenario.io import load_scenario
-
-    if isinstance(source, str | Path):
-        path = Path(source)
-        if path.suffix in (".yaml", ".yml"):
-            source = load_scenario(path, scenario)
-            scenario = None
-        elif path.suffix in (".parquet", ".csv"):
-            source = load_records(path)
-        else:
-            raise ValueError(f"{path}: the viewer reads .yaml scenarios or .parquet/.csv records")
-    if isinstance(source, Scenario):
-        live = LiveSim(source, agents=agents)
-        fleet = fleet_from_params(live.initial.params, [source])
-        return fleet, live.timeline, live, source.name
-    if isinstance(source, Trajectory):
-        fleet = fleet_from_params(source.params, source.scenarios)
-        return fleet, timeline_from_trajectory(source), None, source.params.scenario_names[0]
-    if isinstance(source, pd.DataFrame):
-        scs: list[Scenario] = []
-        if isinstance(scenario, str | Path):
-            from shiplab.scenario.io import load_scenarios
-
-            scs = list(load_scenarios(scenario).values())
-        elif isinstance(scenario, Scenario):
-            scs = [scenario]
-        title = str(source["scenario"].iloc[0]) if len(source) else "records"
-        return fleet_from_records(source, scs), timeline_from_records(source), None, title
-    raise TypeError(
-        "serve() shows a Scenario, a Trajectory, a records DataFrame or a .yaml/.parquet/.csv path"
-    )
+    timeline = Timeline.from_source(source, scenario=scenario, agents=agents)
+    names = timeline.static.scenario_names
+    return timeline, names[0] if names else "records"
 
 
 class ViewerHandle:
@@ -119,20 +78,18 @@ class ViewerHandle:
         server: the ``viser.ViserServer``.
         scene: the :class:`~shiplab.viewer.scene.SceneView` (its ``nodes`` by kind).
         gui: the GUI handles by name (``play``, ``pause``, ``step``, ``reset``, ``time``,
-            ``speed``, ``jump_to``, ``jump``, ``ship``, ``follow``, ``sensors`` (draw the sensor shapes; disabled
-            when no ship has a lidar or camera), ``info``, ``rudder``, ``engine``, ``give_orders``,
-            ``autopilot``).
-        fleet: the static fleet shown.
-        timeline: the frames (growing in live mode).
-        live: the :class:`~shiplab.viewer.live.LiveSim` in live mode, else None.
+            ``speed``, ``jump_to``, ``jump``, ``ship``, ``follow``, ``sensors`` (draw the sensor
+            shapes; disabled when no ship has a lidar or camera), ``info``, ``rudder``, ``engine``,
+            ``give_orders``, ``autopilot``).
+        static: the ships' static info (:class:`~shiplab.replay.static.StaticInfo`).
+        timeline: the frames (:class:`~shiplab.replay.timeline.Timeline`; growing in live mode).
+        live: the timeline when it runs live (a Scenario was served), else None.
         host: the interface served on.
     """
 
     def __init__(
         self,
-        fleet: Fleet,
         timeline: Timeline,
-        live: LiveSim | None,
         *,
         title: str = "shiplab",
         host: str = "127.0.0.1",
@@ -142,9 +99,9 @@ class ViewerHandle:
     ):
         import viser
 
-        self.fleet = fleet
+        self.static: StaticInfo = timeline.static
         self.timeline = timeline
-        self.live = live
+        self.live = timeline if timeline.live else None
         self.host = host
         self._lock = threading.RLock()
         self._local = threading.local()
@@ -164,12 +121,12 @@ class ViewerHandle:
             )
         try:
             extent = None
-            if live is not None:  # leave room for where the ships may go
-                x0, x1, y0, y1 = scene_extent(fleet, timeline)
+            if self.live is not None:  # leave room for where the ships may go
+                x0, x1, y0, y1 = scene_extent(self.static, timeline)
                 px, py = 0.5 * (x1 - x0), 0.5 * (y1 - y0)
                 extent = (x0 - px, x1 + px, y0 - py, y1 + py)
-            self.scene = SceneView(self.server, fleet, timeline, extent=extent, wake_s=wake_s)
-            self._land = land_geometry(fleet)
+            self.scene = SceneView(self.server, self.static, timeline, extent=extent, wake_s=wake_s)
+            self._land = self.static.land_geometry
             self.gui: dict[str, Any] = {}
             self._build_gui(speed)
             self._show(0)
@@ -213,8 +170,10 @@ class ViewerHandle:
         return self._selected
 
     def seek(self, t: float) -> None:
-        """Show the last frame at or before time ``t`` [s]; in live mode, simulate up to ``t``
-        first when it lies ahead of the newest state."""
+        """Show the last frame at or before time ``t`` [s].
+
+        In live mode, simulate up to ``t`` first when it lies ahead of the newest state.
+        """
         with self._lock:
             if self.live is not None and t > self.timeline.t_last:
                 self.live.run_until(t)
@@ -241,7 +200,7 @@ class ViewerHandle:
             self.pause()
             k = self.scene.index
             if k + 1 >= len(self.timeline) and self.live is not None:
-                self.live.step()
+                self.live.step_once()
             k = min(k + 1, len(self.timeline) - 1)
             self._t_play = self.timeline.time(k)
             self._show(k)
@@ -251,7 +210,7 @@ class ViewerHandle:
         with self._lock:
             self.pause()
             if self.live is not None:
-                self.live.reset()
+                self.live.branch(0)
             self._t_play = self.timeline.t_first
             self._show(0)
 
@@ -264,7 +223,7 @@ class ViewerHandle:
     def select(self, ship: int | str) -> None:
         """Select a ship (index, id or label) for the readout, following and manual orders."""
         i = self._ship_index(ship)
-        self.gui["ship"].value = self.fleet.labels[i]
+        self.gui["ship"].value = self.static.labels[i]
 
     def order(
         self,
@@ -290,7 +249,10 @@ class ViewerHandle:
                 self.live.branch(k)
                 self._sync_slider_range()
             self.live.order(
-                self._ship_index(ship), rudder_deg=rudder_deg, engine=engine, autopilot=autopilot
+                self._ship_index(ship),
+                rudder=None if rudder_deg is None else math.radians(rudder_deg),
+                engine=engine,
+                autopilot=autopilot,
             )
 
     def info(self, ship: int | str | None = None) -> dict[str, Any]:
@@ -298,7 +260,7 @@ class ViewerHandle:
         i = self._selected if ship is None else self._ship_index(ship)
         k = self.scene.index
         return ship_readout(
-            self.fleet, self.timeline.frame(k), self.timeline.time(k), i, self._land
+            self.static, self.timeline.frame(k), self.timeline.time(k), i, self._land
         )
 
     def stop(self) -> None:
@@ -314,8 +276,10 @@ class ViewerHandle:
             self.server.stop()
 
     def show(self, height: int = 500) -> Any:
-        """An ``IPython.display.IFrame`` of the live viewer, for a notebook cell (the browser must
-        reach ``url``: a local Jupyter)."""
+        """An ``IPython.display.IFrame`` of the live viewer, for a notebook cell.
+
+        The browser must reach ``url``: a local Jupyter.
+        """
         from IPython.display import IFrame
 
         return IFrame(self.url, width="100%", height=height)
@@ -335,29 +299,29 @@ class ViewerHandle:
 
     def __repr__(self) -> str:
         mode = "live" if self.live is not None else "replay"
-        return f"ViewerHandle({self.url}, {mode}, t={self.t:g} s, n_ships={self.fleet.n_ships})"
+        return f"ViewerHandle({self.url}, {mode}, t={self.t:g} s, n_ships={self.static.n_ships})"
 
     # --- internals -------------------------------------------------------------------------
     def _ship_index(self, ship: int | str) -> int:
         if isinstance(ship, int | np.integer):
-            if not 0 <= int(ship) < self.fleet.n_ships:
+            if not 0 <= int(ship) < self.static.n_ships:
                 raise IndexError(f"no ship {ship}")
             return int(ship)
-        for names in (self.fleet.labels, self.fleet.ids):
+        for names in (self.static.labels, self.static.ids):
             if ship in names:
                 return names.index(ship)
         raise KeyError(f"no ship {ship!r}")
 
     def _at_end(self) -> bool:
         last = self.scene.index >= len(self.timeline) - 1
-        return last and (self.live is None or self.live.finished)
+        return last and (self.live is None or self.live.done)
 
     def _build_gui(self, speed: str) -> None:
         import viser
 
         gui = self.server.gui
         g = self.gui
-        fl = self.fleet
+        st = self.static
         tl = self.timeline
         dt = self._dt()
         live = self.live is not None
@@ -377,17 +341,17 @@ class ViewerHandle:
             g["jump_to"] = gui.add_number("Jump to [s]", tl.t_first, min=0.0, step=dt)
             g["jump"] = gui.add_button("Jump")
         with gui.add_folder("Ship"):
-            g["ship"] = gui.add_dropdown("Ship", list(fl.labels), initial_value=fl.labels[0])
+            g["ship"] = gui.add_dropdown("Ship", list(st.labels), initial_value=st.labels[0])
             g["follow"] = gui.add_checkbox("Follow", False)
             g["sensors"] = gui.add_checkbox(
                 "Sensors",
                 True,
-                disabled=not fl.has_sensor_shapes,
+                disabled=not st.has_sensor_shapes,
                 hint="lidar circles, camera cones",
             )
             g["info"] = gui.add_markdown("")
         with gui.add_folder("Orders", expand_by_default=live):
-            rmax = float(fl.rudder_max_deg[0])
+            rmax = math.degrees(st.rudder_max[0])
             g["rudder"] = gui.add_slider(
                 "Rudder [deg]", min=-rmax, max=rmax, step=1.0, initial_value=0.0, disabled=not live
             )
@@ -411,7 +375,7 @@ class ViewerHandle:
         @g["ship"].on_update
         def _(_: Any) -> None:
             self._selected = self._ship_index(str(g["ship"].value))
-            r = float(self.fleet.rudder_max_deg[self._selected])
+            r = math.degrees(self.static.rudder_max[self._selected])
             g["rudder"].min, g["rudder"].max = -r, r
             self._show(self.scene.index)
 
@@ -438,9 +402,7 @@ class ViewerHandle:
         g["autopilot"].on_click(autopilot)
 
     def _dt(self) -> float:
-        if len(self.timeline) > 1:
-            return float(self.timeline.time(1) - self.timeline.time(0))
-        return float(self.live.initial.params.dt) if self.live is not None else 1.0
+        return self.static.dt
 
     def _sync_slider_range(self) -> None:
         s = self.gui["time"]
@@ -480,7 +442,7 @@ class ViewerHandle:
             if math.isinf(speed):
                 if self.live is not None:
                     budget = time.perf_counter() + 0.5 / FPS
-                    while time.perf_counter() < budget and self.live.step():
+                    while time.perf_counter() < budget and self.live.step_once():
                         pass
                     self._t_play = tl.t_last
                 else:
@@ -492,7 +454,7 @@ class ViewerHandle:
                     while (
                         tl.t_last < self._t_play
                         and time.perf_counter() < budget
-                        and self.live.step()
+                        and self.live.step_once()
                     ):
                         pass
             self._t_play = min(self._t_play, tl.t_last)
@@ -536,8 +498,9 @@ def serve(
 
     Args:
         source: a Scenario (live: simulated with its ships' agents, autopilots and scheduled
-            orders, as :func:`shiplab.simulate` does, while the viewer plays), a Trajectory or a records DataFrame (replay), or a path to a ``.yaml`` scenario
-            file (live) or a ``.parquet``/``.csv`` records file (replay).
+            orders, as :func:`shiplab.simulate` does, while the viewer plays), a Trajectory or a
+            records DataFrame (replay), or a path to a ``.yaml`` scenario file (live) or a
+            ``.parquet``/``.csv`` records file (replay).
         host: interface to serve on (127.0.0.1: this machine only).
         port: TCP port; None picks a free one.
         scenario: a scenario name in a file (live), or the Scenario / file a records table came
@@ -562,7 +525,5 @@ def serve(
     """
     if speed not in SPEEDS:
         raise ValueError(f"speed must be one of {list(SPEEDS)}, got {speed!r}")
-    fleet, timeline, live, title = resolve_source(source, scenario, agents)
-    return ViewerHandle(
-        fleet, timeline, live, title=title, host=host, port=port, speed=speed, wake_s=wake_s
-    )
+    timeline, title = resolve_source(source, scenario, agents)
+    return ViewerHandle(timeline, title=title, host=host, port=port, speed=speed, wake_s=wake_s)

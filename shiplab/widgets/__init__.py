@@ -1,8 +1,8 @@
 """Notebook widgets (ipywidgets 8): the :class:`Player` that plays, scrubs and branches runs.
 
 Not imported by ``import shiplab``; ``import shiplab.widgets`` needs the ``notebook`` extra.
-The pure parts (the :mod:`~shiplab.widgets.timeline`, the :mod:`~shiplab.widgets.panel` values and
-the :mod:`~shiplab.widgets.view` renderer) do not import ipywidgets.
+The pure parts (the :mod:`~shiplab.widgets.panel` values and the :mod:`~shiplab.widgets.view`
+renderer) do not import ipywidgets; the frames they draw are a :mod:`shiplab.replay` timeline.
 """
 
 from __future__ import annotations

@@ -14,12 +14,13 @@ import numpy as np
 import shapely
 
 from shiplab.analysis.records import STATUS_NAMES
+from shiplab.core.angles import heading_deg
 from shiplab.core.hull import hull_corners
-from shiplab.core.layout import F
+from shiplab.core.layout import F, K
 from shiplab.core.units import KNOT
-from shiplab.widgets.timeline import StaticInfo, describe_orders
+from shiplab.replay.static import StaticInfo
 
-__all__ = ["ShipInfo", "info_html", "land_geometry", "ship_info"]
+__all__ = ["ShipInfo", "describe_orders", "info_html", "ship_info"]
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -58,11 +59,23 @@ class ShipInfo:
     action: str
 
 
-def land_geometry(static: StaticInfo) -> Any:
-    """All land polygons as one shapely geometry (None when there is no land)."""
-    if not static.land:
-        return None
-    return shapely.union_all([shapely.Polygon(p) for p in static.land if len(p) >= 3])
+def describe_orders(packed: np.ndarray | None, i: int) -> str:
+    """Human-readable orders of ship ``i`` from a packed ``(K.COUNT, n_ships)`` array."""
+    if packed is None:
+        return "none"
+    parts = []
+    col = packed[:, i]
+    if not math.isnan(col[K.RUDDER]):
+        parts.append(f"rudder {_signed(math.degrees(col[K.RUDDER]))} deg")
+    if not math.isnan(col[K.N]):
+        parts.append(f"{col[K.N] * 60.0:.0f} rpm")
+    if not math.isnan(col[K.HEADING]):
+        parts.append(f"heading {heading_deg(col[K.HEADING]):.1f} deg")
+    if not math.isnan(col[K.SPEED]):
+        parts.append(f"speed {col[K.SPEED] / KNOT:.1f} kn")
+    if not math.isnan(col[K.AUTOPILOT]):
+        parts.append("autopilot " + ("on" if col[K.AUTOPILOT] else "off"))
+    return ", ".join(parts) or "none"
 
 
 def _standing_orders(frame: np.ndarray, i: int) -> str:
@@ -72,7 +85,7 @@ def _standing_orders(frame: np.ndarray, i: int) -> str:
         f"{col[F.N_ORDER] * 60:.0f} rpm",
     ]
     if not math.isnan(col[F.HEADING_ORDER]):
-        parts.append(f"heading {math.degrees(col[F.HEADING_ORDER]) % 360:.1f} deg")
+        parts.append(f"heading {heading_deg(col[F.HEADING_ORDER]):.1f} deg")
     if not math.isnan(col[F.SPEED_ORDER]):
         parts.append(f"speed {col[F.SPEED_ORDER] / KNOT:.1f} kn")
     parts.append("autopilot " + ("on" if col[F.AUTOPILOT] else "off"))
@@ -90,8 +103,8 @@ def ship_info(
 ) -> ShipInfo:
     """The values of ship ``i`` in ``frame`` (``(F.COUNT, n_ships)``) at time ``t`` [s].
 
-    ``land`` is :func:`land_geometry` of ``static`` (computed once by the caller); ``action`` the
-    packed orders given in this frame, if known.
+    ``land`` is ``static.land_geometry`` (or None: no distance to land); ``action`` the packed
+    orders given in this frame, if known.
     """
     x, y = float(frame[F.X, i]), float(frame[F.Y, i])
     same = np.nonzero((static.scenario == static.scenario[i]) & (np.arange(static.n_ships) != i))[0]
@@ -121,7 +134,7 @@ def ship_info(
         x=x,
         y=y,
         speed_kn=float(np.hypot(frame[F.U, i], frame[F.V, i]) / KNOT),
-        heading_deg=math.degrees(float(frame[F.PSI, i])) % 360.0,
+        heading_deg=float(heading_deg(frame[F.PSI, i])),
         rudder_deg=math.degrees(float(frame[F.DELTA, i])),
         rpm=float(frame[F.N, i]) * 60.0,
         status=STATUS_NAMES[int(frame[F.STATUS, i])],

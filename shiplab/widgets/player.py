@@ -27,12 +27,10 @@ from pathlib import Path
 from typing import Any
 
 import ipywidgets as widgets
-import pandas as pd
 
-from shiplab.analysis.trajectory import Trajectory
+from shiplab.replay.timeline import Agent, Source, Timeline
 from shiplab.scenario.schema import Scenario
-from shiplab.widgets.panel import info_html, land_geometry, ship_info
-from shiplab.widgets.timeline import Agent, Timeline
+from shiplab.widgets.panel import info_html, ship_info
 from shiplab.widgets.view import MapView
 
 __all__ = ["SPEEDS", "Player"]
@@ -59,19 +57,20 @@ class Player:
     Args:
         source: a :class:`~shiplab.Scenario` (live: stepped with its ships' agents, autopilots
             and scheduled orders exactly as :func:`shiplab.simulate` steps it, the states
-            recorded as they come), a :class:`~shiplab.Trajectory` (replay; can branch) or a
-            records file / DataFrame (replay of the recorded columns only; see
-            :mod:`shiplab.widgets.timeline` for what that cannot do).
-        scenario: for a records source: the scenario that made it (hull sizes, routes, land).
+            recorded as they come; also a ``.yaml`` scenario file), a :class:`~shiplab.Trajectory`
+            (replay; can branch) or a records file / DataFrame (replay of the recorded columns
+            only; see :mod:`shiplab.replay.timeline` for what that cannot do).
+        scenario: for a records source: the scenario (or scenarios, or scenario file) that made
+            it (hull sizes, routes, land); for a scenario file: the scenario's name.
         agent: a policy of live steps over all ships, or a ship agent (a name or an agent
-            object) that replaces every ship's agent (see :data:`shiplab.widgets.timeline.Agent`).
+            object) that replaces every ship's agent (see :data:`shiplab.replay.timeline.Agent`).
         agents: the caller's allowed agents ``{name: factory or agent}`` for the ships'
             ``agent:`` fields (as ``agents=`` of :func:`shiplab.simulate`).
         width_px, height_px: map size [px].
         speed: initial speed, times real time (``math.inf``: as fast as possible).
 
     Attributes:
-        timeline: the frames (:class:`~shiplab.widgets.timeline.Timeline`).
+        timeline: the frames (:class:`~shiplab.replay.timeline.Timeline`).
         view: the map renderer (:class:`~shiplab.widgets.view.MapView`).
         widget: the root ipywidgets box (what the notebook displays).
         selected: index of the selected ship.
@@ -90,9 +89,9 @@ class Player:
 
     def __init__(
         self,
-        source: Scenario | Trajectory | str | Path | pd.DataFrame,
+        source: Source,
         *,
-        scenario: Scenario | None = None,
+        scenario: Scenario | str | Path | None = None,
         agent: Agent = None,
         agents: Mapping[str, Any] | None = None,
         width_px: int = 640,
@@ -100,14 +99,24 @@ class Player:
         speed: float = 10.0,
     ) -> None:
         self.timeline = Timeline.from_source(source, scenario=scenario, agent=agent, agents=agents)
-        st = self.timeline.static
-        self.view = MapView(st, width_px, height_px)
+        self.view = MapView(self.timeline.static, width_px, height_px)
         self.view.fit(self.timeline.frames)
         self.selected = 0
-        self._land = land_geometry(st)
+        self._land = self.timeline.static.land_geometry
         self._step_rate = 1000.0  # live steps per second, measured
         self.log = widgets.Output()
-        # --- time controls
+        self._build_time_controls(width_px)
+        self._build_step_controls()
+        view_buttons = self._build_view_controls()
+        panel = self._build_panel()
+        self._wire()
+        self.widget = self._layout(view_buttons, panel)
+        self.set_speed(speed)
+        self.redraw()
+
+    # --- building ------------------------------------------------------------------------------
+    def _build_time_controls(self, width_px: int) -> None:
+        """The map image, the step slider, the Play widget linked to it and the clock."""
         self.image = widgets.Image(format="png", layout=widgets.Layout(width=f"{width_px}px"))
         self.image.add_class("shiplab-map")
         top = self._top_index()
@@ -119,12 +128,16 @@ class Player:
             continuous_update=True,
             layout=widgets.Layout(width=f"{max(width_px - 120, 200)}px"),
         )
+        self.slider.add_class("shiplab-time")
         self.play_widget = widgets.Play(
             value=0, min=0, max=top, step=1, interval=100, show_repeat=False
         )
         self._link = widgets.link((self.play_widget, "value"), (self.slider, "value"))
         self.clock = widgets.Label()
         self.clock.add_class("shiplab-clock")
+
+    def _build_step_controls(self) -> None:
+        """The jump box, the speed controls, step back/forward, reset, branch and the mode."""
         self.jump = widgets.FloatText(
             description="jump t [s]", continuous_update=False, layout=widgets.Layout(width="170px")
         )
@@ -138,26 +151,30 @@ class Player:
         self.reset_button = b("reset", "back to the start", lambda: self.reset())
         self.branch_button = b("branch", "continue live from this step", lambda: self.branch())
         self.mode = widgets.Label()
-        # --- view controls
+
+    def _build_view_controls(self) -> list[widgets.Widget]:
+        """The sensors and follow boxes; returns the zoom, pan and fit buttons."""
         self.sensors_box = widgets.Checkbox(
             value=True, description="sensors", indent=False, layout=widgets.Layout(width="80px")
         )
         self.follow_box = widgets.Checkbox(
             value=False, description="follow", indent=False, layout=widgets.Layout(width="80px")
         )
-        view_buttons = [
-            b("+", "zoom in", lambda: self._view(lambda: self.view.zoom(1.5)), "36px"),
-            b("−", "zoom out", lambda: self._view(lambda: self.view.zoom(1 / 1.5)), "36px"),
-            b("↑", "pan north", lambda: self._view(lambda: self.view.pan(0.2, 0.0)), "36px"),
-            b("↓", "pan south", lambda: self._view(lambda: self.view.pan(-0.2, 0.0)), "36px"),
-            b("←", "pan west", lambda: self._view(lambda: self.view.pan(0.0, -0.2)), "36px"),
-            b("→", "pan east", lambda: self._view(lambda: self.view.pan(0.0, 0.2)), "36px"),
-            b("fit", "show everything", lambda: self._view(self._fit), "46px"),
+        b, v = self._button, self._view
+        return [
+            b("+", "zoom in", lambda: v(lambda: self.view.zoom(1.5)), "36px"),
+            b("−", "zoom out", lambda: v(lambda: self.view.zoom(1 / 1.5)), "36px"),
+            b("↑", "pan north", lambda: v(lambda: self.view.pan(0.2, 0.0)), "36px"),
+            b("↓", "pan south", lambda: v(lambda: self.view.pan(-0.2, 0.0)), "36px"),
+            b("←", "pan west", lambda: v(lambda: self.view.pan(0.0, -0.2)), "36px"),
+            b("→", "pan east", lambda: v(lambda: self.view.pan(0.0, 0.2)), "36px"),
+            b("fit", "show everything", lambda: v(self._fit), "46px"),
         ]
-        # --- panel
-        ids = list(st.ids)
-        options = [(sid, i) for i, sid in enumerate(ids)]
-        if len(ids) <= 12:
+
+    def _build_panel(self) -> widgets.VBox:
+        """The ship buttons (a dropdown past 12 ships), the info table and the order buttons."""
+        options = [(sid, i) for i, sid in enumerate(self.timeline.static.ids)]
+        if len(options) <= 12:
             self.ship_select: widgets.ValueWidget = widgets.ToggleButtons(
                 options=options, value=0, style={"button_width": "70px"}
             )
@@ -166,6 +183,7 @@ class Player:
         self.ship_select.add_class("shiplab-ships")
         self.info = widgets.HTML()
         self.info.add_class("shiplab-info")
+        b = self._button
         rudder = [
             b(label, f"rudder {deg:+d} deg", self._rudder_order(deg), "52px")
             for label, deg in (("P35", -35), ("P10", -10), ("mid", 0), ("S10", 10), ("S35", 35))
@@ -186,19 +204,23 @@ class Player:
             layout=widgets.Layout(width="360px"),
         )
         panel.add_class("shiplab-panel")
-        # --- wiring
-        self.slider.add_class("shiplab-time")
-        self.slider.observe(self._guard(self._on_index), names="value")
-        self.speed_widget.observe(self._guard(lambda c: self._apply_speed()), names="value")
+        return panel
+
+    def _wire(self) -> None:
+        """Observe the slider, the speed controls, the jump box, the ship choice and the boxes."""
+        g = self._guard
+        self.slider.observe(g(self._on_index), names="value")
+        self.speed_widget.observe(g(lambda c: self._apply_speed()), names="value")
         self.toggle_10_100.observe(
-            self._guard(lambda c: self.set_speed(100.0 if c["new"] else 10.0)), names="value"
+            g(lambda c: self.set_speed(100.0 if c["new"] else 10.0)), names="value"
         )
-        self.jump.observe(self._guard(lambda c: self.seek(float(c["new"]))), names="value")
-        self.ship_select.observe(self._guard(lambda c: self.select(int(c["new"]))), names="value")
-        self.follow_box.observe(self._guard(lambda c: self.redraw()), names="value")
-        self.sensors_box.observe(
-            self._guard(lambda c: self._show_sensors(bool(c["new"]))), names="value"
-        )
+        self.jump.observe(g(lambda c: self.seek(float(c["new"]))), names="value")
+        self.ship_select.observe(g(lambda c: self.select(int(c["new"]))), names="value")
+        self.follow_box.observe(g(lambda c: self.redraw()), names="value")
+        self.sensors_box.observe(g(lambda c: self._show_sensors(bool(c["new"]))), names="value")
+
+    def _layout(self, view_buttons: list[widgets.Widget], panel: widgets.VBox) -> widgets.VBox:
+        """The root box: map and controls beside the panel, the error log below."""
         controls = widgets.VBox(
             [
                 widgets.HBox([self.play_widget, self.slider, self.clock]),
@@ -216,12 +238,9 @@ class Player:
                 widgets.HBox([*view_buttons, self.follow_box, self.sensors_box]),
             ]
         )
-        self.widget = widgets.VBox(
-            [widgets.HBox([widgets.VBox([self.image, controls]), panel]), self.log]
-        )
-        self.widget.add_class("shiplab-player")
-        self.set_speed(speed)
-        self.redraw()
+        root = widgets.VBox([widgets.HBox([widgets.VBox([self.image, controls]), panel]), self.log])
+        root.add_class("shiplab-player")
+        return root
 
     # --- helpers -------------------------------------------------------------------------------
     def _button(
@@ -316,7 +335,8 @@ class Player:
         i = self.selected
         if self.follow_box.value:
             self.view.follow(float(frame[0, i]), float(frame[1, i]))
-        self.image.value = self.view.render(frame, tl.history(k, self.view.wake_steps), t, i)
+        history = tl.window(k - self.view.wake_steps, k + 1)
+        self.image.value = self.view.render(frame, history, t, i)
         self.clock.value = f"t = {t:.1f} s"
         info = ship_info(tl.static, frame, t, i, land=self._land, action=tl.action(k))
         self.info.value = info_html(info)
@@ -334,7 +354,7 @@ class Player:
         tl = self.timeline
         if tl.live and t > tl.times[-1]:
             tl.extend_to(tl.n_frames - 1 + math.ceil((t - tl.times[-1]) / tl.static.dt - 1e-9))
-        k = tl.index_at_time(t)
+        k = tl.index_at(t)
         if k == self.index:
             self.redraw()
         return self.seek_step(k)
@@ -355,7 +375,7 @@ class Player:
         return bool(self.play_widget.playing)
 
     def tick(self) -> int:
-        """What one Play tick does: advance by :attr:`steps_per_tick` (for use without a browser)."""
+        """Do what one Play tick does (advance by :attr:`steps_per_tick`), without a browser."""
         pw = self.play_widget
         new = min(int(pw.value) + int(pw.step), int(pw.max))
         pw.value = new
@@ -416,15 +436,17 @@ class Player:
         self.redraw()
 
     def branch(self, agent: Agent = None) -> None:
-        """Continue live from the step shown.  The steps after it are dropped; the state of that
-        step is re-stepped deterministically with the scenario's scheduled orders and agents.
+        """Continue live from the step shown.
+
+        The steps after it are dropped; the state of that step is re-stepped deterministically
+        with the scenario's scheduled orders and agents.
 
         Args:
             agent: None keeps the agents (the ships' ``agent:`` fields, or what an earlier branch
                 set) and policy; a ship agent (a registered name such as ``"colreg"``, or an agent
                 object with ``predict``) replaces the agent of the **selected ship only**; a plain
                 function of the state replaces the policy over all ships (see
-                :data:`shiplab.widgets.timeline.Agent`).
+                :data:`shiplab.replay.timeline.Agent`).
         """
         k = self.index
         self.pause()
@@ -441,15 +463,22 @@ class Player:
         engine: float | None = None,
         ship: int | str | None = None,
     ) -> None:
-        """Give the selected ship (or ``ship``) a rudder order [deg] and/or an engine telegraph
-        order in [-1, 1] at the next step, as :class:`shiplab.Controls` do.  In a replay, or back
-        in a live run's history, this branches first."""
+        """Give the selected ship (or ``ship``) a rudder and/or engine order at the next step.
+
+        The orders are as :class:`shiplab.Controls` takes them.  In a replay, or back in a live
+        run's history, this branches first.
+
+        Args:
+            rudder_deg: rudder order [deg], positive to starboard; None: unchanged.
+            engine: engine telegraph order in [-1, 1]; None: unchanged.
+            ship: the ship (index or id) to select first; None: the selected ship.
+        """
         if ship is not None:
             self.select(ship)
         tl = self.timeline
         if not tl.live or self.index < tl.n_frames - 1:
             self.branch()
-        tl.set_manual(
+        tl.order(
             self.selected,
             rudder=None if rudder_deg is None else math.radians(rudder_deg),
             engine=engine,

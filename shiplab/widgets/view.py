@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import io
 import math
+from typing import Any
 
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
@@ -23,7 +24,7 @@ from PIL import Image
 from shiplab.core.hull import hull_corners
 from shiplab.core.layout import F
 from shiplab.core.palette import LAND_COLOUR, SHIP_COLOUR, WATER_COLOUR
-from shiplab.widgets.timeline import StaticInfo
+from shiplab.replay.static import StaticInfo
 
 __all__ = ["MapView", "to_screen"]
 
@@ -41,6 +42,11 @@ def to_screen(points: np.ndarray) -> np.ndarray:
     return points[..., ::-1]
 
 
+def _outline(polygon: Any) -> np.ndarray:
+    """``(m, 2)`` exterior ring of a shapely polygon (x north, y east) [m]; holes not drawn."""
+    return np.asarray(polygon.exterior.coords)[:, :2]
+
+
 def _nice_length(span: float) -> float:
     """A round length [m] of about a fifth of ``span`` (1, 2 or 5 times a power of ten)."""
     target = max(span / 5.0, 1e-9)
@@ -52,7 +58,7 @@ class MapView:
     """Draws frames of a timeline into PNG bytes.
 
     Args:
-        static: the ships' sizes, routes and land.
+        static: the ships' sizes, routes, land and sensor shapes.
         width_px, height_px: image size [px].
         wake_s: how far back the dotted wakes reach [s].
         wake_every_s: time between wake dots [s].
@@ -92,7 +98,7 @@ class MapView:
         if static.land:
             ax.add_collection(
                 PolyCollection(
-                    [to_screen(p) for p in static.land],
+                    [to_screen(_outline(p)) for p in static.land],
                     facecolors=LAND_COLOUR,
                     edgecolors="#7a6a40",
                     linewidths=0.8,
@@ -163,12 +169,14 @@ class MapView:
 
     # --- the view ----------------------------------------------------------------------------
     def fit(self, frames: np.ndarray) -> None:
-        """Centre and scale the view on the tracks of ``frames`` ``(m, F.COUNT, n)``, routes and
-        land."""
+        """Centre and scale the view on the tracks of ``frames``, the routes and the land.
+
+        ``frames`` is ``(m, F.COUNT, n)``.
+        """
         pts = [np.stack([frames[:, F.X].ravel(), frames[:, F.Y].ravel()], axis=-1)]
         for i in range(self.static.n_ships):
             pts.append(self.static.route[i, : int(self.static.n_route[i])])
-        pts.extend(self.static.land)
+        pts.extend(_outline(p) for p in self.static.land)
         allp = np.concatenate([p.reshape(-1, 2) for p in pts])
         allp = allp[np.all(np.isfinite(allp), axis=1)]
         lo, hi = allp.min(axis=0), allp.max(axis=0)
@@ -225,8 +233,11 @@ class MapView:
     def draw(
         self, frame: np.ndarray, history: np.ndarray, t: float, selected: int | None = None
     ) -> None:
-        """Draw ``frame`` ``(F.COUNT, n)`` with wakes from ``history`` ``(m, F.COUNT, n)`` (oldest
-        first) at time ``t`` [s], ``selected`` ship highlighted, into the canvas."""
+        """Draw ``frame`` ``(F.COUNT, n)`` at time ``t`` [s] into the canvas.
+
+        Wakes come from ``history`` ``(m, F.COUNT, n)`` (oldest first); the ``selected`` ship is
+        highlighted.
+        """
         st = self.static
         key = (float(self.center[0]), float(self.center[1]), float(self.span))
         if self._background is None or key != self._view_key:
@@ -264,24 +275,22 @@ class MapView:
         self.ax.draw_artist(self._clock)
 
     def sensor_shapes(self, frame: np.ndarray) -> list[np.ndarray]:
-        """Outlines ``(m, 2)`` (x north, y east) [m] of the lidar circles and camera cones of
-        the ships in ``frame``, around each ship's reference point."""
+        """Outlines ``(m, 2)`` (x north, y east) [m] of the ships' lidar circles and camera cones.
+
+        The ships are those in ``frame``; each shape is around its ship's reference point.
+        """
         st = self.static
         out: list[np.ndarray] = []
-        if st.lidar_range is not None:
-            for i in np.nonzero(np.isfinite(st.lidar_range))[0]:
-                a = 2.0 * np.pi * _ARC
-                r = st.lidar_range[i]
-                out.append(
-                    np.stack([frame[F.X, i] + r * np.cos(a), frame[F.Y, i] + r * np.sin(a)], -1)
-                )
-        if st.camera is not None:
-            for i in np.nonzero(np.isfinite(st.camera[:, 0]))[0]:
-                half, r = st.camera[i]
-                a = frame[F.PSI, i] + half * (2.0 * _ARC - 1.0)  # clockwise from north
-                x0, y0 = frame[F.X, i], frame[F.Y, i]
-                arc = np.stack([x0 + r * np.cos(a), y0 + r * np.sin(a)], -1)
-                out.append(np.concatenate([[[x0, y0]], arc]))
+        a = 2.0 * np.pi * _ARC
+        for i in np.nonzero(np.isfinite(st.lidar_range))[0]:
+            r = st.lidar_range[i]
+            out.append(np.stack([frame[F.X, i] + r * np.cos(a), frame[F.Y, i] + r * np.sin(a)], -1))
+        for i in np.nonzero(np.isfinite(st.camera[:, 0]))[0]:
+            half, r = st.camera[i]
+            b = frame[F.PSI, i] + half * (2.0 * _ARC - 1.0)  # clockwise from north
+            x0, y0 = frame[F.X, i], frame[F.Y, i]
+            arc = np.stack([x0 + r * np.cos(b), y0 + r * np.sin(b)], -1)
+            out.append(np.concatenate([[[x0, y0]], arc]))
         return out
 
     def rgba(self) -> np.ndarray:

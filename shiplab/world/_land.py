@@ -20,50 +20,63 @@ displacement of the new hull, so only ships that near land pay for it.  A ship w
 touches land (or whose new hull does) is put back along its path to the first touching pose
 (bisection) and stops there: at the collision distance from land, not inside it.
 
-numba's cache keys on this file only; the kernels here import nothing that is compiled elsewhere.
+numba's cache keys on this file only: the kernels here call compiled code of ``shiplab.core.angles``
+and ``shiplab.physics.contact`` (``freeze_ship``); after editing those, delete ``__pycache__``.
 """
 
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit, prange
 
-from shiplab.core.layout import (
-    AUTOPILOT,
-    BOW,
-    COLLIDED,
-    HEADING_ORDER,
-    LENGTH,
-    N_ORDER,
-    PSI,
-    SAILING,
-    SPEED_ORDER,
-    STATUS,
-    WIDTH,
-    N,
-    R,
-    U,
-    V,
-    X,
-    Y,
-)
+from shiplab.core.angles import wrap_2pi, wrap_pi
+from shiplab.core.layout import C, F, ShipStatus
+from shiplab.physics.contact import freeze_ship
+
+
+class Land(NamedTuple):
+    """The land as the kernels take it (built once by the world: ``World.kernel_land``).
+
+    Attributes:
+        origin_x, origin_y: corner of the grid (its lowest x north and y east) [m].
+        cell: side of a grid cell [m].
+        cell_start: ``(nx * ny + 1,)`` int64 CSR offsets into ``cell_seg``, cell ``ix * ny + iy``.
+        cell_seg: int64 segment indices, cell by cell (those within ``cell sqrt(2) / 2`` of the
+            cell's centre).
+        segs: ``(n_seg, 4)`` boundary segments ``[x0, y0, x1, y1]`` [m].
+        lower_bound: ``(nx, ny)`` lower bound [m] of the distance from any point of a cell to
+            the boundary.
+        inside: ``(nx, ny)`` bool, whether a cell's reference point (``REF_X``, ``REF_Y``) is on
+            land.
+        box, child, span, perm: the bounding-volume hierarchy over ``segs`` (:func:`build_bvh`).
+    """
+
+    origin_x: float
+    origin_y: float
+    cell: float
+    cell_start: np.ndarray
+    cell_seg: np.ndarray
+    segs: np.ndarray
+    lower_bound: np.ndarray
+    inside: np.ndarray
+    box: np.ndarray
+    child: np.ndarray
+    span: np.ndarray
+    perm: np.ndarray
+
 
 # Reference point of each cell, as fractions of its side: off the lattice of pixel maps and round
 # coordinates, so that the segment from it to a query point meets no boundary vertex by accident.
-# The land as the kernels take it, one tuple: (gx, gy, h, cell_start, cell_seg, segs, lb,
-# inside, box, child, span, perm): the grid's origin and cell side [m], its CSR segment lists, the
-# boundary segments, the per-cell lower bound and on-land flag, and the hierarchy (build_bvh).
-Land = tuple[Any, ...]
-
 REF_X = 0.5 + 0.0123456789
 REF_Y = 0.5 - 0.0098765432
 
 __all__ = [
     "REF_X",
     "REF_Y",
+    "Land",
     "build_bvh",
     "hull_land_distance",
     "hull_land_distance_parallel",
@@ -178,7 +191,8 @@ def _crosses(
 def _on_land(px: float, py: float, land: Land) -> bool:
     """Whether point p is on land: the side of the cell's reference point, flipped at each
     boundary crossing between it and p (all such crossings are registered in the cell)."""
-    gx, gy, h, cell_start, cell_seg, segs, _, inside = land[:8]
+    gx, gy, h = land.origin_x, land.origin_y, land.cell
+    cell_start, cell_seg, segs, inside = land.cell_start, land.cell_seg, land.segs, land.inside
     nx, ny = inside.shape
     ix = math.floor((px - gx) / h)
     iy = math.floor((py - gy) / h)
@@ -461,7 +475,8 @@ def _hull_to_land(
 
     The grid's lower bound rejects far hulls in one lookup; the hierarchy finds the exact
     nearest segment of the others."""
-    gx, gy, h, _, _, segs, lb, _, box, child, span, perm = land
+    gx, gy, h, segs, lb = land.origin_x, land.origin_y, land.cell, land.segs, land.lower_bound
+    box, child, span, perm = land.box, land.child, land.span, land.perm
     nx, ny = lb.shape
     cx, cy = _centre(q)
     rad = 0.0
@@ -488,7 +503,7 @@ def _hull_to_land(
 @njit(cache=True)
 def _scratch(land: Land) -> tuple[np.ndarray, np.ndarray]:
     """The traversal stack of one thread: node indices and their gaps (two per tree node)."""
-    m = 2 * land[8].shape[0] + 64
+    m = 2 * land.box.shape[0] + 64
     return np.empty(m, dtype=np.int64), np.empty(m)
 
 
@@ -552,7 +567,7 @@ def hull_land_distance_parallel(
 @njit(cache=True, inline="always")
 def _corners(d: np.ndarray, tb: np.ndarray, i: int, q: np.ndarray) -> None:
     """Hull corners of ship ``i`` into ``q`` ``(4, 2)`` (bow-port, bow-stbd, stern-stbd, stern-port)."""
-    _hull_at(d[X, i], d[Y, i], d[PSI, i], tb, i, q)
+    _hull_at(d[F.X, i], d[F.Y, i], d[F.PSI, i], tb, i, q)
 
 
 @njit(cache=True, inline="always")
@@ -561,9 +576,9 @@ def _hull_at(x: float, y: float, psi: float, tb: np.ndarray, i: int, q: np.ndarr
     heading ``psi`` [rad]."""
     c = math.cos(psi)
     s = math.sin(psi)
-    bow = tb[BOW, i]
-    stern = bow - tb[LENGTH, i]
-    hw = 0.5 * tb[WIDTH, i]
+    bow = tb[C.BOW, i]
+    stern = bow - tb[C.LENGTH, i]
+    hw = 0.5 * tb[C.WIDTH, i]
     q[0, 0] = x + bow * c + hw * s
     q[0, 1] = y + bow * s - hw * c
     q[1, 0] = x + bow * c - hw * s
@@ -574,7 +589,11 @@ def _hull_at(x: float, y: float, psi: float, tb: np.ndarray, i: int, q: np.ndarr
     q[3, 1] = y + stern * s - hw * c
 
 
-CONTACT_TOL_M = 1e-9  # the first contact is found to within this much corner travel [m]
+# The first touching pose against land is bisected until the hull's corners move less than this
+# [m] across the bracket (one ship's corner travel, against fixed land; the ship-ship
+# ``shiplab.physics.contact.PAIR_CONTACT_TOL_M`` bounds the two hulls' relative travel):
+# far below any hull or step, so the ship stops within a nanometre of where it first touched.
+LAND_CONTACT_TOL_M = 1e-9
 
 
 @njit(cache=True)
@@ -598,13 +617,13 @@ def _first_contact(
     the moment of contact.  When only the slivers by which the convex hull of the two poses
     exceeds the swept area reach land, the ship keeps its new pose.
     """
-    x0 = prev[X, i]
-    y0 = prev[Y, i]
-    p0 = prev[PSI, i]
-    dx = d[X, i] - x0
-    dy = d[Y, i] - y0
-    dp = (d[PSI, i] - p0 + math.pi) % (2.0 * math.pi) - math.pi
-    size = min(tb[LENGTH, i], tb[WIDTH, i])
+    x0 = prev[F.X, i]
+    y0 = prev[F.Y, i]
+    p0 = prev[F.PSI, i]
+    dx = d[F.X, i] - x0
+    dy = d[F.Y, i] - y0
+    dp = wrap_pi(d[F.PSI, i] - p0)
+    size = min(tb[C.LENGTH, i], tb[C.WIDTH, i])
     n_try = max(1, math.ceil(2.0 * move / size)) if size > 0.0 else 1
     lo = 0.0
     hi = -1.0
@@ -620,8 +639,10 @@ def _first_contact(
         lo = lam
     if hi < 0.0:
         return
-    # halve the bracket until the hull's corners move less than CONTACT_TOL_M across it
-    n_half = math.ceil(math.log2(max(move * (hi - lo) / CONTACT_TOL_M, 1.0))) if hi > 0.0 else 0
+    # halve the bracket until the hull's corners move less than LAND_CONTACT_TOL_M across it
+    n_half = (
+        math.ceil(math.log2(max(move * (hi - lo) / LAND_CONTACT_TOL_M, 1.0))) if hi > 0.0 else 0
+    )
     for _ in range(n_half):
         mid = 0.5 * (lo + hi)
         _hull_at(x0 + mid * dx, y0 + mid * dy, p0 + mid * dp, tb, i, q)
@@ -629,22 +650,9 @@ def _first_contact(
             hi = mid
         else:
             lo = mid
-    d[X, i] = x0 + hi * dx
-    d[Y, i] = y0 + hi * dy
-    d[PSI, i] = (p0 + hi * dp) % (2.0 * math.pi)
-
-
-@njit(cache=True, inline="always")
-def _freeze(d: np.ndarray, i: int) -> None:
-    """Stop ship ``i`` (as ``end_step`` stops every ship that is no longer sailing)."""
-    d[U, i] = 0.0
-    d[V, i] = 0.0
-    d[R, i] = 0.0
-    d[N, i] = 0.0
-    d[N_ORDER, i] = 0.0
-    d[SPEED_ORDER, i] = math.nan
-    d[HEADING_ORDER, i] = math.nan
-    d[AUTOPILOT, i] = 0.0
+    d[F.X, i] = x0 + hi * dx
+    d[F.Y, i] = y0 + hi * dy
+    d[F.PSI, i] = wrap_2pi(p0 + hi * dp)
 
 
 @njit(cache=True)
@@ -700,7 +708,7 @@ def _check_span(
     todo, tgap = _scratch(land)
     for k in range(lo, hi):
         i = index[k]
-        sailing = d[STATUS, i] == SAILING
+        sailing = d[F.STATUS, i] == ShipStatus.SAILING
         thr = threshold[i] if sailing else -1.0
         reach = max(limit[k], thr)
         if reach < 0.0:  # a ship out of play, and no distance asked for
@@ -729,8 +737,8 @@ def _check_span(
             _corners(d, tb, i, q)
             dist, sg = _hull_to_land(q, reach, land, todo, tgap)
         if hit:
-            d[STATUS, i] = COLLIDED
-            _freeze(d, i)
+            d[F.STATUS, i] = ShipStatus.COLLIDED
+            freeze_ship(d, i)
         if dist > limit[k]:
             dist = math.inf
             sg = -1
@@ -801,7 +809,8 @@ def ray_cast(
     Rays start at ``(ox[i], oy[i])`` [m] with direction ``angle[i, j]`` [rad] clockwise from north
     and length ``max_range[i]`` [m]; cells are walked in order along the ray (Amanatides-Woo).
     """
-    gx, gy, h, cell_start, cell_seg, segs, lb = land[:7]
+    gx, gy, h = land.origin_x, land.origin_y, land.cell
+    cell_start, cell_seg, segs, lb = land.cell_start, land.cell_seg, land.segs, land.lower_bound
     nx, ny = lb.shape
     n, k = angle.shape
     out = np.full((n, k), math.inf)

@@ -98,7 +98,7 @@ class World:
     lower_bound: np.ndarray = field(init=False, repr=False)
     inside: np.ndarray = field(init=False, repr=False)
     bvh: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] = field(init=False, repr=False)
-    _kernel_args: tuple[Any, ...] = field(init=False, repr=False)
+    _kernel_args: _land.Land = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         polys = np.array([_as_polygon(p) for p in self.polygons] or [], dtype=object)
@@ -153,7 +153,7 @@ class World:
         setattr_(
             self,
             "_kernel_args",
-            (
+            _land.Land(
                 float(self.origin[0]), float(self.origin[1]), self.cell, self.cell_start,
                 self.cell_seg, self.segs, self.lower_bound, self.inside, *self.bvh,
             ),
@@ -274,9 +274,9 @@ class World:
         return len(self.segs) == 0
 
     @property
-    def kernel_land(self) -> tuple[Any, ...]:
-        """The land as the compiled kernels of :mod:`shiplab.world._land` take it (one tuple,
-        built once)."""
+    def kernel_land(self) -> _land.Land:
+        """The land as the compiled kernels of :mod:`shiplab.world._land` take it (one named
+        tuple, built once)."""
         return self._kernel_args
 
     def hull_distance(

@@ -32,7 +32,7 @@ from typing import Any
 import numpy as np
 from scipy.optimize import least_squares
 
-from shiplab.core.layout import DELTA, LENGTH, R, U
+from shiplab.core.layout import C, F
 
 __all__ = ["NomotoFit", "fit_nomoto", "simulate_nomoto"]
 
@@ -107,12 +107,12 @@ def _arrays(
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray | None, float]:
     if hasattr(data, "stack") and hasattr(data, "times"):  # a Trajectory
         stack = data.stack
-        length = float(data.params.table[LENGTH, ship])
+        length = float(data.params.table[C.LENGTH, ship])
         return (
             np.asarray(data.times, dtype=float),
-            stack[:, DELTA, ship].astype(float),
-            stack[:, R, ship].astype(float),
-            stack[:, U, ship].astype(float),
+            stack[:, F.DELTA, ship].astype(float),
+            stack[:, F.R, ship].astype(float),
+            stack[:, F.U, ship].astype(float),
             length,
         )
     if delta is None or r is None:

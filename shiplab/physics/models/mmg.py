@@ -102,19 +102,9 @@ from typing import Any
 import numpy as np
 from numba import njit
 
-from shiplab.core.layout import (
-    COEF0,
-    LENGTH,
-    MASS,
-    MAX_SUBSTEP,
-    N_COEF,
-    N_COMMON,
-    SAILING,
-    STATUS,
-    U_MAX,
-    U_MIN,
-)
-from shiplab.physics.stages import bridge_substep, load_ship, speed_control, store_ship
+from shiplab.core.layout import C, F, ShipStatus
+from shiplab.physics.bridge import bridge_substep, load_ship, speed_control, store_ship
+from shiplab.physics.integrate import rk4_step
 
 __all__ = [
     "COEF_NAMES",
@@ -178,7 +168,7 @@ COEF_NAMES: tuple[str, ...] = (
     "kappa",
     "f_alpha",
 )
-assert len(COEF_NAMES) <= N_COEF
+assert len(COEF_NAMES) <= C.N_COEF
 (
     RHO,
     DRAUGHT,
@@ -226,7 +216,7 @@ assert len(COEF_NAMES) <= N_COEF
     EPS,
     KAPPA,
     FALPHA,
-) = (COEF0 + k for k in range(len(COEF_NAMES)))
+) = (C.COEF0 + k for k in range(len(COEF_NAMES)))
 
 # The paper's KVLCC2 values of the nondimensional coefficients (shared/reference/kvlcc2_mmg.yaml:
 # hydrodynamic_coefficients, propeller_parameters, rudder_parameters; the paper's values where
@@ -282,11 +272,11 @@ DEFAULT_RHO = 1025.0
 def _constants(tb: np.ndarray, i: int) -> tuple[float, ...]:
     """Ship ``i``'s coefficients and the dimensional constants of the equations, read once per
     step (see :func:`_accel` for the order)."""
-    length = tb[LENGTH, i]
+    length = tb[C.LENGTH, i]
     rho = tb[RHO, i]
     q = 0.5 * rho * length * tb[DRAUGHT, i]  # 1/2 rho L d
     half = q * length  # 1/2 rho L^2 d
-    m = tb[MASS, i]
+    m = tb[C.MASS, i]
     mx = tb[MXP, i] * half
     my = tb[MYP, i] * half
     jz = tb[JZP, i] * half * length * length
@@ -467,10 +457,23 @@ def _accel_py(
     return _accel(u, v, r, math.sin(delta), math.cos(delta), n, _constants(tb, i))
 
 
+@njit(cache=True, inline="always")
+def _derivs(
+    psi: float, u: float, v: float, r: float, args: tuple[float, float, float, tuple[float, ...]]
+) -> tuple[float, float, float, float, float, float]:
+    """``(x', y', psi', u', v', r')``: the kinematics of the midship point and :func:`_accel`;
+    ``args = (sin(delta), cos(delta), n, constants)``, held within the sub-step."""
+    sd, cd, n, k = args
+    c = math.cos(psi)
+    s = math.sin(psi)
+    du, dv, dr = _accel(u, v, r, sd, cd, n, k)
+    return u * c - v * s, u * s + v * c, r, du, dv, dr
+
+
 @njit(cache=True)
 def advance_ship(d: np.ndarray, tb: np.ndarray, i: int, dt: float) -> None:
     """Advance sailing MMG ship ``i`` of the fresh array ``d`` by ``dt`` seconds (in place)."""
-    n_sub = max(1, int(math.ceil(dt / tb[MAX_SUBSTEP, i] - 1e-9)))  # noqa: RUF046
+    n_sub = max(1, int(math.ceil(dt / tb[C.MAX_SUBSTEP, i] - 1e-9)))  # noqa: RUF046
     h = dt / n_sub
     x, y, psi, u, v, r, delta, n, integ, rudder_order, n_order, heading_order, speed_order = (
         load_ship(d, i)
@@ -481,52 +484,9 @@ def advance_ship(d: np.ndarray, tb: np.ndarray, i: int, dt: float) -> None:
         delta, n, dm, nm, integ, rudder_order, n_order = bridge_substep(
             psi, r, u, delta, n, integ, rudder_order, n_order, heading_order, n_cmd, h, tb, i
         )
-        sd = math.sin(dm)
-        cd = math.cos(dm)
-        # k1
-        c1 = math.cos(psi)
-        s1 = math.sin(psi)
-        a1 = _accel(u, v, r, sd, cd, nm, k)
-        x1 = u * c1 - v * s1
-        y1 = u * s1 + v * c1
-        # k2
-        p2 = psi + 0.5 * h * r
-        u2 = u + 0.5 * h * a1[0]
-        v2 = v + 0.5 * h * a1[1]
-        r2 = r + 0.5 * h * a1[2]
-        c2 = math.cos(p2)
-        s2 = math.sin(p2)
-        a2 = _accel(u2, v2, r2, sd, cd, nm, k)
-        x2 = u2 * c2 - v2 * s2
-        y2 = u2 * s2 + v2 * c2
-        # k3
-        p3 = psi + 0.5 * h * r2
-        u3 = u + 0.5 * h * a2[0]
-        v3 = v + 0.5 * h * a2[1]
-        r3 = r + 0.5 * h * a2[2]
-        c3 = math.cos(p3)
-        s3 = math.sin(p3)
-        a3 = _accel(u3, v3, r3, sd, cd, nm, k)
-        x3 = u3 * c3 - v3 * s3
-        y3 = u3 * s3 + v3 * c3
-        # k4
-        p4 = psi + h * r3
-        u4 = u + h * a3[0]
-        v4 = v + h * a3[1]
-        r4 = r + h * a3[2]
-        c4 = math.cos(p4)
-        s4 = math.sin(p4)
-        a4 = _accel(u4, v4, r4, sd, cd, nm, k)
-        x4 = u4 * c4 - v4 * s4
-        y4 = u4 * s4 + v4 * c4
-        w = h / 6.0
-        x += w * (x1 + 2.0 * x2 + 2.0 * x3 + x4)
-        y += w * (y1 + 2.0 * y2 + 2.0 * y3 + y4)
-        psi += w * (r + 2.0 * r2 + 2.0 * r3 + r4)
-        u += w * (a1[0] + 2.0 * a2[0] + 2.0 * a3[0] + a4[0])
-        v += w * (a1[1] + 2.0 * a2[1] + 2.0 * a3[1] + a4[1])
-        r += w * (a1[2] + 2.0 * a2[2] + 2.0 * a3[2] + a4[2])
-        u = min(max(u, tb[U_MIN, i]), tb[U_MAX, i])
+        args = (math.sin(dm), math.cos(dm), nm, k)
+        x, y, psi, u, v, r = rk4_step(_derivs, h, x, y, psi, u, v, r, args)
+        u = min(max(u, tb[C.U_MIN, i]), tb[C.U_MAX, i])
     store_ship(d, i, x, y, psi, u, v, r, delta, n, integ, rudder_order, n_order)
 
 
@@ -535,17 +495,17 @@ def advance_group(d: np.ndarray, tb: np.ndarray, index: np.ndarray, dt: float) -
     """Advance the sailing ships ``index`` (the path for models stepped from Python)."""
     for j in range(index.size):
         i = index[j]
-        if d[STATUS, i] == SAILING:
+        if d[F.STATUS, i] == ShipStatus.SAILING:
             advance_ship(d, tb, i, dt)
 
 
 def _table_column(coef: Mapping[str, float], common: Mapping[str, float]) -> np.ndarray:
     """A one-ship ``(C.COUNT, 1)`` table with the rows the force kernels read."""
-    tb = np.full((N_COMMON, 1), np.nan)
-    tb[LENGTH, 0] = common["length"]
-    tb[MASS, 0] = common["mass"]
+    tb = np.full((C.COUNT, 1), np.nan)
+    tb[C.LENGTH, 0] = common["length"]
+    tb[C.MASS, 0] = common["mass"]
     for k, name in enumerate(COEF_NAMES):
-        tb[COEF0 + k, 0] = coef[name]
+        tb[C.COEF0 + k, 0] = coef[name]
     return tb
 
 
@@ -678,19 +638,20 @@ def _steady_turn_rate(
 ) -> float:
     """Yaw rate [rad/s] after ``duration`` [s] of a rudder ``delta`` [rad] held from a straight
     run at ``u0`` [m/s], ``n0`` [rev/s] (RK4 with step ``h``)."""
-    u, v, r = u0, 0.0, 0.0
-    for _ in range(math.ceil(duration / h)):
-        a1 = _accel_py(u, v, r, delta, n0, tb, 0)
-        a2 = _accel_py(
-            u + 0.5 * h * a1[0], v + 0.5 * h * a1[1], r + 0.5 * h * a1[2], delta, n0, tb, 0
-        )
-        a3 = _accel_py(
-            u + 0.5 * h * a2[0], v + 0.5 * h * a2[1], r + 0.5 * h * a2[2], delta, n0, tb, 0
-        )
-        a4 = _accel_py(u + h * a3[0], v + h * a3[1], r + h * a3[2], delta, n0, tb, 0)
-        u += h / 6.0 * (a1[0] + 2.0 * a2[0] + 2.0 * a3[0] + a4[0])
-        v += h / 6.0 * (a1[1] + 2.0 * a2[1] + 2.0 * a3[1] + a4[1])
-        r += h / 6.0 * (a1[2] + 2.0 * a2[2] + 2.0 * a3[2] + a4[2])
+    return float(_turn_rate_after(tb, u0, n0, delta, h, math.ceil(duration / h)))
+
+
+@njit(cache=True)
+def _turn_rate_after(
+    tb: np.ndarray, u0: float, n0: float, delta: float, h: float, n_steps: int
+) -> float:
+    """Yaw rate [rad/s] of ship 0 of ``tb`` after ``n_steps`` RK4 steps of ``h`` [s] from
+    ``(u, v, r) = (u0, 0, 0)`` with the rudder ``delta`` [rad] and revolutions ``n0`` held."""
+    args = (math.sin(delta), math.cos(delta), n0, _constants(tb, 0))
+    x = y = psi = v = r = 0.0
+    u = u0
+    for _ in range(n_steps):
+        x, y, psi, u, v, r = rk4_step(_derivs, h, x, y, psi, u, v, r, args)
     return r
 
 
@@ -698,7 +659,7 @@ def _linearise(tb: np.ndarray, u0: float, n0: float) -> tuple[np.ndarray, np.nda
     """Jacobian ``(3, 3)`` of ``(u', v', r')`` in ``(u, v, r)`` and ``(3,)`` in ``delta`` at a
     straight run at ``u0`` [m/s], ``n0`` [rev/s] (central differences)."""
     x0 = np.array([u0, 0.0, 0.0])
-    steps = np.array([1e-6 * u0, 1e-6 * u0, 1e-6 * u0 / tb[LENGTH, 0]])
+    steps = np.array([1e-6 * u0, 1e-6 * u0, 1e-6 * u0 / tb[C.LENGTH, 0]])
     jac = np.empty((3, 3))
     for k in range(3):
         e = np.zeros(3)

@@ -41,18 +41,10 @@ from typing import Any
 import numpy as np
 from numba import njit
 
-from shiplab.core.layout import (
-    COEF0,
-    LENGTH,
-    MASS,
-    MAX_SUBSTEP,
-    SAILING,
-    STATUS,
-    U_MAX,
-    U_MIN,
-)
+from shiplab.core.layout import C, F, ShipStatus
 from shiplab.core.units import KNOT
-from shiplab.physics.stages import bridge_substep, load_ship, speed_control, store_ship
+from shiplab.physics.bridge import bridge_substep, load_ship, speed_control, store_ship
+from shiplab.physics.integrate import rk4_step
 
 __all__ = ["COEF_NAMES", "KIND", "NomotoModel"]
 
@@ -67,17 +59,20 @@ COEF_NAMES = (
     "rudder_area_m2",
     "u_floor_mps",
 )
-KP, TP, KPT, DP, BD, KRD, ARD, UFLOOR = (COEF0 + k for k in range(len(COEF_NAMES)))
+KP, TP, KPT, DP, BD, KRD, ARD, UFLOOR = (C.COEF0 + k for k in range(len(COEF_NAMES)))
 SUBSTEP_FRACTION = 0.25
 U_FLOOR_FRACTION = 0.1  # T uses max(|u|, U_FLOOR_FRACTION * u_max)
 
 
 @njit(cache=True, inline="always")
 def _derivs(
-    psi: float, u: float, r: float, delta: float, n: float, tb: np.ndarray, i: int
-) -> tuple[float, float, float, float, float]:
-    m = tb[MASS, i]
-    length = tb[LENGTH, i]
+    psi: float, u: float, v: float, r: float, args: tuple[float, float, np.ndarray, int]
+) -> tuple[float, float, float, float, float, float]:
+    """``(x', y', psi', u', v', r')`` of ship ``i`` (no sway: ``v`` is 0 and ``v' = 0``);
+    ``args = (delta, n, tb, i)``, held within the sub-step."""
+    delta, n, tb, i = args
+    m = tb[C.MASS, i]
+    length = tb[C.LENGTH, i]
     k = tb[KP, i] * u / length
     t = tb[TP, i] * length / max(abs(u), tb[UFLOOR, i])
     dr = (k * delta - r) / t
@@ -85,32 +80,25 @@ def _derivs(
     drag = tb[BD, i] * m * u * abs(u)
     rudder_drag = tb[KRD, i] * tb[ARD, i] * u * abs(u) * delta * math.sin(delta)
     du = (thrust - drag - rudder_drag) / m
-    return u * math.cos(psi), u * math.sin(psi), r, du, dr
+    return u * math.cos(psi), u * math.sin(psi), r, du, 0.0, dr
 
 
 @njit(cache=True)
 def advance_ship(d: np.ndarray, tb: np.ndarray, i: int, dt: float) -> None:
     """Advance sailing Nomoto ship ``i`` of the fresh array ``d`` by ``dt`` seconds (in place)."""
-    n_sub = max(1, int(math.ceil(dt / tb[MAX_SUBSTEP, i] - 1e-9)))  # noqa: RUF046
+    n_sub = max(1, int(math.ceil(dt / tb[C.MAX_SUBSTEP, i] - 1e-9)))  # noqa: RUF046
     h = dt / n_sub
     x, y, psi, u, _, r, delta, n, integ, rudder_order, n_order, heading_order, speed_order = (
         load_ship(d, i)
     )
+    v = 0.0  # no sway
     for _ in range(n_sub):
         n_cmd = math.nan if math.isnan(speed_order) else speed_control(u, speed_order, tb, i)
         delta, n, dm, nm, integ, rudder_order, n_order = bridge_substep(
             psi, r, u, delta, n, integ, rudder_order, n_order, heading_order, n_cmd, h, tb, i
         )
-        k1 = _derivs(psi, u, r, dm, nm, tb, i)
-        k2 = _derivs(psi + 0.5 * h * k1[2], u + 0.5 * h * k1[3], r + 0.5 * h * k1[4], dm, nm, tb, i)
-        k3 = _derivs(psi + 0.5 * h * k2[2], u + 0.5 * h * k2[3], r + 0.5 * h * k2[4], dm, nm, tb, i)
-        k4 = _derivs(psi + h * k3[2], u + h * k3[3], r + h * k3[4], dm, nm, tb, i)
-        x += h / 6.0 * (k1[0] + 2.0 * k2[0] + 2.0 * k3[0] + k4[0])
-        y += h / 6.0 * (k1[1] + 2.0 * k2[1] + 2.0 * k3[1] + k4[1])
-        psi += h / 6.0 * (k1[2] + 2.0 * k2[2] + 2.0 * k3[2] + k4[2])
-        u += h / 6.0 * (k1[3] + 2.0 * k2[3] + 2.0 * k3[3] + k4[3])
-        r += h / 6.0 * (k1[4] + 2.0 * k2[4] + 2.0 * k3[4] + k4[4])
-        u = min(max(u, tb[U_MIN, i]), tb[U_MAX, i])
+        x, y, psi, u, v, r = rk4_step(_derivs, h, x, y, psi, u, v, r, (dm, nm, tb, i))
+        u = min(max(u, tb[C.U_MIN, i]), tb[C.U_MAX, i])
     store_ship(d, i, x, y, psi, u, 0.0, r, delta, n, integ, rudder_order, n_order)
 
 
@@ -119,7 +107,7 @@ def advance_group(d: np.ndarray, tb: np.ndarray, index: np.ndarray, dt: float) -
     """Advance the sailing ships ``index`` (the path for models stepped from Python)."""
     for j in range(index.size):
         i = index[j]
-        if d[STATUS, i] == SAILING:
+        if d[F.STATUS, i] == ShipStatus.SAILING:
             advance_ship(d, tb, i, dt)
 
 

@@ -84,8 +84,8 @@ notes and :mod:`shiplab.analysis.calibration`):
    the tactical diameter exceed twice the transfer (card ratios 2.3-2.4).  The pivot point keeps
    zero sway; the reference point is not moved.
 
-Integration: classical Runge-Kutta (RK4) with the rudder and revolutions moved at their rate limits
-and held within each sub-step; sub-steps are at most a quarter of the fastest time constant
+Integration: classical Runge-Kutta (RK4, :func:`shiplab.physics.integrate.rk4_step`) with the
+rudder and revolutions moved at their rate limits and held within each sub-step; sub-steps are at most a quarter of the fastest time constant
 (``1 / b_y`` and the surge linearisation), which keeps the 16 m lifeboat accurate at 1 s steps.
 The speed set-point controller's feed-forward inverts the thrust curve (exact steady revolutions).
 """
@@ -99,20 +99,10 @@ from typing import Any
 import numpy as np
 from numba import njit
 
-from shiplab.core.layout import (
-    COEF0,
-    LENGTH,
-    MASS,
-    MAX_SUBSTEP,
-    N_MAX,
-    N_MIN,
-    SAILING,
-    STATUS,
-    U_MAX,
-    U_MIN,
-)
+from shiplab.core.layout import C, F, ShipStatus
 from shiplab.core.units import KNOT
-from shiplab.physics.stages import bridge_substep, load_ship, speed_control, store_ship
+from shiplab.physics.bridge import bridge_substep, load_ship, speed_control, store_ship
+from shiplab.physics.integrate import rk4_step
 
 KIND = 0  # compiled-model id in the fused step kernel
 MAX_ORDERS = 10  # telegraph orders of the thrust curve
@@ -137,8 +127,8 @@ COEF_NAMES = (
     *(f"thrust_n_{k}" for k in range(MAX_ORDERS)),
     *(f"thrust_factor_{k}" for k in range(MAX_ORDERS)),
 )
-KPT, DP, BD, KRD, ARD, BY, KX, CT, FU, CA, CD, CV, NT = (COEF0 + k for k in range(13))
-TN0 = COEF0 + 13  # first row of the thrust curve's revolutions [rev/s], ascending
+KPT, DP, BD, KRD, ARD, BY, KX, CT, FU, CA, CD, CV, NT = (C.COEF0 + k for k in range(13))
+TN0 = C.COEF0 + 13  # first row of the thrust curve's revolutions [rev/s], ascending
 TF0 = TN0 + MAX_ORDERS  # first row of its thrust factors
 SUBSTEP_FRACTION = 0.25
 PIVOT_TO_MIDSHIP = 1.0 / 6.0  # midship lies L/6 behind the pivot point (L/3 from the bow)
@@ -171,18 +161,13 @@ def _thrust(u: float, thrust0: float, slope: float) -> float:
 
 @njit(cache=True, inline="always")
 def _derivs(
-    psi: float,
-    u: float,
-    v: float,
-    r: float,
-    delta: float,
-    thrust0: float,
-    slope: float,
-    tb: np.ndarray,
-    i: int,
+    psi: float, u: float, v: float, r: float, args: tuple[float, float, float, np.ndarray, int]
 ) -> tuple[float, float, float, float, float, float]:
-    m = tb[MASS, i]
-    length = tb[LENGTH, i]
+    """``(x', y', psi', u', v', r')`` of ship ``i`` (the module docstring's equations);
+    ``args = (delta, thrust0, slope, tb, i)``, held within the sub-step (see :func:`_thrust`)."""
+    delta, thrust0, slope, tb, i = args
+    m = tb[C.MASS, i]
+    length = tb[C.LENGTH, i]
     thrust = _thrust(u, thrust0, slope)
     drag = tb[BD, i] * m * u * abs(u)
     if u < 0.0:
@@ -192,7 +177,7 @@ def _derivs(
     du = (thrust - drag - f_rudder * math.sin(delta) - x_turn) / (m * (1.0 + tb[KX, i]))
     iz = m * length * length / 12.0
     fu = tb[FU, i]
-    b_y = tb[BY, i] * (1.0 - fu + fu * abs(u) / tb[U_MAX, i])
+    b_y = tb[BY, i] * (1.0 - fu + fu * abs(u) / tb[C.U_MAX, i])
     dr = f_rudder * 0.5 * length / iz - b_y * r
     dv = b_y * (-tb[CV, i] * length * r - v)  # first-order drift of the reference (extension 7)
     c = math.cos(psi)
@@ -203,15 +188,15 @@ def _derivs(
 @njit(cache=True)
 def _steady_speed(n: float, tb: np.ndarray, i: int) -> float:
     """Steady straight-ahead speed [m/s] at revolutions ``n`` (thrust = drag), unclipped."""
-    drag = tb[BD, i] * tb[MASS, i] * (tb[CD, i] if n < 0.0 else 1.0)
+    drag = tb[BD, i] * tb[C.MASS, i] * (tb[CD, i] if n < 0.0 else 1.0)
     return n * math.sqrt(tb[KPT, i] * _tau(n, tb, i) * tb[DP, i] ** 4 / drag)
 
 
 @njit(cache=True)
 def steady_revolutions_kernel(speed: float, tb: np.ndarray, i: int) -> float:
     """Revolutions [rev/s] whose steady speed is ``speed`` [m/s] (bisection; the curve rises)."""
-    lo = tb[N_MIN, i] * 4.0 - 1.0
-    hi = tb[N_MAX, i] * 4.0 + 1.0
+    lo = tb[C.N_MIN, i] * 4.0 - 1.0
+    hi = tb[C.N_MAX, i] * 4.0 + 1.0
     for _ in range(200):
         mid = 0.5 * (lo + hi)
         if _steady_speed(mid, tb, i) < speed:
@@ -230,13 +215,13 @@ def _speed_control(u: float, order: float, tb: np.ndarray, i: int) -> float:
         return speed_control(u, order, tb, i)  # linear curve: the shared controller is exact
     n_ff = steady_revolutions_kernel(order, tb, i)
     n_c = n_ff + (n_ff - steady_revolutions_kernel(u, tb, i))
-    return min(max(n_c, tb[N_MIN, i]), tb[N_MAX, i])
+    return min(max(n_c, tb[C.N_MIN, i]), tb[C.N_MAX, i])
 
 
 @njit(cache=True)
 def advance_ship(d: np.ndarray, tb: np.ndarray, i: int, dt: float) -> None:
     """Advance sailing ship ``i`` of the fresh array ``d`` by ``dt`` seconds (in place)."""
-    n_sub = max(1, int(math.ceil(dt / tb[MAX_SUBSTEP, i] - 1e-9)))  # noqa: RUF046
+    n_sub = max(1, int(math.ceil(dt / tb[C.MAX_SUBSTEP, i] - 1e-9)))  # noqa: RUF046
     h = dt / n_sub
     x, y, psi, u, v, r, delta, n, integ, rudder_order, n_order, heading_order, speed_order = (
         load_ship(d, i)
@@ -251,47 +236,9 @@ def advance_ship(d: np.ndarray, tb: np.ndarray, i: int, dt: float) -> None:
         dp = tb[DP, i]
         thrust0 = tb[KPT, i] * _tau(nm, tb, i) * nm * abs(nm) * dp**4
         slope = tb[CA, i] / (abs(nm) * dp) if nm != 0.0 else 0.0
-        k1 = _derivs(psi, u, v, r, dm, thrust0, slope, tb, i)
-        k2 = _derivs(
-            psi + 0.5 * h * k1[2],
-            u + 0.5 * h * k1[3],
-            v + 0.5 * h * k1[4],
-            r + 0.5 * h * k1[5],
-            dm,
-            thrust0,
-            slope,
-            tb,
-            i,
-        )
-        k3 = _derivs(
-            psi + 0.5 * h * k2[2],
-            u + 0.5 * h * k2[3],
-            v + 0.5 * h * k2[4],
-            r + 0.5 * h * k2[5],
-            dm,
-            thrust0,
-            slope,
-            tb,
-            i,
-        )
-        k4 = _derivs(
-            psi + h * k3[2],
-            u + h * k3[3],
-            v + h * k3[4],
-            r + h * k3[5],
-            dm,
-            thrust0,
-            slope,
-            tb,
-            i,
-        )
-        x += h / 6.0 * (k1[0] + 2.0 * k2[0] + 2.0 * k3[0] + k4[0])
-        y += h / 6.0 * (k1[1] + 2.0 * k2[1] + 2.0 * k3[1] + k4[1])
-        psi += h / 6.0 * (k1[2] + 2.0 * k2[2] + 2.0 * k3[2] + k4[2])
-        u += h / 6.0 * (k1[3] + 2.0 * k2[3] + 2.0 * k3[3] + k4[3])
-        v += h / 6.0 * (k1[4] + 2.0 * k2[4] + 2.0 * k3[4] + k4[4])
-        r += h / 6.0 * (k1[5] + 2.0 * k2[5] + 2.0 * k3[5] + k4[5])
-        u = min(max(u, tb[U_MIN, i]), tb[U_MAX, i])
+        args = (dm, thrust0, slope, tb, i)
+        x, y, psi, u, v, r = rk4_step(_derivs, h, x, y, psi, u, v, r, args)
+        u = min(max(u, tb[C.U_MIN, i]), tb[C.U_MAX, i])
     store_ship(d, i, x, y, psi, u, v, r, delta, n, integ, rudder_order, n_order)
 
 
@@ -300,7 +247,7 @@ def advance_group(d: np.ndarray, tb: np.ndarray, index: np.ndarray, dt: float) -
     """Advance the sailing ships ``index`` (the path for models stepped from Python)."""
     for j in range(index.size):
         i = index[j]
-        if d[STATUS, i] == SAILING:
+        if d[F.STATUS, i] == ShipStatus.SAILING:
             advance_ship(d, tb, i, dt)
 
 
@@ -442,14 +389,12 @@ class ThesisModel:
                 / (coef["prop_coef"] * coef["prop_diameter_m"] ** 4)
             )
             return n_per_u * speed
-        from shiplab.core.layout import C
-
         tb = np.zeros((C.COUNT, 1))
         tb[C.MASS, 0] = common["mass"]
         tb[C.N_MAX, 0] = max(abs(coef[f"thrust_n_{k}"]) for k in range(MAX_ORDERS)) + 1.0
         tb[C.N_MIN, 0] = -tb[C.N_MAX, 0]
         for r, name in enumerate(COEF_NAMES):
-            tb[COEF0 + r, 0] = coef.get(name, 0.0)
+            tb[C.COEF0 + r, 0] = coef.get(name, 0.0)
         return float(steady_revolutions_kernel(speed, tb, 0))
 
     def advance(self, data: np.ndarray, table: np.ndarray, index: np.ndarray, dt: float) -> None:

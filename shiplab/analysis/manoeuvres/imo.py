@@ -1,0 +1,119 @@
+"""The IMO Standards for Ship Manoeuvrability (MSC.137(76) para 5.3): criteria and their check."""
+
+from __future__ import annotations
+
+import pandas as pd
+
+from shiplab.analysis.manoeuvres.common import SIDES, ShipLike, trial_spec
+from shiplab.analysis.manoeuvres.stopping import crash_stop
+from shiplab.analysis.manoeuvres.turning import turning_circle
+from shiplab.analysis.manoeuvres.zigzag import zigzag
+from shiplab.core.units import KNOT
+from shiplab.scenario.resolve import resolve_ship
+from shiplab.scenario.schema import ShipSpec
+
+__all__ = [
+    "IMO_ADVANCE_L",
+    "IMO_INITIAL_TURNING_L",
+    "IMO_TACTICAL_L",
+    "IMO_TRACK_REACH_L",
+    "IMO_ZIGZAG20_FIRST_DEG",
+    "check_imo",
+    "imo_overshoot_limits",
+]
+
+IMO_ADVANCE_L = 4.5  # para 5.3.1: advance <= 4.5 L
+IMO_TACTICAL_L = 5.0  # tactical diameter <= 5 L
+IMO_INITIAL_TURNING_L = 2.5  # 5.3.2: distance to 10 deg heading change after 10 deg rudder
+IMO_TRACK_REACH_L = 15.0  # 5.3.4: full-astern track reach (Administration may allow 20 L)
+IMO_ZIGZAG20_FIRST_DEG = 25.0  # 5.3.3.3: 20/20 first overshoot
+
+_Row = tuple[str, str, float, float, str]  # criterion, side, measured, limit, unit
+
+
+def imo_overshoot_limits(l_over_v: float) -> tuple[float, float]:
+    """MSC.137(76) 5.3.3.1-2: limits [deg] of the 10/10 first and second overshoots at ``L/V`` [s].
+
+    Examples:
+        >>> imo_overshoot_limits(5.0), imo_overshoot_limits(20.0), imo_overshoot_limits(40.0)
+        ((10.0, 25.0), (15.0, 32.5), (20.0, 40.0))
+    """
+    if l_over_v < 10.0:
+        return 10.0, 25.0
+    if l_over_v < 30.0:
+        return 5.0 + 0.5 * l_over_v, 17.5 + 0.75 * l_over_v
+    return 20.0, 40.0
+
+
+def _turning_rows(spec: ShipSpec, length: float, dt: float) -> list[_Row]:
+    """5.3.1: advance and tactical diameter of the 35 deg turning circle, both sides."""
+    rows: list[_Row] = []
+    for side in SIDES:
+        tc = turning_circle(spec, 35.0, side=side, speed_kn=spec.speed_kn, dt=dt)
+        rows.append(("advance", side, tc.advance / length, IMO_ADVANCE_L, "L"))
+        rows.append(("tactical_diameter", side, tc.tactical_diameter / length, IMO_TACTICAL_L, "L"))
+    return rows
+
+
+def _zigzag_10_rows(spec: ShipSpec, length: float, dt: float) -> list[_Row]:
+    """5.3.2 and 5.3.3.1-2: initial turning distance and overshoots of the 10/10 zig-zag."""
+    speed = abs(float(spec.speed_kn)) * KNOT
+    first_limit, second_limit = imo_overshoot_limits(length / max(speed, 1e-9))
+    rows: list[_Row] = []
+    for side in SIDES:
+        z = zigzag(spec, 10.0, side=side, speed_kn=spec.speed_kn, dt=dt)
+        distance = z.initial_turning_distance / length
+        rows.append(("initial_turning_distance", side, distance, IMO_INITIAL_TURNING_L, "L"))
+        rows.append(("zigzag_10_first_overshoot", side, z.first_overshoot_deg, first_limit, "deg"))
+        rows.append(
+            ("zigzag_10_second_overshoot", side, z.second_overshoot_deg, second_limit, "deg")
+        )
+    return rows
+
+
+def _zigzag_20_rows(spec: ShipSpec, dt: float) -> list[_Row]:
+    """5.3.3.3: first overshoot of the 20/20 zig-zag."""
+    rows: list[_Row] = []
+    for side in SIDES:
+        z = zigzag(spec, 20.0, side=side, speed_kn=spec.speed_kn, dt=dt)
+        first = z.first_overshoot_deg
+        rows.append(("zigzag_20_first_overshoot", side, first, IMO_ZIGZAG20_FIRST_DEG, "deg"))
+    return rows
+
+
+def _stopping_rows(spec: ShipSpec, length: float, dt: float) -> list[_Row]:
+    """5.3.4: track reach of the full-astern crash stop."""
+    stop = crash_stop(spec, speed_kn=spec.speed_kn, dt=dt)
+    return [("track_reach", "ahead", stop.track_reach / length, IMO_TRACK_REACH_L, "L")]
+
+
+def check_imo(ship: ShipLike, speed_kn: float | None = None, dt: float = 1.0) -> pd.DataFrame:
+    """The IMO Standards for Ship Manoeuvrability (MSC.137(76) para 5.3), pass or fail.
+
+    Runs the turning circle (35 deg), zig-zags 10/10 and 20/20 to both sides and the crash
+    stop from the test speed (default: the ship's full-ahead speed; IMO asks for at least 90 % of
+    the speed at 85 % of the maximum engine output) and compares each figure with its limit.
+    Lengths are in ship lengths ``L`` (the ship's length; IMO uses the length between
+    perpendiculars); ``V`` for the overshoot limits is the test speed [m/s].
+
+    Returns:
+        DataFrame, one row per criterion and side, with columns ``criterion``, ``side``,
+        ``measured``, ``limit``, ``unit`` (``"L"`` or ``"deg"``), ``passed``.
+
+    Examples:
+        >>> from shiplab.analysis.manoeuvres import check_imo
+        >>> df = check_imo("lifeboat")
+        >>> sorted(set(df["criterion"]))[:2]
+        ['advance', 'initial_turning_distance']
+    """
+    spec = trial_spec(ship, speed_kn)
+    length = float(resolve_ship(spec)["length_m"])
+    rows = [
+        *_turning_rows(spec, length, dt),
+        *_zigzag_10_rows(spec, length, dt),
+        *_zigzag_20_rows(spec, dt),
+        *_stopping_rows(spec, length, dt),
+    ]
+    df = pd.DataFrame(rows, columns=["criterion", "side", "measured", "limit", "unit"])
+    df["passed"] = df["measured"] <= df["limit"]  # NaN (not reached) fails
+    return df

@@ -1,0 +1,261 @@
+"""The turning-circle trial: advance, transfer, tactical and steady diameter, times and speeds.
+
+Its figures are advance, transfer, tactical and steady turning diameter, the times to 90, 180 and
+360 deg of heading change and the speed and rate of turn there.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from shiplab.analysis.manoeuvres.common import (
+    ShipLike,
+    axes,
+    figure_table,
+    finish_axes,
+    frozen,
+    run_trial,
+    side_sign,
+    stop_run,
+    track_frame,
+    trial_spec,
+)
+from shiplab.core.controls import Controls
+from shiplab.core.units import KNOT
+
+__all__ = ["TurningCircleResult", "turning_circle"]
+
+_STEADY_DEG = (360.0, 540.0)  # heading-change window of the steady-turn circle fit
+_MIN_ARC_DEG = 30.0  # a shorter arc past 360 deg gives no steady-turn fit
+
+
+@dataclass(frozen=True, eq=False)
+class TurningCircleResult:
+    """Figures [m, s, kn, deg/min] and track of a turning-circle trial.
+
+    Attributes:
+        advance: along the initial heading, execute point to 90 deg of heading change [m].
+        transfer: across the initial heading (towards the turn) at 90 deg [m].
+        tactical_diameter: across the initial heading at 180 deg [m].
+        steady_turning_diameter: diameter of the circle fitted to the track from 360 to 540 deg
+            of heading change (or to the end of the run, when shorter) [m].
+        time_to_90_s, time_to_180_s, time_to_360_s: times of those heading changes [s].
+        final_speed_kn: speed over ground of the midship point at 360 deg [kn].
+        final_rate_of_turn_deg_min: rate of turn at 360 deg, towards the turn [deg/min].
+        t, x, y, psi: time, midship point track and heading [s, m, m, rad].
+        along, lateral, heading_change: the track from the execute point along and across
+            (towards the turn) the initial heading [m] and the heading change [rad] (mirrored).
+    """
+
+    side: str
+    rudder_deg: float
+    approach_speed_kn: float
+    dt: float
+    advance: float
+    transfer: float
+    tactical_diameter: float
+    steady_turning_diameter: float
+    time_to_90_s: float
+    time_to_180_s: float
+    time_to_360_s: float
+    final_speed_kn: float
+    final_rate_of_turn_deg_min: float
+    t: np.ndarray
+    x: np.ndarray
+    y: np.ndarray
+    psi: np.ndarray
+    along: np.ndarray
+    lateral: np.ndarray
+    heading_change: np.ndarray
+
+    def figures(self) -> dict[str, float]:
+        """The scalar figures by name."""
+        return {
+            "advance": self.advance,
+            "transfer": self.transfer,
+            "tactical_diameter": self.tactical_diameter,
+            "steady_turning_diameter": self.steady_turning_diameter,
+            "time_to_90_s": self.time_to_90_s,
+            "time_to_180_s": self.time_to_180_s,
+            "time_to_360_s": self.time_to_360_s,
+            "final_speed_kn": self.final_speed_kn,
+            "final_rate_of_turn_deg_min": self.final_rate_of_turn_deg_min,
+        }
+
+    def table(self) -> pd.DataFrame:
+        """The figures as a DataFrame (index ``figure``; columns ``value``, ``unit``)."""
+        return figure_table(self.figures())
+
+    def plot(self, ax: Any = None) -> Any:
+        """The standard turning-circle figure: track, advance, transfer, tactical diameter."""
+        ax = axes(ax)
+        s = side_sign(self.side)
+        lat = s * self.lateral  # drawn to the side of the turn: starboard right, port left
+        ax.plot(lat, self.along, "-", color="C0", label="track")
+        ax.plot([0.0], [0.0], "o", color="k", label="rudder execute")
+        if math.isfinite(self.advance):
+            self._draw_advance_transfer(ax, s)
+        if math.isfinite(self.tactical_diameter):
+            self._draw_tactical_diameter(ax, s)
+        ax.set_aspect("equal", adjustable="datalim")
+        title = (
+            f"Turning circle, {self.rudder_deg:g} deg {self.side}, {self.approach_speed_kn:g} kn"
+        )
+        return finish_axes(ax, "transfer [m]", "advance [m]", title, legend="lower right")
+
+    def _draw_advance_transfer(self, ax: Any, s: float) -> None:
+        tr = s * self.transfer
+        ax.annotate(
+            "",
+            (0.0, self.advance),
+            (0.0, 0.0),
+            arrowprops={"arrowstyle": "<->", "color": "C1"},
+        )
+        ax.text(0.0, 0.5 * self.advance, f" advance {self.advance:.0f} m", color="C1")
+        ax.annotate("", (tr, self.advance), (0.0, self.advance), arrowprops={"arrowstyle": "<->"})
+        ax.text(0.5 * tr, self.advance, f"transfer {self.transfer:.0f} m\n", ha="center")
+
+    def _draw_tactical_diameter(self, ax: Any, s: float) -> None:
+        td = s * self.tactical_diameter
+        (y180,) = _crossing(math.pi, self.heading_change, self.along)
+        ax.annotate("", (td, y180), (0.0, y180), arrowprops={"arrowstyle": "<->", "color": "C2"})
+        ax.text(
+            0.5 * td,
+            y180,
+            f"tactical diameter {self.tactical_diameter:.0f} m\n",
+            ha="center",
+            color="C2",
+        )
+
+
+def _crossing(level: float, series: np.ndarray, *others: np.ndarray) -> list[float]:
+    """``others`` where ``series`` first reaches ``level`` from below (linear interpolation)."""
+    hit = np.flatnonzero(series >= level)
+    if hit.size == 0:
+        return [math.nan] * len(others)
+    k = int(hit[0])
+    if k == 0:
+        return [float(o[0]) for o in others]
+    w = (level - series[k - 1]) / (series[k] - series[k - 1])
+    return [float(o[k - 1] + w * (o[k] - o[k - 1])) for o in others]
+
+
+def _fit_circle(x: np.ndarray, y: np.ndarray) -> float:
+    """Diameter of the least-squares (Kasa) circle through the points; NaN for under 3."""
+    if x.size < 3:
+        return math.nan
+    xm, ym = x.mean(), y.mean()
+    xc, yc = x - xm, y - ym
+    a = np.column_stack([xc, yc, np.ones_like(xc)])
+    b = -(xc**2 + yc**2)
+    (d, e, f), *_ = np.linalg.lstsq(a, b, rcond=None)
+    return float(2.0 * math.sqrt(max(0.25 * (d * d + e * e) - f, 0.0)))
+
+
+def _steady_window(change: np.ndarray) -> np.ndarray:
+    """``(k,)`` the samples of the steady-turn fit: heading change 360 to 540 deg.
+
+    None when the arc past 360 deg is under 30 deg.
+    """
+    lo, hi = np.radians(_STEADY_DEG)
+    window = (change >= lo) & (change <= hi)
+    if np.count_nonzero(window) and change[window][-1] - lo < math.radians(_MIN_ARC_DEG):
+        window[:] = False  # too short an arc for a meaningful fit
+    return window
+
+
+def _turning_figures(
+    t: np.ndarray,
+    along: np.ndarray,
+    lateral: np.ndarray,
+    change: np.ndarray,
+    speed: np.ndarray | None = None,
+    rate: np.ndarray | None = None,
+) -> dict[str, float]:
+    """The turning-circle figures of a track from the execute point (heading change mirrored).
+
+    ``speed`` [m/s] and ``rate`` [rad/s] give the final speed and rate of turn (NaN without).
+    """
+    half = 0.5 * math.pi
+    advance, transfer, t90 = _crossing(half, change, along, lateral, t)
+    tactical, t180 = _crossing(math.pi, change, lateral, t)
+    nan = np.full_like(t, np.nan)
+    t360, u360, r360 = _crossing(
+        2.0 * math.pi, change, t, nan if speed is None else speed, nan if rate is None else rate
+    )
+    window = _steady_window(change)
+    return {
+        "advance": advance,
+        "transfer": transfer,
+        "tactical_diameter": tactical,
+        "steady_turning_diameter": _fit_circle(along[window], lateral[window]),
+        "time_to_90_s": t90,
+        "time_to_180_s": t180,
+        "time_to_360_s": t360,
+        "final_speed_kn": u360 / KNOT,
+        "final_rate_of_turn_deg_min": math.degrees(r360) * 60.0,
+    }
+
+
+def turning_circle(
+    ship: ShipLike,
+    rudder_deg: float = 35.0,
+    side: str = "starboard",
+    speed_kn: float | None = None,
+    dt: float = 1.0,
+    max_time_s: float | None = None,
+) -> TurningCircleResult:
+    """Turning-circle trial: rudder ``rudder_deg`` to ``side`` at t = 0 from a steady approach.
+
+    Runs until the heading has changed by 540 deg (for the steady-turn fit) or ``max_time_s``
+    (default: the time to sail 100 ship lengths at the approach speed).
+
+    Args:
+        ship: preset name, or ship fields (e.g. ``{"preset": "lifeboat", "rudder_coef": 500}``).
+        rudder_deg: rudder angle [deg] (its magnitude; ``side`` gives the direction).
+        side: ``"starboard"`` or ``"port"``.
+        speed_kn: approach speed [kn]; default the ship's full-ahead speed.
+        dt: step length [s].
+        max_time_s: longest run [s].
+
+    Examples:
+        >>> from shiplab.analysis.manoeuvres import turning_circle
+        >>> tc = turning_circle("lifeboat")
+        >>> bool(tc.tactical_diameter > tc.transfer > 0), bool(tc.advance > 0)
+        (True, True)
+        >>> abs(turning_circle("lifeboat", side="port").advance / tc.advance - 1) < 1e-6
+        True
+        >>> list(tc.table().columns)
+        ['value', 'unit']
+    """
+    sign = side_sign(side)
+    spec = trial_spec(ship, speed_kn)
+    stop_at = math.radians(_STEADY_DEG[1])
+
+    def event(t: float, change: float, u: float) -> float:
+        return sign * change - stop_at
+
+    first = Controls(rudder=sign * math.radians(abs(rudder_deg)))
+    tr = run_trial(spec, dt, max_time_s, first, event, stop_run)
+    along, lateral, change = track_frame(tr, sign)
+    figs = _turning_figures(tr.t, along, lateral, change, np.hypot(tr.u, tr.v), sign * tr.r)
+    t, x, y, psi, along, lateral, change = frozen(tr.t, tr.x, tr.y, tr.psi, along, lateral, change)
+    return TurningCircleResult(
+        side=side,
+        rudder_deg=abs(float(rudder_deg)),
+        approach_speed_kn=tr.speed_kn,
+        dt=float(dt),
+        **figs,
+        t=t,
+        x=x,
+        y=y,
+        psi=psi,
+        along=along,
+        lateral=lateral,
+        heading_change=change,
+    )

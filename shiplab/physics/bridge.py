@@ -1,0 +1,278 @@
+"""The bridge of every ship, compiled: orders, the autopilot's guidance, the heading and speed
+controllers, and the rudder and engine actuators.
+
+A step (:func:`shiplab.physics.kernel.step_kernel`) starts with :func:`begin_step`, which merges
+new orders and runs the autopilot's guidance on a fresh copy of the state's array; each model's
+``advance_ship`` (``shiplab.physics.models.*``) then reads a ship with :func:`load_ship`, runs
+:func:`bridge_substep` (heading controller, standing orders, actuators at their rate limits) and
+its own forces and RK4 (:func:`shiplab.physics.integrate.rk4_step`) every sub-step, and writes the
+ship back with :func:`store_ship`.  :mod:`shiplab.physics.contact` ends the step.  Inputs are
+never written.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from shiplab.core.angles import wrap_2pi, wrap_pi
+from shiplab.core.layout import C, F, K, ShipStatus
+
+__all__ = [
+    "OMEGA_PER_U_L",
+    "begin_step",
+    "bridge_substep",
+    "heading_control",
+    "load_ship",
+    "move_toward",
+    "speed_control",
+    "store_ship",
+]
+
+# -- the heading controller (pole placement on the Nomoto model, Fossen 2011 ch. 15) ------------
+ZETA = 1.0  # closed-loop damping of the heading controller (critical damping)
+OMEGA_PER_U_L = 0.5  # closed-loop natural frequency = OMEGA_PER_U_L * u / L  [rad/s]
+KI_PER_WN_KP = 0.1  # integral gain Ki = KI_PER_WN_KP * wn * Kp (Fossen's rule of thumb wn / 10)
+INTEGRATE_BELOW = math.radians(5.0)  # the heading integral only acts on small errors
+# K, T and wn are scheduled on max(|u|, SCHEDULE_SPEED_FLOOR * u_ref): a slow or stopped ship
+# keeps a finite controller (and turning radius) instead of gains that blow up or vanish with
+# (u / u_ref) ** k_exp.  shiplab's tuning since the first autopilot, not from a source.
+SCHEDULE_SPEED_FLOOR = 0.25
+SPEED_GAIN = 1.0  # proportional speed correction, in units of the feed-forward
+
+# -- the autopilot's guidance ------------------------------------------------------------------
+# A route point behind the ship (more than BEHIND_RAD off the bow) and closer than
+# HOLD_RADII turning radii is not pursued: pursuit would orbit it for ever.  2.2 is just over
+# the turning circle's diameter (2 radii) with a margin, so the ship turns back onto the point
+# once it is clear of both circles; shiplab's tuning (the orbiting fix), not from a source.
+BEHIND_RAD = 0.5 * math.pi
+HOLD_RADII = 2.2
+# A heading set-point that jumps by more than this [rad] (about 29 deg: a new leg, not line-of-
+# sight tracking) clears the heading integral, so no stored error carries into the new heading.
+# shiplab's tuning since the first autopilot, not from a source.
+RESET_INTEGRAL_RAD = 0.5
+MIN_TURN_RATE = 1e-9  # floor of K * rudder_max [1/s]: a ship that cannot turn has a finite radius
+
+
+@njit(cache=True, inline="always")
+def move_toward(value: float, target: float, rate: float, h: float) -> float:
+    """``value`` moved toward ``target`` by at most ``rate * h``."""
+    step = rate * h
+    diff = target - value
+    if diff > step:
+        return value + step
+    if diff < -step:
+        return value - step
+    return target
+
+
+@njit(cache=True, inline="always")
+def heading_control(
+    psi: float, r: float, u: float, order: float, integral: float, h: float, tb: np.ndarray, i: int
+) -> tuple[float, float]:
+    """Rudder command [rad] of the heading set-point controller and the updated error integral.
+
+    A PID designed by pole placement on the first-order Nomoto model ``T r' + r = K delta``
+    (Fossen 2011, ch. 15): ``Kp = wn^2 T / K``, ``Kd = (2 zeta wn T - 1) / K``, ``Ki = wn Kp / 10``,
+    with ``K`` and ``T`` scheduled on the current speed and ``wn = 0.5 u / L``.  Critically damped,
+    it turns onto a new heading without the overshoot-and-hunt of the thesis's autopilot (4.7.3);
+    the integral only accumulates small errors (below 5 deg) while the rudder is not saturated
+    (anti-windup), so large turns carry no stored error into the new heading.
+    """
+    if math.isnan(order):
+        return math.nan, integral
+    u_ref = tb[C.U_REF, i]
+    speed = max(abs(u), SCHEDULE_SPEED_FLOOR * u_ref)
+    ratio = speed / u_ref
+    k = tb[C.NOMOTO_K, i] * ratio ** tb[C.K_EXP, i]
+    t = tb[C.NOMOTO_T, i] * ratio ** tb[C.T_EXP, i]
+    wn = OMEGA_PER_U_L * speed / tb[C.LENGTH, i]
+    kp = wn * wn * t / k
+    kd = max((2.0 * ZETA * wn * t - 1.0) / k, 0.0)
+    ki = KI_PER_WN_KP * wn * kp
+    e = wrap_pi(psi - order)
+    if u < 0.0:  # astern the rudder acts the other way
+        kp, kd, ki = -kp, -kd, -ki
+    cmd = -(kp * e + kd * r + ki * integral)
+    limit = tb[C.RUDDER_MAX, i]
+    if abs(cmd) < limit and abs(e) < INTEGRATE_BELOW:  # conditional integration (anti-windup)
+        integral += e * h
+    return min(max(cmd, -limit), limit), integral
+
+
+@njit(cache=True, inline="always")
+def speed_control(u: float, order: float, tb: np.ndarray, i: int) -> float:
+    """Revolutions command [rev/s] for a speed set-point: steady feed-forward plus a P term."""
+    n_c = tb[C.N_PER_U, i] * (order + SPEED_GAIN * (order - u))
+    return min(max(n_c, tb[C.N_MIN, i]), tb[C.N_MAX, i])
+
+
+# -- what every model's sub-step loop shares ---------------------------------------------------
+# A model's ``advance_ship`` reads ship i with ``load_ship``, runs ``bridge_substep`` then its own
+# forces and RK4 each sub-step, and writes the ship back with ``store_ship``.
+
+
+@njit(cache=True, inline="always")
+def load_ship(d: np.ndarray, i: int) -> tuple[float, ...]:
+    """Ship ``i``'s ``(x, y, psi, u, v, r, delta, n, integral, rudder_order, n_order,
+    heading_order, speed_order)`` from the state array ``d``."""
+    return (
+        d[F.X, i], d[F.Y, i], d[F.PSI, i], d[F.U, i], d[F.V, i], d[F.R, i], d[F.DELTA, i],
+        d[F.N, i], d[F.HEADING_INT, i], d[F.RUDDER_ORDER, i], d[F.N_ORDER, i],
+        d[F.HEADING_ORDER, i], d[F.SPEED_ORDER, i],
+    )  # fmt: skip
+
+
+@njit(cache=True, inline="always")
+def store_ship(
+    d: np.ndarray,
+    i: int,
+    x: float,
+    y: float,
+    psi: float,
+    u: float,
+    v: float,
+    r: float,
+    delta: float,
+    n: float,
+    integral: float,
+    rudder_order: float,
+    n_order: float,
+) -> None:
+    """Write ship ``i``'s advanced motion, actuators and controller state back into ``d``."""
+    d[F.X, i] = x
+    d[F.Y, i] = y
+    d[F.PSI, i] = psi
+    d[F.U, i] = u
+    d[F.V, i] = v
+    d[F.R, i] = r
+    d[F.DELTA, i] = delta
+    d[F.N, i] = n
+    d[F.HEADING_INT, i] = integral
+    d[F.RUDDER_ORDER, i] = rudder_order
+    d[F.N_ORDER, i] = n_order
+
+
+@njit(cache=True, inline="always")
+def bridge_substep(
+    psi: float,
+    r: float,
+    u: float,
+    delta: float,
+    n: float,
+    integral: float,
+    rudder_order: float,
+    n_order: float,
+    heading_order: float,
+    n_command: float,
+    h: float,
+    tb: np.ndarray,
+    i: int,
+) -> tuple[float, float, float, float, float, float, float]:
+    """One sub-step of ``h`` seconds of the bridge and the actuators of ship ``i``.
+
+    The heading set-point (when set) commands the rudder, ``n_command`` [rev/s] (the model's
+    speed controller's answer, NaN: no speed set-point) the engine; the rudder and the
+    revolutions then move toward their orders at their rate limits, within their ranges.
+
+    Returns ``(delta, n, delta_mid, n_mid, integral, rudder_order, n_order)``: the actuators at
+    the end and at the middle of the sub-step (where the forces take them) [rad, rev/s], and
+    the updated controller integral and standing orders.
+    """
+    cmd, integral = heading_control(psi, r, u, heading_order, integral, h, tb, i)
+    if not math.isnan(cmd):
+        rudder_order = cmd
+    if not math.isnan(n_command):
+        n_order = n_command
+    lim = tb[C.RUDDER_MAX, i]
+    delta1 = min(max(move_toward(delta, rudder_order, tb[C.RUDDER_RATE, i], h), -lim), lim)
+    n1 = min(max(move_toward(n, n_order, tb[C.N_RATE, i], h), tb[C.N_MIN, i]), tb[C.N_MAX, i])
+    return delta1, n1, 0.5 * (delta + delta1), 0.5 * (n + n1), integral, rudder_order, n_order
+
+
+@njit(cache=True)
+def begin_step(d: np.ndarray, controls: np.ndarray, tb: np.ndarray, route: np.ndarray) -> None:
+    """Merge new orders and apply the autopilot's guidance, in place on the fresh array ``d``.
+
+    ``controls`` is ``(K.COUNT, n_ships)`` with NaN where a ship gets no new order, or
+    ``(K.COUNT, 0)`` for no orders at all.  A rudder order switches the heading set-point off,
+    an engine order the speed set-point; a rudder or heading order also switches the autopilot off
+    (manual override, as on a real bridge).
+    """
+    n_ships = d.shape[1]
+    has_controls = controls.shape[1] == n_ships and n_ships > 0
+    for i in range(n_ships):
+        if d[F.STATUS, i] != ShipStatus.SAILING:
+            continue
+        if has_controls:
+            c = controls[K.AUTOPILOT, i]
+            if not math.isnan(c):
+                d[F.AUTOPILOT, i] = 1.0 if c != 0.0 else 0.0
+            c = controls[K.RUDDER, i]
+            if not math.isnan(c):
+                lim = tb[C.RUDDER_MAX, i]
+                d[F.RUDDER_ORDER, i] = min(max(c, -lim), lim)
+                d[F.HEADING_ORDER, i] = math.nan
+                d[F.AUTOPILOT, i] = 0.0
+            c = controls[K.HEADING, i]
+            if not math.isnan(c):
+                d[F.HEADING_ORDER, i] = wrap_2pi(c)
+                d[F.HEADING_INT, i] = 0.0
+                d[F.AUTOPILOT, i] = 0.0
+            c = controls[K.N, i]
+            if not math.isnan(c):
+                d[F.N_ORDER, i] = min(max(c, tb[C.N_MIN, i]), tb[C.N_MAX, i])
+                d[F.SPEED_ORDER, i] = math.nan
+            c = controls[K.SPEED, i]
+            if not math.isnan(c):
+                d[F.SPEED_ORDER, i] = c
+        if d[F.AUTOPILOT, i] != 0.0 and tb[C.N_ROUTE, i] > 0:
+            d[F.HEADING_ORDER, i] = _guidance(d, tb, route, i)
+
+
+@njit(cache=True, inline="always")
+def _turning_radius(u: float, tb: np.ndarray, i: int) -> float:
+    """Steady turning radius [m] at hard-over rudder from the Nomoto gain at speed ``u``."""
+    u_ref = tb[C.U_REF, i]
+    speed = max(abs(u), SCHEDULE_SPEED_FLOOR * u_ref)
+    k = tb[C.NOMOTO_K, i] * (speed / u_ref) ** tb[C.K_EXP, i]
+    return speed / max(k * tb[C.RUDDER_MAX, i], MIN_TURN_RATE)
+
+
+@njit(cache=True)
+def _guidance(d: np.ndarray, tb: np.ndarray, route: np.ndarray, i: int) -> float:
+    """Heading set-point [rad] of ship ``i``'s autopilot.
+
+    Line of sight along the leg from the previous route point (look-ahead ``C.LOOKAHEAD``), and pure
+    pursuit of the first point or of a point whose leg end the ship has already passed (so a ship
+    that misses the acceptance circle turns back instead of sailing on along the leg).
+    """
+    k = int(d[F.WAYPOINT, i])
+    px = route[i, k, 0]
+    py = route[i, k, 1]
+    pursuit = math.atan2(py - d[F.Y, i], px - d[F.X, i])
+    dist = math.hypot(py - d[F.Y, i], px - d[F.X, i])
+    behind = abs(wrap_pi(pursuit - d[F.PSI, i])) > BEHIND_RAD
+    if behind and dist < HOLD_RADII * _turning_radius(d[F.U, i], tb, i):
+        # the point is behind and inside the turning circles: pursuit would orbit it for ever, so
+        # hold the heading until the ship is far enough to turn back onto it
+        target = d[F.PSI, i]
+    elif k == 0:
+        target = pursuit
+    else:
+        qx = route[i, k - 1, 0]
+        qy = route[i, k - 1, 1]
+        leg = math.atan2(py - qy, px - qx)
+        along = (px - d[F.X, i]) * math.cos(leg) + (py - d[F.Y, i]) * math.sin(leg)
+        if along <= 0.0:
+            target = pursuit
+        else:
+            cross = -(d[F.X, i] - qx) * math.sin(leg) + (d[F.Y, i] - qy) * math.cos(leg)
+            target = leg + math.atan2(-cross, tb[C.LOOKAHEAD, i])
+    target = wrap_2pi(target)
+    old = d[F.HEADING_ORDER, i]
+    if math.isnan(old) or abs(wrap_pi(target - old)) > RESET_INTEGRAL_RAD:
+        d[F.HEADING_INT, i] = 0.0
+    return target

@@ -1,0 +1,343 @@
+"""The end of a step, compiled: headings wrapped, route progress and arrival, hull-to-hull
+collisions over the whole step, and stopped ships frozen.
+
+:func:`end_step` runs these in order on the step's fresh array (``prev`` is the array before
+the step; neither input is written):
+
+1. :func:`_advance_routes`: headings to [0, 2 pi); a ship within its arrival radius of a route
+   point moves on to the next one (or arrives at the last); an intermediate point also counts
+   as passed once the ship is beyond the line through it square to its leg.
+2. :func:`_collide_hulls`: sweep and prune along x within each scenario; a pair of hull
+   rectangles that touched, or came within the scenario's collision distance
+   (``C.COLLISION_DISTANCE``), at any moment of the step (both moving on straight lines between
+   their poses, :func:`first_contact`) collides, and both ships are put back to where they
+   first did.
+3. :func:`_freeze_stopped`: arrived and collided ships lose their motion and orders.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from shiplab.core.angles import wrap_2pi, wrap_pi
+from shiplab.core.layout import C, F, ShipStatus
+
+__all__ = ["end_step", "first_contact", "freeze_ship"]
+
+SWEEP_SPACING_M = 0.05  # poses of a pair tried along the step at most this far apart [m]
+# The first contact of a pair is bisected until the bracket is this short in relative travel of
+# the two hulls [m] (pivots' relative motion plus both hulls' turning): far below any hull size
+# or step, so the ships are put back to within a nanometre of where they first touched.
+PAIR_CONTACT_TOL_M = 1e-9
+# ``contact[i]`` of a ship that touched nobody in the step: any value above 1 (a fraction of
+# the step) means "no contact".
+NO_CONTACT = 2.0
+
+
+@njit(cache=True, inline="always")
+def _axes_at(
+    x: float, y: float, psi: float, tb: np.ndarray, i: int
+) -> tuple[float, float, float, float]:
+    """Centre (x, y) of ship ``i``'s hull rectangle with its pivot at ``(x, y)`` and heading
+    ``psi``, and the heading's cosine and sine."""
+    c = math.cos(psi)
+    s = math.sin(psi)
+    back = 0.5 * tb[C.LENGTH, i] - tb[C.BOW, i]  # centre lies this far behind the reference
+    return x - back * c, y - back * s, c, s
+
+
+@njit(cache=True, inline="always")
+def _rects_overlap(
+    axes_i: tuple[float, float, float, float],
+    axes_j: tuple[float, float, float, float],
+    tb: np.ndarray,
+    i: int,
+    j: int,
+) -> bool:
+    """Separating-axis test of ships ``i`` and ``j``'s hull rectangles at the given axes
+    (:func:`_axes_at`)."""
+    xi, yi, ci, si = axes_i
+    xj, yj, cj, sj = axes_j
+    ai = 0.5 * tb[C.LENGTH, i]
+    bi = 0.5 * tb[C.WIDTH, i]
+    aj = 0.5 * tb[C.LENGTH, j]
+    bj = 0.5 * tb[C.WIDTH, j]
+    tx = xj - xi
+    ty = yj - yi
+    axes = ((ci, si), (-si, ci), (cj, sj), (-sj, cj))
+    for ax, ay in axes:
+        dist = abs(tx * ax + ty * ay)
+        ri = ai * abs(ci * ax + si * ay) + bi * abs(-si * ax + ci * ay)
+        rj = aj * abs(cj * ax + sj * ay) + bj * abs(-sj * ax + cj * ay)
+        if dist > ri + rj:
+            return False
+    return True
+
+
+@njit(cache=True, inline="always")
+def _pose(
+    prev: np.ndarray, d: np.ndarray, tb: np.ndarray, i: int, lam: float
+) -> tuple[float, float, float, float]:
+    """Hull axes of ship ``i`` at fraction ``lam`` of the step: pivot and heading on straight
+    lines (the heading the short way round) from its pose in ``prev`` to its pose in ``d``."""
+    x, y, psi = _pose_xy(prev, d, i, lam)
+    return _axes_at(x, y, psi, tb, i)
+
+
+@njit(cache=True, inline="always")
+def _point_edge(px: float, py: float, ax: float, ay: float, bx: float, by: float) -> float:
+    """Distance [m] from point p to segment ab."""
+    dx = bx - ax
+    dy = by - ay
+    ll = dx * dx + dy * dy
+    t = 0.0 if ll == 0.0 else min(max(((px - ax) * dx + (py - ay) * dy) / ll, 0.0), 1.0)
+    return math.hypot(ax + t * dx - px, ay + t * dy - py)
+
+
+@njit(cache=True)
+def _rect_gap(
+    axes_i: tuple[float, float, float, float],
+    axes_j: tuple[float, float, float, float],
+    tb: np.ndarray,
+    i: int,
+    j: int,
+) -> float:
+    """Distance [m] between the hull rectangles of ships ``i`` and ``j`` at the given axes, for
+    rectangles that do not overlap: two disjoint convex polygons are nearest at a corner of
+    one of them against an edge of the other."""
+    q = np.empty((2, 4, 2))
+    for k in range(2):
+        x, y, c, s = axes_i if k == 0 else axes_j
+        m = i if k == 0 else j
+        a = 0.5 * tb[C.LENGTH, m]
+        b = 0.5 * tb[C.WIDTH, m]
+        for v in range(4):
+            sa = 1.0 if v < 2 else -1.0
+            sb = 1.0 if v == 1 or v == 2 else -1.0
+            q[k, v, 0] = x + sa * a * c - sb * b * s
+            q[k, v, 1] = y + sa * a * s + sb * b * c
+    best = math.inf
+    for k in range(2):
+        o = 1 - k
+        for v in range(4):
+            for e in range(4):
+                f = (e + 1) % 4
+                dist = _point_edge(
+                    q[k, v, 0], q[k, v, 1], q[o, e, 0], q[o, e, 1], q[o, f, 0], q[o, f, 1]
+                )
+                best = min(best, dist)
+    return best
+
+
+@njit(cache=True, inline="always")
+def _rects_within(
+    axes_i: tuple[float, float, float, float],
+    axes_j: tuple[float, float, float, float],
+    tb: np.ndarray,
+    i: int,
+    j: int,
+    gap: float,
+) -> bool:
+    """Whether the hull rectangles touch or come within ``gap`` [m] of each other."""
+    if _rects_overlap(axes_i, axes_j, tb, i, j):
+        return True
+    return gap > 0.0 and _rect_gap(axes_i, axes_j, tb, i, j) <= gap
+
+
+@njit(cache=True, inline="always")
+def _pose_xy(prev: np.ndarray, d: np.ndarray, i: int, lam: float) -> tuple[float, float, float]:
+    """Pivot (x, y) and heading of ship ``i`` at fraction ``lam`` of the step (as :func:`_pose`)."""
+    dp = wrap_pi(d[F.PSI, i] - prev[F.PSI, i])
+    return (
+        prev[F.X, i] + lam * (d[F.X, i] - prev[F.X, i]),
+        prev[F.Y, i] + lam * (d[F.Y, i] - prev[F.Y, i]),
+        prev[F.PSI, i] + lam * dp,
+    )
+
+
+@njit(cache=True, inline="always")
+def _circles_meet(
+    prev: np.ndarray, d: np.ndarray, i: int, j: int, radius: np.ndarray, gap: float
+) -> tuple[float, float, float]:
+    """``(lo, hi, travel)``: the fractions of the step between which the circles of radius
+    ``radius`` about the pivots of ships ``i`` and ``j`` (which hold their hulls at every pose,
+    the pivots moving on straight lines) overlap (``lo > hi``: never), and how far the pivots
+    move relative to each other in the whole step [m].  The circles count as meeting within
+    ``gap`` [m] of each other."""
+    ex = prev[F.X, j] - prev[F.X, i]
+    ey = prev[F.Y, j] - prev[F.Y, i]
+    fx = (d[F.X, j] - d[F.X, i]) - ex
+    fy = (d[F.Y, j] - d[F.Y, i]) - ey
+    reach = radius[i] + radius[j] + gap
+    a = fx * fx + fy * fy
+    b = ex * fx + ey * fy
+    c = ex * ex + ey * ey - reach * reach
+    if a == 0.0:
+        return (0.0, 1.0, 0.0) if c <= 0.0 else (1.0, 0.0, 0.0)
+    disc = b * b - a * c
+    if disc < 0.0:
+        return 1.0, 0.0, 0.0
+    root = math.sqrt(disc)
+    return max((-b - root) / a, 0.0), min((-b + root) / a, 1.0), math.sqrt(a)
+
+
+@njit(cache=True)
+def first_contact(
+    prev: np.ndarray,
+    d: np.ndarray,
+    tb: np.ndarray,
+    i: int,
+    j: int,
+    radius: np.ndarray,
+    gap: float,
+) -> float:
+    """The fraction of the step at which the hulls of ships ``i`` and ``j`` first touch (or come
+    within ``gap`` [m] of each other) as both
+    move from their poses in ``prev`` to those in ``d`` (see :func:`_pose`), or -1 if they never
+    do.
+
+    Only the part of the step in which the circles about the pivots that hold the hulls
+    (radius ``radius``, see :func:`_circles_meet`) overlap is searched: there, poses
+    ``SWEEP_SPACING_M`` of relative travel apart are tried, and the first touching one is
+    bisected down to ``PAIR_CONTACT_TOL_M``.
+    """
+    lo, hi, pivots = _circles_meet(prev, d, i, j, radius, gap)
+    if lo > hi:
+        return -1.0
+    # relative travel over [lo, hi]: the pivots' and the turning of both hulls about them
+    turn_i = abs(wrap_pi(d[F.PSI, i] - prev[F.PSI, i])) * radius[i]
+    turn_j = abs(wrap_pi(d[F.PSI, j] - prev[F.PSI, j])) * radius[j]
+    travel = (pivots + turn_i + turn_j) * (hi - lo)
+    n_try = max(1, math.ceil(travel / SWEEP_SPACING_M))
+    last = -1.0
+    for k in range(n_try + 1):
+        lam = lo + (hi - lo) * k / n_try
+        if _rects_within(_pose(prev, d, tb, i, lam), _pose(prev, d, tb, j, lam), tb, i, j, gap):
+            if last < 0.0:
+                return lam
+            n_half = math.ceil(math.log2(max(travel * (lam - last) / PAIR_CONTACT_TOL_M, 1.0)))
+            top = lam
+            for _ in range(n_half):
+                mid = 0.5 * (last + top)
+                if _rects_within(
+                    _pose(prev, d, tb, i, mid), _pose(prev, d, tb, j, mid), tb, i, j, gap
+                ):
+                    top = mid
+                else:
+                    last = mid
+            return top
+        last = lam
+    return -1.0
+
+
+@njit(cache=True)
+def end_step(d: np.ndarray, tb: np.ndarray, route: np.ndarray, prev: np.ndarray) -> None:
+    """Wrap headings, advance routes, mark arrivals and hull-to-hull collisions, and freeze the
+    ships that stopped, in place on the step's fresh array ``d`` (``prev``: the array before the
+    step; see the module docstring)."""
+    _advance_routes(d, tb, route)
+    if d.shape[1] > 1:
+        _collide_hulls(d, tb, prev)
+    _freeze_stopped(d)
+
+
+@njit(cache=True)
+def _advance_routes(d: np.ndarray, tb: np.ndarray, route: np.ndarray) -> None:
+    """Wrap every heading to [0, 2 pi) and move the sailing ships on along their routes: the
+    next point once within the arrival radius of one (arrived at the last), or once beyond the
+    line square to its leg through an intermediate point."""
+    for i in range(d.shape[1]):
+        d[F.PSI, i] = wrap_2pi(d[F.PSI, i])
+        if d[F.STATUS, i] != ShipStatus.SAILING or tb[C.N_ROUTE, i] == 0:
+            continue
+        k = int(d[F.WAYPOINT, i])
+        px = route[i, k, 0]
+        py = route[i, k, 1]
+        dist = math.hypot(px - d[F.X, i], py - d[F.Y, i])
+        last = k + 1 >= tb[C.N_ROUTE, i]
+        if dist <= tb[C.ARRIVAL_RADIUS, i]:
+            if last:
+                d[F.STATUS, i] = ShipStatus.ARRIVED
+            else:
+                d[F.WAYPOINT, i] = k + 1
+        elif not last and k > 0:
+            # an intermediate point also counts as passed once the ship is beyond the line through
+            # it square to its leg (standard waypoint switching), so a missed circle does not stall
+            leg = math.atan2(py - route[i, k - 1, 1], px - route[i, k - 1, 0])
+            if (d[F.X, i] - px) * math.cos(leg) + (d[F.Y, i] - py) * math.sin(leg) > 0.0:
+                d[F.WAYPOINT, i] = k + 1
+
+
+@njit(cache=True)
+def _collide_hulls(d: np.ndarray, tb: np.ndarray, prev: np.ndarray) -> None:
+    """Mark every pair of hulls of one scenario that touched (or came within the collision
+    distance) during the step as collided, and put each ship back to its first contact.
+
+    Sweep and prune along x within each scenario: the ships sorted by (scenario, x), only those
+    whose circumscribed circles can meet are tested.
+    """
+    n_ships = d.shape[1]
+    radius = np.empty(n_ships)  # of the circle about the pivot that holds the hull [m]
+    cx = np.empty(n_ships)
+    shift = 0.0  # the farthest a pivot moved along x in the step [m]
+    for i in range(n_ships):
+        cx[i] = d[F.X, i]
+        shift = max(shift, abs(d[F.X, i] - prev[F.X, i]))
+        ahead = max(tb[C.BOW, i], tb[C.LENGTH, i] - tb[C.BOW, i])
+        radius[i] = math.hypot(ahead, 0.5 * tb[C.WIDTH, i])
+    order = np.argsort(cx)
+    order = order[np.argsort(tb[C.SCENARIO][order], kind="mergesort")]
+    reach = 2.0 * radius.max() + 2.0 * shift + tb[C.COLLISION_DISTANCE].max()
+    contact = np.full(n_ships, NO_CONTACT)  # first contact of each ship, as a fraction of the step
+    for a in range(n_ships):
+        i = order[a]
+        for b in range(a + 1, n_ships):
+            j = order[b]
+            if tb[C.SCENARIO, j] != tb[C.SCENARIO, i] or cx[j] - cx[i] > reach:
+                break
+            if d[F.STATUS, i] == ShipStatus.ARRIVED or d[F.STATUS, j] == ShipStatus.ARRIVED:
+                continue
+            if d[F.STATUS, i] == ShipStatus.COLLIDED and d[F.STATUS, j] == ShipStatus.COLLIDED:
+                continue
+            if prev[F.STATUS, i] != ShipStatus.SAILING and prev[F.STATUS, j] != ShipStatus.SAILING:
+                continue  # both had stopped before this step
+            gap = tb[C.COLLISION_DISTANCE, i]  # the scenario's (i and j share it)
+            lo, hi, _ = _circles_meet(prev, d, i, j, radius, gap)
+            if lo > hi:  # (inline: most pairs end here, without a call)
+                continue
+            lam = first_contact(prev, d, tb, i, j, radius, gap)
+            if lam >= 0.0:
+                d[F.STATUS, i] = ShipStatus.COLLIDED
+                d[F.STATUS, j] = ShipStatus.COLLIDED
+                contact[i] = min(contact[i], lam)
+                contact[j] = min(contact[j], lam)
+    for i in range(n_ships):
+        if contact[i] <= 1.0 and prev[F.STATUS, i] == ShipStatus.SAILING:  # back to first contact
+            x, y, psi = _pose_xy(prev, d, i, contact[i])
+            d[F.X, i] = x
+            d[F.Y, i] = y
+            d[F.PSI, i] = wrap_2pi(psi)
+
+
+@njit(cache=True)
+def _freeze_stopped(d: np.ndarray) -> None:
+    """Every ship that is no longer sailing (arrived or collided) stops: :func:`freeze_ship`."""
+    for i in range(d.shape[1]):
+        if d[F.STATUS, i] != ShipStatus.SAILING:
+            freeze_ship(d, i)
+
+
+@njit(cache=True, inline="always")
+def freeze_ship(d: np.ndarray, i: int) -> None:
+    """Stop ship ``i``: no motion, no revolutions, no set-points, autopilot off (in place)."""
+    d[F.U, i] = 0.0
+    d[F.V, i] = 0.0
+    d[F.R, i] = 0.0
+    d[F.N, i] = 0.0
+    d[F.N_ORDER, i] = 0.0
+    d[F.SPEED_ORDER, i] = math.nan
+    d[F.HEADING_ORDER, i] = math.nan
+    d[F.AUTOPILOT, i] = 0.0

@@ -1,0 +1,454 @@
+"""Where a sweep's chunks run: in this process, a local process pool, Ray, or Dask.
+
+Each backend is a small class with one shape (``submit`` a chunk, ``wait`` for some, read a
+``result``, ``close``), chosen by name from :data:`BACKENDS`. Ray, Dask and joblib are imported
+inside the backend that needs them, so ``import shiplab`` and the local backend never load Ray
+or Dask.
+
+- ``serial``: this process, one chunk at a time (the reference the others must equal).
+- ``local``: loky worker processes through joblib (reused between sweeps; the shared inputs are
+  pickled once to a temporary file that each worker reads once).
+- ``ray``: an embedded single-machine Ray started with ``ray.init(address="local")`` when
+  ``address`` is None (kept for the next sweep), else the cluster at ``"auto"``, ``"host:port"``
+  or ``"ray://host:port"`` (only this driver's connection is closed afterwards, never the
+  cluster); ``fn`` and the shared inputs go into the object store once; a chunk lost with its
+  worker or node is retried by Ray.
+- ``dask``: a ``distributed.Client``, an address, or (None) a local cluster of one-thread worker
+  processes started for the sweep; a chunk lost with its worker is rescheduled by Dask.
+"""
+
+from __future__ import annotations
+
+import concurrent.futures
+import os
+import socket
+import threading
+import time
+from collections.abc import Callable, Mapping
+from concurrent.futures import CancelledError
+from typing import Any, ClassVar, Protocol
+
+from shiplab.sweep.errors import ClusterError, SweepError
+from shiplab.sweep.worker import Outcome, SharedFile, run_chunk
+
+Fn = Callable[..., Mapping[str, Any]]
+Chunk = list[tuple[int, dict[str, Any]]]
+
+CONNECT_TIMEOUT_S = 10.0
+"""How long to wait for a cluster's address to answer before giving up [s]."""
+
+HEALTH_PERIOD_S = 1.0
+"""How often a remote cluster is checked while no chunk completes [s]."""
+
+LOST_AFTER_S = 5.0
+"""A remote cluster unreachable this long is gone: the sweep stops with :class:`ClusterError` [s]."""
+
+RAY_TASK_RETRIES = 3
+"""Times Ray reruns a chunk whose worker process or node died."""
+
+
+class Backend(Protocol):
+    """What the sweep's driver loop needs of a backend."""
+
+    n_workers: int
+
+    def submit(self, rows: Chunk) -> Any:
+        """Start ``fn`` over ``rows``; a handle to wait on."""
+        ...
+
+    def wait(self, handles: list[Any], timeout: float) -> list[Any]:
+        """The handles among ``handles`` that completed, waiting at most ``timeout`` [s]."""
+        ...
+
+    def result(self, handle: Any) -> list[Outcome]:
+        """A completed handle's outcomes."""
+        ...
+
+    def close(self, pending: list[Any]) -> None:
+        """Cancel ``pending`` and release what this backend started."""
+        ...
+
+
+def cpu_count() -> int:
+    """Cores this process may use."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # not Linux
+        return os.cpu_count() or 1
+
+
+def check_reachable(address: str, timeout: float = CONNECT_TIMEOUT_S) -> None:
+    """Raise :class:`ClusterError` unless ``host:port`` (any ``scheme://`` prefix) accepts TCP.
+
+    Examples:
+        >>> check_reachable("127.0.0.1:1", timeout=1.0)
+        Traceback (most recent call last):
+        ...
+        shiplab.sweep.errors.ClusterError: cannot reach the cluster at '127.0.0.1:1': ...
+    """
+    hostport = address.split("://", 1)[-1].rsplit("/", 1)[0]
+    host, _, port = hostport.rpartition(":")
+    if not host or not port.isdigit():
+        raise ClusterError(f"cluster address {address!r} is not of the form host:port")
+    try:
+        with socket.create_connection((host.strip("[]"), int(port)), timeout=timeout):
+            pass
+    except OSError as exc:
+        raise ClusterError(f"cannot reach the cluster at {address!r}: {exc}") from None
+
+
+class SerialBackend:
+    """Run each chunk at once, in this process."""
+
+    name: ClassVar[str] = "serial"
+
+    def __init__(
+        self,
+        fn: Fn,
+        shared: Mapping[str, Any],
+        address: Any,
+        max_workers: int | None,
+        stop_at_error: bool,
+    ) -> None:
+        if address is not None:
+            raise ValueError("the serial backend takes no address")
+        self.n_workers = 1
+        self._call = (fn, dict(shared), stop_at_error)
+
+    def submit(self, rows: Chunk) -> Any:
+        fn, shared, stop = self._call
+        return _Done(run_chunk(fn, rows, shared, stop))
+
+    def wait(self, handles: list[Any], timeout: float) -> list[Any]:
+        return list(handles)
+
+    def result(self, handle: Any) -> list[Outcome]:
+        return list(handle.outcomes)
+
+    def close(self, pending: list[Any]) -> None:
+        """Nothing to release."""
+
+
+class _Done:
+    """A chunk the serial backend has already run."""
+
+    def __init__(self, outcomes: list[Outcome]) -> None:
+        self.outcomes = outcomes
+
+
+class LocalBackend:
+    """Worker processes on this machine: joblib's loky pool (reused from sweep to sweep)."""
+
+    name: ClassVar[str] = "local"
+
+    def __init__(
+        self,
+        fn: Fn,
+        shared: Mapping[str, Any],
+        address: Any,
+        max_workers: int | None,
+        stop_at_error: bool,
+    ) -> None:
+        if address is not None:
+            raise ValueError("the local backend takes no address (use backend='ray' or 'dask')")
+        from joblib.externals.loky import get_reusable_executor
+
+        self.n_workers = max_workers or cpu_count()
+        self._pool = get_reusable_executor(max_workers=self.n_workers)
+        self._file = _dump_shared(shared) if shared else None
+        self._call: tuple[Fn, Mapping[str, Any] | SharedFile, bool] = (
+            fn,
+            self._file or {},
+            stop_at_error,
+        )
+
+    def submit(self, rows: Chunk) -> Any:
+        fn, shared, stop = self._call
+        return self._pool.submit(run_chunk, fn, rows, shared, stop)
+
+    def wait(self, handles: list[Any], timeout: float) -> list[Any]:
+        done, _ = concurrent.futures.wait(
+            handles, timeout=timeout, return_when=concurrent.futures.FIRST_COMPLETED
+        )
+        return list(done)
+
+    def result(self, handle: Any) -> list[Outcome]:
+        try:
+            return list(handle.result())
+        except Exception as exc:
+            raise SweepError(f"a local worker process failed: {exc}") from exc
+
+    def close(self, pending: list[Any]) -> None:
+        for future in pending:
+            future.cancel()
+        if any(not f.done() for f in pending):  # interrupted: stop what still runs
+            self._pool.shutdown(wait=False, kill_workers=True)
+        if self._file is not None:
+            os.unlink(self._file.path)
+
+
+def _dump_shared(shared: Mapping[str, Any]) -> SharedFile:
+    """Pickle the shared inputs to a private temporary file (RAM-backed where there is one)."""
+    import tempfile
+    import uuid
+
+    import cloudpickle
+
+    folder = "/dev/shm" if os.path.isdir("/dev/shm") and os.access("/dev/shm", os.W_OK) else None
+    fd, path = tempfile.mkstemp(prefix="shiplab-sweep-", suffix=".pkl", dir=folder)
+    with os.fdopen(fd, "wb") as f:
+        cloudpickle.dump(dict(shared), f)
+    return SharedFile(path, uuid.uuid4().hex)
+
+
+# whether this process started the embedded Ray (and so may replace it with a connection)
+_RAY_EMBEDDED = {"started": False}
+
+
+class RayBackend:
+    """Ray tasks, one chunk each, on an embedded Ray or the cluster at ``address``."""
+
+    name: ClassVar[str] = "ray"
+
+    def __init__(
+        self,
+        fn: Fn,
+        shared: Mapping[str, Any],
+        address: Any,
+        max_workers: int | None,
+        stop_at_error: bool,
+    ) -> None:
+        if address is not None and not isinstance(address, str):
+            raise TypeError(f"a Ray address is a string, got {type(address).__name__}")
+        import ray
+
+        self._ray = ray
+        self._address = address
+        self._disconnect = self._connect(address, max_workers)
+        try:
+            cpus = int(ray.cluster_resources().get("CPU", 0))
+            if cpus < 1:
+                raise ClusterError(f"the Ray cluster at {self._where()} has no CPUs")
+            self.n_workers = min(max_workers, cpus) if max_workers else cpus
+            task = ray.remote(num_cpus=1, max_retries=RAY_TASK_RETRIES, retry_exceptions=False)
+            self._task = task(run_chunk)
+            self._fn: Any = ray.put(fn)
+            self._shared: Any = ray.put(dict(shared))
+            self._stop = stop_at_error
+            self._gcs = _gcs_address(ray) if address else None
+        except BaseException:
+            self.close([])
+            raise
+        self._health = _Health(self._gcs, self._where())
+
+    def _connect(self, address: str | None, max_workers: int | None) -> bool:
+        """Start or join Ray; whether this backend should disconnect at the end."""
+        ray = self._ray
+        if address not in (None, "auto"):
+            check_reachable(address)
+        if ray.is_initialized():
+            if address is None:
+                return False  # the embedded Ray, or the caller's own connection: use it
+            if not _RAY_EMBEDDED["started"]:
+                raise SweepError(
+                    "Ray is already initialised in this process; call ray.shutdown() first, or "
+                    "pass address=None to run on that connection"
+                )
+            ray.shutdown()
+            _RAY_EMBEDDED["started"] = False
+        if address is None:
+            ray.init(
+                address="local",
+                include_dashboard=False,
+                num_cpus=max(max_workers or 0, cpu_count()),
+                logging_level="WARNING",
+            )
+            _RAY_EMBEDDED["started"] = True
+            return False
+        try:
+            ray.init(address=address, logging_level="WARNING")
+        except Exception as exc:
+            raise ClusterError(f"cannot connect to the Ray cluster at {address!r}: {exc}") from exc
+        return True
+
+    def _where(self) -> str:
+        return "the embedded Ray" if self._address is None else repr(self._address)
+
+    def submit(self, rows: Chunk) -> Any:
+        return self._task.remote(self._fn, rows, self._shared, self._stop)
+
+    def wait(self, handles: list[Any], timeout: float) -> list[Any]:
+        ray = self._ray
+        done, rest = ray.wait(handles, num_returns=1, timeout=timeout)
+        if done and rest:
+            more, _ = ray.wait(rest, num_returns=len(rest), timeout=0)
+            done += more
+        self._health.check(progress=bool(done))
+        return list(done)
+
+    def result(self, handle: Any) -> list[Outcome]:
+        try:
+            return list(self._ray.get(handle))
+        except self._ray.exceptions.RayError as exc:
+            raise SweepError(f"a chunk failed on {self._where()}: {exc}") from exc
+
+    def close(self, pending: list[Any]) -> None:
+        ray = self._ray
+        try:
+            for ref in pending:
+                ray.cancel(ref, force=True)
+        except Exception:  # a cluster that went away cannot cancel anything
+            pass
+        if self._disconnect:
+            ray.shutdown()  # this driver's connection only; the cluster keeps running
+
+
+def _gcs_address(ray: Any) -> str | None:
+    """The connected cluster's head (GCS) address, if this kind of connection tells it."""
+    try:
+        address = ray.get_runtime_context().gcs_address
+    except Exception:  # e.g. a Ray Client (ray://) connection
+        return None
+    return str(address) if address else None
+
+
+class _Health:
+    """Watches a remote cluster's head while the sweep waits: unreachable too long means gone."""
+
+    def __init__(self, address: str | None, where: str) -> None:
+        self._address = address
+        self._where = where
+        self._checked = time.monotonic()
+        self._lost_since: float | None = None
+
+    def check(self, progress: bool) -> None:
+        now = time.monotonic()
+        if progress or self._address is None:
+            self._lost_since = None
+            self._checked = now
+            return
+        if now - self._checked < HEALTH_PERIOD_S:
+            return
+        self._checked = now
+        try:
+            check_reachable(self._address, timeout=HEALTH_PERIOD_S)
+        except ClusterError:
+            self._lost_since = self._lost_since or now
+            if now - self._lost_since >= LOST_AFTER_S:
+                raise ClusterError(
+                    f"the cluster at {self._where} went away during the sweep "
+                    f"(its head {self._address} stopped answering); no result was returned"
+                ) from None
+        else:
+            self._lost_since = None
+
+
+class DaskBackend:
+    """Dask futures, one chunk each, on a ``distributed`` cluster."""
+
+    name: ClassVar[str] = "dask"
+
+    def __init__(
+        self,
+        fn: Fn,
+        shared: Mapping[str, Any],
+        address: Any,
+        max_workers: int | None,
+        stop_at_error: bool,
+    ) -> None:
+        from distributed import Client, LocalCluster
+
+        self._cluster = None
+        self._changed = threading.Event()  # set whenever a chunk completes
+        self._own_client = not isinstance(address, Client)
+        if address is None:
+            self._cluster = LocalCluster(
+                n_workers=max_workers or cpu_count(),
+                threads_per_worker=1,
+                processes=True,
+                dashboard_address=None,
+            )
+            self._where = "the local Dask cluster"
+            self._client = Client(self._cluster, set_as_default=False)
+        elif isinstance(address, Client):
+            self._where = f"the Dask cluster at {_scheduler_address(address)!r}"
+            self._client = address
+        elif isinstance(address, str):
+            self._where = f"the Dask cluster at {address!r}"
+            check_reachable(address)
+            try:
+                self._client = Client(
+                    address, timeout=f"{CONNECT_TIMEOUT_S}s", set_as_default=False
+                )
+            except Exception as exc:
+                raise ClusterError(f"cannot connect to {self._where}: {exc}") from exc
+        else:
+            raise TypeError(
+                f"a Dask address is a string or a distributed.Client, got {type(address).__name__}"
+            )
+        try:
+            threads = sum(self._client.nthreads().values())
+            if threads < 1:
+                raise ClusterError(f"{self._where} has no workers")
+            self.n_workers = min(max_workers, threads) if max_workers else threads
+            self._shared = self._client.scatter([dict(shared)], broadcast=True, hash=False)[0]
+            self._call = (fn, stop_at_error)
+        except BaseException:
+            self.close([])
+            raise
+        self._health = _Health(
+            None if self._cluster else _scheduler_address(self._client), self._where
+        )
+
+    def submit(self, rows: Chunk) -> Any:
+        fn, stop = self._call
+        future = self._client.submit(run_chunk, fn, rows, self._shared, stop, pure=False)
+        future.add_done_callback(lambda _: self._changed.set())
+        return future
+
+    def wait(self, handles: list[Any], timeout: float) -> list[Any]:
+        # distributed.wait() needs a default client; this backend's client is nobody's default
+        if self._client.status not in ("running", "connecting"):
+            raise ClusterError(f"lost {self._where} during the sweep; no result was returned")
+        done = [f for f in handles if f.done()]
+        if not done:
+            self._changed.wait(timeout)
+            self._changed.clear()
+            done = [f for f in handles if f.done()]
+        self._health.check(progress=bool(done))
+        return done
+
+    def result(self, handle: Any) -> list[Outcome]:
+        try:
+            return list(handle.result())
+        except (OSError, CancelledError) as exc:
+            raise self._lost(exc) from exc
+        except Exception as exc:
+            raise SweepError(f"a chunk failed on {self._where}: {exc!r}") from exc
+
+    def _lost(self, exc: BaseException) -> ClusterError:
+        reason = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        return ClusterError(
+            f"lost {self._where} during the sweep ({reason}); no result was returned"
+        )
+
+    def close(self, pending: list[Any]) -> None:
+        try:
+            if pending:
+                self._client.cancel(pending)
+        except Exception:  # a cluster that went away cannot cancel anything
+            pass
+        if self._own_client:
+            self._client.close()
+        if self._cluster is not None:
+            self._cluster.close()
+
+
+def _scheduler_address(client: Any) -> str:
+    return str(getattr(client.scheduler, "address", "?"))
+
+
+BACKENDS: dict[str, type[SerialBackend | LocalBackend | RayBackend | DaskBackend]] = {
+    b.name: b for b in (SerialBackend, LocalBackend, RayBackend, DaskBackend)
+}
+"""The backends by name."""
