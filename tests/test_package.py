@@ -43,9 +43,11 @@ def test_presets_ship_inside_the_package_as_data_files():
     assert card, "the tanker preset keeps its pilot-card figures beside the ship fields"
 
 
-def test_packaged_encounters_are_the_repository_files():
-    """The environments' installed copy of the four encounters (``shiplab/envs/scenarios``) is
-    byte for byte the repository's ``scenarios/`` files, so the two cannot drift apart."""
+def test_repository_encounters_link_to_the_package_data():
+    """The four thesis encounters live once, as package data (``shiplab/envs/scenarios``, what the
+    environments load when installed); ``scenarios/`` holds relative links to them, so
+    ``shiplab run scenarios/head_on.yaml`` works from a checkout and the copies cannot drift."""
+    import os
     from pathlib import Path
 
     root = Path(__file__).resolve().parents[1]
@@ -54,4 +56,8 @@ def test_packaged_encounters_are_the_repository_files():
         "crossing_left.yaml", "crossing_right.yaml", "head_on.yaml", "overtaking.yaml",
     ]  # fmt: skip
     for p in packaged:
-        assert p.read_bytes() == (root / "scenarios" / p.name).read_bytes(), p.name
+        assert p.is_file() and not p.is_symlink(), p.name  # the canonical copy
+        link = root / "scenarios" / p.name
+        assert link.is_symlink(), p.name
+        assert os.readlink(link) == f"../shiplab/envs/scenarios/{p.name}"  # relative
+        assert link.resolve() == p.resolve()

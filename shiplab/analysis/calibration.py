@@ -90,9 +90,8 @@ _SHIP_FIELDS = {"prop_coef", "rudder_coef", "yaw_damping_per_s", "drag_coef"}
 def ship_fields(ship: str | Mapping[str, Any] | ShipSpec) -> dict[str, Any]:
     """Plain ship fields (preset applied) of a preset name, a field mapping or a ``ShipSpec``."""
     from shiplab.analysis.manoeuvres.common import spec_fields
-    from shiplab.scenario.resolve import resolve_ship
 
-    resolved = resolve_ship(ShipSpec(id="card", **spec_fields(ship)))
+    resolved = ShipSpec(id="card", **spec_fields(ship)).resolved  # resolved at validation
     keep = set(ShipSpec.model_fields) - {
         "id",
         "preset",

@@ -92,7 +92,7 @@ def records_frame(
     psi = stack[:, F.PSI]
     dist, bearing, closest = _closest(stack, scenario)
     closest_id = np.where(closest >= 0, ids[np.maximum(closest, 0)], "")
-    with np.errstate(invalid="ignore"):  # NaN: no other ship (numba's ufunc loops flag NaN)
+    with np.errstate(invalid="ignore"):  # NaN: no other ship (see shiplab.core.angles)
         bearing_deg = heading_deg(bearing)
     cols: dict[str, np.ndarray] = {
         "step": np.repeat(steps.astype(np.int64), n),

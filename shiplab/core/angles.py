@@ -1,7 +1,10 @@
 """Angle wrapping, written once: every layer (compiled kernels included) calls these.
 
 Each is a numba ufunc: it takes a float or an array in Python and a float inside compiled code,
-and gives the same bits either way (``(a + pi) % 2 pi - pi`` with Python's float modulo).  A ufunc
+and gives the same bits either way (``(a + pi) % 2 pi - pi`` with Python's float modulo); NaN
+stays NaN.  Over an array, numpy may report an 'invalid value' for NaN entries (the compiled
+loop is vectorised, so the NaN test does not stop the modulo): wrap arrays that hold NaN under
+``np.errstate(invalid="ignore")``.  A ufunc
 call on one Python float costs a few microseconds; :func:`wrap_pi_float` and
 :func:`wrap_2pi_float` are the same definitions as plain Python functions for code that wraps one
 float at a time.
@@ -35,11 +38,15 @@ TWO_PI = 2.0 * math.pi
 
 def wrap_pi_float(a: float) -> float:
     """Angle [rad] wrapped to [-pi, pi) (one Python float)."""
+    if math.isnan(a):  # NaN passes through quietly (an ordered NaN comparison flags 'invalid')
+        return a
     return (a + math.pi) % TWO_PI - math.pi
 
 
 def wrap_2pi_float(a: float) -> float:
     """Angle [rad] wrapped to [0, 2 pi) (one Python float)."""
+    if math.isnan(a):
+        return a
     return a % TWO_PI
 
 
@@ -52,10 +59,14 @@ wrap_2pi = vectorize(["float64(float64)"], cache=True)(wrap_2pi_float)
 @vectorize(["float64(float64)"], cache=True)
 def wrap_deg(deg: float) -> float:  # pragma: no cover - compiled
     """Angle [deg] wrapped to [0, 360)."""
+    if math.isnan(deg):
+        return deg
     return deg % 360.0
 
 
 @vectorize(["float64(float64)"], cache=True)
 def heading_deg(psi: float) -> float:  # pragma: no cover - compiled
     """Heading [rad] as compass degrees in [0, 360)."""
+    if math.isnan(psi):
+        return psi
     return math.degrees(psi) % 360.0

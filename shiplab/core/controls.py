@@ -29,14 +29,17 @@ __all__ = ["Controls", "merge_orders", "telegraph_revolutions"]
 
 @vectorize(["float64(float64, float64, float64)"], cache=True)
 def telegraph_revolutions(engine: float, n_max: float, n_min: float) -> float:  # pragma: no cover
-    """Revolutions [rev/s] of an engine telegraph order in [-1, 1]: the fraction ``engine`` of
-    full ahead ``n_max`` when positive, of full astern ``n_min`` (negative) when negative.
+    """Revolutions [rev/s] of an engine telegraph order in [-1, 1].
 
-    A numba ufunc: floats or arrays in Python, floats in compiled code (the one definition).
+    The order is the fraction ``engine`` of full ahead ``n_max`` when positive, of full astern
+    ``n_min`` (negative) when negative.  A numba ufunc: floats or arrays in Python, floats in
+    compiled code (the one definition).
 
     Examples:
-        >>> float(telegraph_revolutions(0.5, 2.0, -1.0)), float(telegraph_revolutions(-1.0, 2.0, -1.0))
-        (1.0, -1.0)
+        >>> float(telegraph_revolutions(0.5, 2.0, -1.0))
+        1.0
+        >>> float(telegraph_revolutions(-1.0, 2.0, -1.0))
+        -1.0
     """
     if math.isnan(engine):  # no order (tested first: a NaN comparison would flag 'invalid')
         return engine

@@ -4,11 +4,12 @@
 static parameter (:class:`C`: the model-independent rows, then the model's coefficient block);
 ``Controls`` pack into rows :class:`K`; a ship's status code is a :class:`ShipStatus`.
 
-All four are ``IntEnum``\\ s: numpy indexes with them as with ints, and numba reads their members
-as compile-time constants in nopython code (``d[F.X, i]``,
-``d[F.STATUS, i] != ShipStatus.SAILING``).  numba lowers an ``IntEnum`` member to an integer but has no cast from it to a float, which a
-comparison with or an assignment into a float array needs; :func:`_enum_to_float` registers that
-one missing cast (the member's integer value, converted as an int would be).
+All four are ``IntEnum`` classes: numpy indexes with them as with ints, and numba reads their
+members as compile-time constants in nopython code (``d[F.X, i]``,
+``d[F.STATUS, i] != ShipStatus.SAILING``).  numba lowers an ``IntEnum`` member to an integer but
+has no cast from it to a float, which a comparison with or an assignment into a float array
+needs; :func:`_enum_to_float` registers that one missing cast (the member's integer value,
+converted as an int would be).
 
 Examples:
     >>> import numpy as np

@@ -1,13 +1,13 @@
 """Immutable simulation state: every ship of every scenario in one struct-of-arrays.
 
 Frames and units (said once, kept everywhere): x points north, y points east, both in metres;
-heading ``psi`` is measured clockwise from north in radians; surge ``u`` is along the bow, sway ``v``
-to starboard (m/s); yaw rate ``r`` is positive turning to starboard (rad/s); rudder ``delta`` is
-positive to starboard (a positive rudder angle turns the ship to starboard); propeller revolutions
-``n`` are in revolutions per second inside (rpm only at the edges).
+heading ``psi`` is measured clockwise from north in radians; surge ``u`` is along the bow, sway
+``v`` to starboard (m/s); yaw rate ``r`` is positive turning to starboard (rad/s); rudder ``delta``
+is positive to starboard (a positive rudder angle turns the ship to starboard); propeller
+revolutions ``n`` are in revolutions per second inside (rpm only at the edges).
 
-The dynamic state (:class:`SimState`) and the static ship parameters (:class:`ShipParams`) are apart:
-stepping makes a new ``SimState`` that shares the same ``ShipParams`` object by reference.
+The dynamic state (:class:`SimState`) and the static ship parameters (:class:`ShipParams`) are
+apart: stepping makes a new ``SimState`` that shares the same ``ShipParams`` object by reference.
 
 All arrays are read-only. ``pickle`` and ``copy.deepcopy`` rebuild the objects through their
 constructors (``__reduce__``), so the copies are read-only too.
@@ -48,7 +48,8 @@ class ShipParams:
             revolution limits [rev/s] and rate [rev/s^2], speed limits [m/s], arrival radius [m],
             controller data, scenario index, route length, model id, then ``C.N_COEF`` rows of the
             ship's model coefficients (named by the model's ``coef_names``, NaN-padded).
-        route: ``(n_ships, max_points, 2)`` float64 waypoints then destination, x north / y east [m].
+        route: ``(n_ships, max_points, 2)`` float64 waypoints then destination, x north / y east
+            [m].
         models: the dynamics-model name of each ship.
         world: the static world (land, obstacles) or ``None`` for open water.
         dt: default step length [s].
@@ -75,10 +76,12 @@ class ShipParams:
 
     @property
     def n_ships(self) -> int:
+        """Number of ships, over all scenarios."""
         return len(self.ids)
 
     @property
     def n_scenarios(self) -> int:
+        """Number of scenarios sharing these parameters."""
         return len(self.scenario_names)
 
     @property
@@ -194,7 +197,7 @@ class SimState:
         return (_rebuild, (SimState, fields))
 
     def replace(self, **changes: Any) -> SimState:
-        """A copy with ``changes`` (dataclass fields, or row names of ``data`` such as ``x``, ``u``)."""
+        """A copy with ``changes``: dataclass fields, or ``data`` row names such as ``x``, ``u``."""
         rows = {k: v for k, v in changes.items() if hasattr(F, k.upper()) and k not in ("t",)}
         rest = {k: v for k, v in changes.items() if k not in rows}
         data = np.array(rest.pop("data", self.data), dtype=np.float64, copy=True)
@@ -212,6 +215,7 @@ class SimState:
     # --- named views of the rows -------------------------------------------------------------
     @property
     def n_ships(self) -> int:
+        """Number of ships, over all scenarios (as in ``params``)."""
         return self.params.n_ships
 
     @property

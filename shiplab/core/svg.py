@@ -23,8 +23,9 @@ __all__ = ["state_svg", "trajectory_svg"]
 
 
 def trajectory_svg(traj: Trajectory, size_px: int = 360, max_points: int = 400) -> str:
-    """An SVG of ``traj``: land, each ship's track (at most ``max_points`` points), its hull at
-    the end and its destination.
+    """An SVG of ``traj``: land, each ship's track, its hull at the end and its destination.
+
+    Each track is drawn with at most ``max_points`` points.
 
     Examples:
         >>> import shiplab

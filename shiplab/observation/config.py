@@ -2,8 +2,8 @@
 
 :class:`EnvConfig` holds constants only (the static part of an environment, like gymnax's
 ``EnvParams``); the environments are thin stateful shells around the pure kernels of
-:mod:`shiplab.observation.kernels` that read it.  Degrees and knots appear only in field names that say
-so; :meth:`EnvConfig.packed` turns the numbers the kernels need into SI.
+:mod:`shiplab.observation.kernels` that read it.  Degrees and knots appear only in field names that
+say so; :meth:`EnvConfig.packed` turns the numbers the kernels need into SI.
 
 Examples:
     >>> cfg = EnvConfig(n_targets=2)
@@ -81,6 +81,7 @@ class RandomizeSpec:
 
     @property
     def active(self) -> bool:
+        """Whether any perturbation is non-zero (a reset then draws offsets)."""
         return bool(self.position_m or self.heading_deg or self.speed_kn)
 
 

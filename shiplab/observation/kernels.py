@@ -62,8 +62,11 @@ def _velocity(d: np.ndarray, i: int) -> tuple[float, float]:
 
 @njit(cache=True, inline="always")
 def _cpa(px: float, py: float, wx: float, wy: float) -> tuple[float, float]:
-    """Distance [m] and time [s] of the closest point of approach of a target at relative position
-    ``(px, py)`` moving with relative velocity ``(wx, wy)`` (the time is 0 when it is past)."""
+    """Distance [m] and time [s] of the closest point of approach of a target.
+
+    The target is at relative position ``(px, py)`` and moves with relative velocity
+    ``(wx, wy)``; the time is 0 when the closest point is past.
+    """
     w2 = wx * wx + wy * wy
     t = 0.0
     if w2 > 1e-12:
@@ -91,8 +94,10 @@ def observe_into(
     cfg: np.ndarray,
     out: np.ndarray,
 ) -> None:
-    """Write ship ``i``'s observation (goal ``(gx, gy)`` [m]) into the float32 row ``out``;
-    its possible targets are the columns ``lo:hi`` (its scenario's block)."""
+    """Write ship ``i``'s observation (goal ``(gx, gy)`` [m]) into the float32 row ``out``.
+
+    Its possible targets are the columns ``lo:hi`` (its scenario's block).
+    """
     c = math.cos(d[F.PSI, i])
     s = math.sin(d[F.PSI, i])
     u_max = tb[C.U_MAX, i]
@@ -176,8 +181,10 @@ def observe_rows(
     cfg: np.ndarray,
     out: np.ndarray,
 ) -> None:
-    """Observations of the ships ``lcol`` (goals ``(n, 2)``) into ``out`` ``(n, obs_size)``;
-    ``span`` ``(n, 2)`` gives the column range ``[lo, hi)`` of each ship's scenario."""
+    """Observations of the ships ``lcol`` (goals ``(n, 2)``) into ``out`` ``(n, obs_size)``.
+
+    ``span`` ``(n, 2)`` gives the column range ``[lo, hi)`` of each ship's scenario.
+    """
     for k in range(lcol.shape[0]):
         observe_into(d, tb, lcol[k], span[k, 0], span[k, 1], goal[k, 0], goal[k, 1], cfg, out[k])
 
@@ -186,8 +193,11 @@ def observe_rows(
 def _gives_way(
     d: np.ndarray, tb: np.ndarray, i: int, j: int, cfg: np.ndarray, vox: float, voy: float
 ) -> bool:
-    """Whether ship ``i`` must alter to starboard for ship ``j``: a head-on situation (Rule 14)
-    or a crossing with ``j`` on ``i``'s starboard side (Rule 15), with risk of collision."""
+    """Whether ship ``i`` must alter to starboard for ship ``j``.
+
+    That is a head-on situation (Rule 14) or a crossing with ``j`` on ``i``'s starboard side
+    (Rule 15), with risk of collision.
+    """
     px = d[F.X, j] - d[F.X, i]
     py = d[F.Y, j] - d[F.Y, i]
     if math.hypot(px, py) > cfg[CFG_COLREG_RANGE]:
@@ -220,9 +230,11 @@ def reward_rows(
     reward: np.ndarray,
     flags: np.ndarray,
 ) -> None:
-    """Weighted reward terms ``(n, N_TERMS)``, rewards ``(n,)`` and end flags ``(n,)`` (1 arrived,
-    2 collided, 0 sailing) of the ships ``lcol`` (other ships in the column ranges ``span``);
-    updates ``prev_d`` (distance to goal [m])."""
+    """Weighted reward terms ``(n, N_TERMS)``, rewards ``(n,)`` and end flags of the ships ``lcol``.
+
+    The end flags ``(n,)`` are 1 arrived, 2 collided, 0 sailing; the other ships are those in the
+    column ranges ``span``.  Updates ``prev_d`` (distance to goal [m]).
+    """
     per_min = dt / 60.0
     for k in range(lcol.shape[0]):
         i = lcol[k]
@@ -315,9 +327,11 @@ def decode_discrete(
 def decode_continuous(
     actions: np.ndarray, tb: np.ndarray, lcol: np.ndarray, out: np.ndarray
 ) -> None:
-    """Orders of continuous actions ``(n, 2)`` in [-1, 1] into the packed controls ``out``:
-    rudder order ``a0 * rudder_max`` [rad] and engine telegraph ``a1`` (fraction of full ahead
-    revolutions when positive, of full astern when negative)."""
+    """Orders of continuous actions ``(n, 2)`` in [-1, 1] into the packed controls ``out``.
+
+    The rudder order is ``a0 * rudder_max`` [rad] and the engine telegraph ``a1`` (fraction of
+    full ahead revolutions when positive, of full astern when negative).
+    """
     for k in range(lcol.shape[0]):
         i = lcol[k]
         a0 = _clip1(float(actions[k, 0]))

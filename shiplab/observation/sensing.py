@@ -44,8 +44,10 @@ STREAM_LIDAR = 2
 
 
 def ais_configured(spec: SensorsSpec | SensorParams) -> bool:
-    """Whether a ship's AIS differs from the perfect default (then the environment reads it
-    through :func:`shiplab.sensors.ais`)."""
+    """Whether a ship's AIS differs from the perfect default.
+
+    The environment then reads it through :func:`shiplab.sensors.ais`.
+    """
     a = spec.ais
     return bool(
         not a.enabled
@@ -117,8 +119,10 @@ class SlotSensing:
     def _slot_params(
         self, sc: Scenario, tb: np.ndarray, rt: np.ndarray, tp: ShipParams, lrn: np.ndarray
     ) -> ShipParams:
-        """Static parameters of one slot as a scenario of its own, with the sensing settings:
-        the learners' lidars set to ``lidar_beams`` beams, every other lidar and AIS off."""
+        """Static parameters of one slot as a scenario of its own, with the sensing settings.
+
+        The learners' lidars are set to ``lidar_beams`` beams, every other lidar and AIS off.
+        """
         from shiplab.sim.environment import Environment, world_of
 
         n = tp.n_ships
@@ -178,8 +182,9 @@ class SlotSensing:
         seeds: np.ndarray,
         held: dict[str, Any],
     ) -> None:
-        """Overwrite the sensor slots of ``out`` (row ``q`` the observation of learner
-        ``rows[q]``) from the batch ``data`` ``(F.COUNT, n_envs * m)``.
+        """Overwrite the sensor slots of ``out`` from the batch ``data`` ``(F.COUNT, n_envs * m)``.
+
+        Row ``q`` of ``out`` is the observation of learner ``rows[q]``.
 
         Args:
             out: ``(len(rows), obs_size)`` float32 observations, written in place.

@@ -79,9 +79,11 @@ def to_controls(
 def decode_action(
     action: Any, state: SimState, index: int, config: EnvConfig | None = None
 ) -> dict[str, float]:
-    """``action`` of ship ``index`` as named orders (SI) for an agent loop: ``heading`` [rad] and
-    ``speed`` [m/s] (discrete), or ``rudder`` [rad] and ``engine`` (continuous); orders that
-    keep what stands are left out."""
+    """``action`` of ship ``index`` as named orders (SI) for an agent loop.
+
+    The orders are ``heading`` [rad] and ``speed`` [m/s] (discrete), or ``rudder`` [rad] and
+    ``engine`` (continuous); orders that keep what stands are left out.
+    """
     col = to_controls(action, state, index, config)
     names = {K.HEADING: "heading", K.SPEED: "speed", K.RUDDER: "rudder"}
     out = {name: float(col[row]) for row, name in names.items() if not np.isnan(col[row])}

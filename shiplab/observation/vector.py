@@ -104,9 +104,11 @@ def observation_names(config: EnvConfig | None = None) -> list[str]:
 
 
 def ais_source(sensors: SensorsSpec | SensorParams | None = None) -> str:
-    """Where the environments read the AIS part of a learning ship with ``sensors`` (its
-    scenario entry's ``sensors:``): ``"shiplab.sensors.ais"`` when its AIS is configured
-    (range, interval, noise, or off), else ``"ground truth"`` (the state itself).
+    """Where the environments read the AIS part of a learning ship with ``sensors``.
+
+    ``sensors`` is its scenario entry's ``sensors:``.  The answer is ``"shiplab.sensors.ais"``
+    when its AIS is configured (range, interval, noise, or off), else ``"ground truth"`` (the
+    state itself).
 
     Examples:
         >>> from shiplab.scenario.schema import SensorsSpec
@@ -163,8 +165,11 @@ def observe_many(
 
 
 def _lidar_slots(state: SimState, idx: np.ndarray, beams: int) -> np.ndarray:
-    """``(len(idx), beams)`` normalised lidar ranges of the ships ``idx`` of ``state`` (their
-    scenario's lidar range and noise, ``beams`` beams; the other ships' lidars are not read)."""
+    """``(len(idx), beams)`` normalised lidar ranges of the ships ``idx`` of ``state``.
+
+    Each uses its scenario's lidar range and noise with ``beams`` beams; the other ships' lidars
+    are not read.
+    """
     from dataclasses import replace
 
     from shiplab.sensors import lidar
@@ -184,8 +189,10 @@ def _lidar_slots(state: SimState, idx: np.ndarray, beams: int) -> np.ndarray:
 
 
 def scenario_spans(state: SimState, indices: np.ndarray) -> np.ndarray:
-    """``(n, 2)`` int64 column range ``[lo, hi)`` holding the scenario of each ship of ``indices``
-    (``make_state`` keeps a scenario's ships together; otherwise the whole state)."""
+    """``(n, 2)`` int64 column range ``[lo, hi)`` holding the scenario of each ship of ``indices``.
+
+    ``make_state`` keeps a scenario's ships together; otherwise the range is the whole state.
+    """
     sc = state.params.table[C.SCENARIO]
     out = np.empty((len(indices), 2), dtype=np.int64)
     sorted_ok = bool(np.all(np.diff(sc) >= 0))
@@ -201,8 +208,10 @@ def scenario_spans(state: SimState, indices: np.ndarray) -> np.ndarray:
 def decode_action(
     action: Any, state: SimState, index: int, config: EnvConfig | None = None
 ) -> dict[str, float]:
-    """Named orders of an environment ``action`` (see :func:`shiplab.observation.spaces.decode_action`),
-    for agent loops that feed models with :func:`observe`."""
+    """Named orders of an environment ``action``, for agent loops that feed models with ``observe``.
+
+    See :func:`shiplab.observation.spaces.decode_action` and :func:`observe`.
+    """
     from shiplab.observation.spaces import decode_action as decode
 
     return decode(action, state, index, config)

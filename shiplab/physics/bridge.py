@@ -1,5 +1,7 @@
-"""The bridge of every ship, compiled: orders, the autopilot's guidance, the heading and speed
-controllers, and the rudder and engine actuators.
+"""The bridge of every ship, compiled: orders, guidance, controllers and actuators.
+
+Compiled here are the orders, the autopilot's guidance, the heading and speed controllers, and
+the rudder and engine actuators.
 
 A step (:func:`shiplab.physics.kernel.step_kernel`) starts with :func:`begin_step`, which merges
 new orders and runs the autopilot's guidance on a fresh copy of the state's array; each model's
@@ -116,8 +118,11 @@ def speed_control(u: float, order: float, tb: np.ndarray, i: int) -> float:
 
 @njit(cache=True, inline="always")
 def load_ship(d: np.ndarray, i: int) -> tuple[float, ...]:
-    """Ship ``i``'s ``(x, y, psi, u, v, r, delta, n, integral, rudder_order, n_order,
-    heading_order, speed_order)`` from the state array ``d``."""
+    """Ship ``i``'s motion, actuators and orders from the state array ``d``.
+
+    The tuple is ``(x, y, psi, u, v, r, delta, n, integral, rudder_order, n_order,
+    heading_order, speed_order)``.
+    """
     return (
         d[F.X, i], d[F.Y, i], d[F.PSI, i], d[F.U, i], d[F.V, i], d[F.R, i], d[F.DELTA, i],
         d[F.N, i], d[F.HEADING_INT, i], d[F.RUDDER_ORDER, i], d[F.N_ORDER, i],

@@ -1,5 +1,7 @@
-"""The end of a step, compiled: headings wrapped, route progress and arrival, hull-to-hull
-collisions over the whole step, and stopped ships frozen.
+"""The end of a step, compiled: headings, routes and arrival, collisions, stopped ships.
+
+Headings are wrapped, routes advanced and arrivals marked, hull-to-hull collisions found over
+the whole step, and stopped ships frozen.
 
 :func:`end_step` runs these in order on the step's fresh array (``prev`` is the array before
 the step; neither input is written):
@@ -41,8 +43,10 @@ NO_CONTACT = 2.0
 def _axes_at(
     x: float, y: float, psi: float, tb: np.ndarray, i: int
 ) -> tuple[float, float, float, float]:
-    """Centre (x, y) of ship ``i``'s hull rectangle with its pivot at ``(x, y)`` and heading
-    ``psi``, and the heading's cosine and sine."""
+    """Centre (x, y) of ship ``i``'s hull rectangle, and the heading's cosine and sine.
+
+    The hull has its pivot at ``(x, y)`` and heading ``psi``.
+    """
     c = math.cos(psi)
     s = math.sin(psi)
     back = 0.5 * tb[C.LENGTH, i] - tb[C.BOW, i]  # centre lies this far behind the reference
@@ -57,8 +61,10 @@ def _rects_overlap(
     i: int,
     j: int,
 ) -> bool:
-    """Separating-axis test of ships ``i`` and ``j``'s hull rectangles at the given axes
-    (:func:`_axes_at`)."""
+    """Separating-axis test of ships ``i`` and ``j``'s hull rectangles at the given axes.
+
+    The axes are those of :func:`_axes_at`.
+    """
     xi, yi, ci, si = axes_i
     xj, yj, cj, sj = axes_j
     ai = 0.5 * tb[C.LENGTH, i]
@@ -81,8 +87,11 @@ def _rects_overlap(
 def _pose(
     prev: np.ndarray, d: np.ndarray, tb: np.ndarray, i: int, lam: float
 ) -> tuple[float, float, float, float]:
-    """Hull axes of ship ``i`` at fraction ``lam`` of the step: pivot and heading on straight
-    lines (the heading the short way round) from its pose in ``prev`` to its pose in ``d``."""
+    """Hull axes of ship ``i`` at fraction ``lam`` of the step.
+
+    Pivot and heading move on straight lines (the heading the short way round) from its pose in
+    ``prev`` to its pose in ``d``.
+    """
     x, y, psi = _pose_xy(prev, d, i, lam)
     return _axes_at(x, y, psi, tb, i)
 
@@ -105,9 +114,11 @@ def _rect_gap(
     i: int,
     j: int,
 ) -> float:
-    """Distance [m] between the hull rectangles of ships ``i`` and ``j`` at the given axes, for
-    rectangles that do not overlap: two disjoint convex polygons are nearest at a corner of
-    one of them against an edge of the other."""
+    """Distance [m] between the hull rectangles of ships ``i`` and ``j`` at the given axes.
+
+    For rectangles that do not overlap: two disjoint convex polygons are nearest at a corner of
+    one of them against an edge of the other.
+    """
     q = np.empty((2, 4, 2))
     for k in range(2):
         x, y, c, s = axes_i if k == 0 else axes_j
@@ -162,11 +173,14 @@ def _pose_xy(prev: np.ndarray, d: np.ndarray, i: int, lam: float) -> tuple[float
 def _circles_meet(
     prev: np.ndarray, d: np.ndarray, i: int, j: int, radius: np.ndarray, gap: float
 ) -> tuple[float, float, float]:
-    """``(lo, hi, travel)``: the fractions of the step between which the circles of radius
-    ``radius`` about the pivots of ships ``i`` and ``j`` (which hold their hulls at every pose,
-    the pivots moving on straight lines) overlap (``lo > hi``: never), and how far the pivots
-    move relative to each other in the whole step [m].  The circles count as meeting within
-    ``gap`` [m] of each other."""
+    """``(lo, hi, travel)``: when the circles about the pivots of ships ``i`` and ``j`` overlap.
+
+    ``lo`` and ``hi`` are the fractions of the step between which the circles of radius
+    ``radius`` about the pivots (which hold their hulls at every pose, the pivots moving on
+    straight lines) overlap (``lo > hi``: never), and ``travel`` is how far the pivots move
+    relative to each other in the whole step [m].  The circles count as meeting within ``gap``
+    [m] of each other.
+    """
     ex = prev[F.X, j] - prev[F.X, i]
     ey = prev[F.Y, j] - prev[F.Y, i]
     fx = (d[F.X, j] - d[F.X, i]) - ex
@@ -194,10 +208,10 @@ def first_contact(
     radius: np.ndarray,
     gap: float,
 ) -> float:
-    """The fraction of the step at which the hulls of ships ``i`` and ``j`` first touch (or come
-    within ``gap`` [m] of each other) as both
-    move from their poses in ``prev`` to those in ``d`` (see :func:`_pose`), or -1 if they never
-    do.
+    """The fraction of the step at which the hulls of ships ``i`` and ``j`` first touch, or -1.
+
+    Touching includes coming within ``gap`` [m] of each other, as both move from their poses in
+    ``prev`` to those in ``d`` (see :func:`_pose`); -1 if they never do.
 
     Only the part of the step in which the circles about the pivots that hold the hulls
     (radius ``radius``, see :func:`_circles_meet`) overlap is searched: there, poses
@@ -235,9 +249,11 @@ def first_contact(
 
 @njit(cache=True)
 def end_step(d: np.ndarray, tb: np.ndarray, route: np.ndarray, prev: np.ndarray) -> None:
-    """Wrap headings, advance routes, mark arrivals and hull-to-hull collisions, and freeze the
-    ships that stopped, in place on the step's fresh array ``d`` (``prev``: the array before the
-    step; see the module docstring)."""
+    """Wrap headings, advance routes, mark arrivals and collisions, and freeze stopped ships.
+
+    Collisions are hull to hull.  Works in place on the step's fresh array ``d`` (``prev``: the
+    array before the step; see the module docstring).
+    """
     _advance_routes(d, tb, route)
     if d.shape[1] > 1:
         _collide_hulls(d, tb, prev)
@@ -246,9 +262,11 @@ def end_step(d: np.ndarray, tb: np.ndarray, route: np.ndarray, prev: np.ndarray)
 
 @njit(cache=True)
 def _advance_routes(d: np.ndarray, tb: np.ndarray, route: np.ndarray) -> None:
-    """Wrap every heading to [0, 2 pi) and move the sailing ships on along their routes: the
-    next point once within the arrival radius of one (arrived at the last), or once beyond the
-    line square to its leg through an intermediate point."""
+    """Wrap every heading to [0, 2 pi) and move the sailing ships on along their routes.
+
+    A ship goes on to the next point once within the arrival radius of one (arrived at the
+    last), or once beyond the line square to its leg through an intermediate point.
+    """
     for i in range(d.shape[1]):
         d[F.PSI, i] = wrap_2pi(d[F.PSI, i])
         if d[F.STATUS, i] != ShipStatus.SAILING or tb[C.N_ROUTE, i] == 0:
@@ -273,8 +291,10 @@ def _advance_routes(d: np.ndarray, tb: np.ndarray, route: np.ndarray) -> None:
 
 @njit(cache=True)
 def _collide_hulls(d: np.ndarray, tb: np.ndarray, prev: np.ndarray) -> None:
-    """Mark every pair of hulls of one scenario that touched (or came within the collision
-    distance) during the step as collided, and put each ship back to its first contact.
+    """Mark the pairs of hulls that touched during the step as collided, at their first contact.
+
+    Pairs are of one scenario; touching includes coming within the collision distance.  Each
+    ship is put back to its first contact.
 
     Sweep and prune along x within each scenario: the ships sorted by (scenario, x), only those
     whose circumscribed circles can meet are tested.

@@ -63,7 +63,12 @@ def rk4_step(
         f: compiled derivative ``f(psi, u, v, r, args)`` ->
             ``(x', y', psi', u', v', r')`` [m/s, m/s, rad/s, m/s^2, m/s^2, rad/s^2].
         h: step [s].
-        x, y: position [m]; psi: heading [rad]; u, v: surge and sway [m/s]; r: yaw rate [rad/s].
+        x: north position [m].
+        y: east position [m].
+        psi: heading [rad].
+        u: surge [m/s].
+        v: sway [m/s].
+        r: yaw rate [rad/s].
         args: what ``f`` holds fixed within the step, passed through.
     """
     k1 = f(psi, u, v, r, args)

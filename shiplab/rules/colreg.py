@@ -73,8 +73,9 @@ STAND_ON: frozenset[Encounter] = frozenset({Encounter.CROSSING_STAND_ON, Encount
 
 @dataclass(frozen=True, kw_only=True)
 class ColregSectors:
-    """Sector limits of the classification [deg] (conventions; only ``abaft_beam_deg`` is in the
-    rules).
+    """Sector limits of the classification [deg].
+
+    They are conventions; only ``abaft_beam_deg`` is in the rules.
 
     Attributes:
         head_on_deg: half-width of the head-on cone on both relative bearings.
@@ -102,8 +103,10 @@ class ColregSectors:
 
 
 def relative_bearing(rel_pos: ArrayLike, psi: ArrayLike) -> np.ndarray:
-    """Bearing [rad] of ``rel_pos`` ``(..., 2)`` (north, east) from a bow heading ``psi`` [rad],
-    clockwise, in [-pi, pi)."""
+    """Bearing [rad] of ``rel_pos`` ``(..., 2)`` (north, east) from a bow heading ``psi`` [rad].
+
+    Measured clockwise, in [-pi, pi).
+    """
     p = np.asarray(rel_pos, dtype=np.float64)
     return wrap_pi(np.arctan2(p[..., 1], p[..., 0]) - np.asarray(psi, dtype=np.float64))
 

@@ -13,7 +13,7 @@ sensors become :class:`~shiplab.sensors.params.SensorParams`, and the batch's
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -22,8 +22,8 @@ from shiplab.core.angles import wrap_2pi_float
 from shiplab.core.layout import C, F
 from shiplab.core.state import ShipParams, SimState
 from shiplab.core.units import KNOT, TONNE
-from shiplab.physics.models import get_model
-from shiplab.scenario.schema import Scenario, SensorsSpec
+from shiplab.physics.models import DynamicsModel, get_model
+from shiplab.scenario.schema import Scenario, SensorsSpec, ShipSpec
 from shiplab.sensors.params import AisParams, CameraParams, ImpactParams, LidarParams, SensorParams
 from shiplab.sim.environment import Environment
 from shiplab.world.build import build_world
@@ -77,16 +77,21 @@ def make_state(scenarios: Scenario | Sequence[Scenario], world: object = None) -
 def make_params(
     scenarios: Sequence[Scenario], world: object = None
 ) -> tuple[ShipParams, np.ndarray]:
-    """Static parameters of the ships of ``scenarios`` and their initial ``(F.COUNT, n)`` array."""
-    dts = {s.simulation.dt_s for s in scenarios}
-    if len(dts) != 1:
-        raise ValueError(f"all scenarios of a batch need the same step length; got {sorted(dts)}")
+    """Static parameters of the ships of ``scenarios`` and their initial ``(F.COUNT, n)`` array.
+
+    Each ship becomes one column of the parameter table (:func:`_table_column`), one row of the
+    route array (:func:`_route_points`) and one column of the initial state
+    (:func:`_state_column`).
+
+    Raises:
+        ValueError: the scenarios do not share one step length, or a model has more
+            coefficients than the table holds.
+    """
+    dt = _batch_dt(scenarios)
     ships = [(k, sc, sp) for k, sc in enumerate(scenarios) for sp in sc.ships]
     n = len(ships)
     table = np.full((C.COUNT, n), np.nan)
     data = np.zeros((F.COUNT, n))
-    data[F.HEADING_ORDER] = np.nan
-    data[F.SPEED_ORDER] = np.nan
     max_pts = max([len(sp.waypoints) + 1 for _, _, sp in ships] + [1])
     route = np.zeros((n, max_pts, 2))
     model_names: list[str] = []
@@ -94,67 +99,12 @@ def make_params(
         f = spec.resolved  # resolved once, when the ship was validated
         model = get_model(f["model"])
         coef = model.coefficients(f)
-        length = float(f["length_m"])
-        u_max = float(f["speed_max_kn"]) * KNOT
-        u_min = float(f["speed_min_kn"]) * KNOT
-        n_max = float(f["rpm_max"]) / 60.0
-        n_min = float(f["rpm_min"]) / 60.0
-        rudder_max = math.radians(float(f["rudder_max_deg"]))
-        base = {
-            "length": length,
-            "width": float(f["width_m"]),
-            "mass": float(f["mass_t"]) * TONNE,
-            "u_max": u_max,
-            "u_min": u_min,
-        }
-        der = model.derived(coef, base)
-        col = table[:, i]
-        col[C.LENGTH] = length
-        col[C.WIDTH] = base["width"]
-        col[C.MASS] = base["mass"]
-        col[C.RUDDER_MAX] = rudder_max
-        col[C.RUDDER_RATE] = 2.0 * rudder_max / float(f["rudder_hard_over_s"])
-        col[C.N_MAX] = n_max
-        col[C.N_MIN] = n_min
-        col[C.N_RATE] = (n_max - n_min) / float(f["engine_reversal_s"])
-        col[C.U_MAX] = u_max
-        col[C.U_MIN] = u_min
-        col[C.ARRIVAL_RADIUS] = float(f.get("arrival_radius_m") or length)
-        col[C.MAX_SUBSTEP] = der["max_substep"]
-        col[C.NOMOTO_K] = der["nomoto_k"]
-        col[C.NOMOTO_T] = der["nomoto_t"]
-        col[C.U_REF] = der["u_ref"]
-        col[C.K_EXP] = der["k_exp"]
-        col[C.T_EXP] = der["t_exp"]
-        col[C.N_PER_U] = der["n_per_u"]
-        col[C.BOW] = model.bow_fraction * length
-        col[C.LOOKAHEAD] = 3.0 * length
-        col[C.SCENARIO] = k
-        col[C.MODEL_KIND] = model.kind
-        col[C.COLLISION_DISTANCE] = float(sc.simulation.collision_distance_m)
-        if len(model.coef_names) > C.N_COEF:
-            raise ValueError(f"model {model.name!r} has more than {C.N_COEF} coefficients")
-        for r, name in enumerate(model.coef_names):
-            col[C.COEF0 + r] = coef[name]
-        points = [*spec.waypoints, *([spec.destination] if spec.destination is not None else [])]
-        col[C.N_ROUTE] = len(points) if spec.destination is not None else 0
-        if spec.destination is not None:
+        base = _base_quantities(f)
+        table[:, i] = _table_column(spec, f, model, coef, base, k, sc)
+        points = _route_points(spec)
+        if points:
             route[i, : len(points)] = points
-        speed = float(f.get("speed_kn", 0.0)) * KNOT
-        rpm = f.get("rpm")
-        n0 = float(rpm) / 60.0 if rpm is not None else model.steady_revolutions(coef, base, speed)
-        n0 = min(max(n0, n_min), n_max)
-        dcol = data[:, i]
-        dcol[F.X], dcol[F.Y] = spec.position
-        dcol[F.PSI] = wrap_2pi_float(math.radians(spec.heading_deg))
-        dcol[F.U] = speed
-        dcol[F.DELTA] = math.radians(spec.rudder_deg)
-        dcol[F.RUDDER_ORDER] = dcol[F.DELTA]
-        dcol[F.N] = n0
-        dcol[F.N_ORDER] = n0
-        if spec.target_speed_kn is not None:
-            dcol[F.SPEED_ORDER] = spec.target_speed_kn * KNOT
-        dcol[F.AUTOPILOT] = 1.0 if spec.autopilot else 0.0
+        data[:, i] = _state_column(spec, f, model, coef, base)
         model_names.append(model.name)
     env = make_environment(scenarios, table[C.SCENARIO].astype(np.int64), world)
     params = ShipParams(
@@ -164,9 +114,167 @@ def make_params(
         route=route,
         models=tuple(model_names),
         world=env,
-        dt=float(dts.pop()),
+        dt=dt,
     )
     return params, data
+
+
+def _batch_dt(scenarios: Sequence[Scenario]) -> float:
+    """The one step length [s] of a batch of scenarios.
+
+    Raises:
+        ValueError: the scenarios do not share one step length.
+    """
+    dts = {s.simulation.dt_s for s in scenarios}
+    if len(dts) != 1:
+        raise ValueError(f"all scenarios of a batch need the same step length; got {sorted(dts)}")
+    return float(dts.pop())
+
+
+def _base_quantities(f: Mapping[str, Any]) -> dict[str, float]:
+    """The SI quantities a model derives its constants from (``model.derived``).
+
+    Args:
+        f: the resolved fields of a ship.
+
+    Returns:
+        ``length`` [m], ``width`` [m], ``mass`` [kg], ``u_max`` and ``u_min`` [m/s].
+    """
+    return {
+        "length": float(f["length_m"]),
+        "width": float(f["width_m"]),
+        "mass": float(f["mass_t"]) * TONNE,
+        "u_max": float(f["speed_max_kn"]) * KNOT,
+        "u_min": float(f["speed_min_kn"]) * KNOT,
+    }
+
+
+def _revolution_limits(f: Mapping[str, Any]) -> tuple[float, float]:
+    """``(n_min, n_max)``: the propeller's astern and ahead limits [rev/s] of resolved fields."""
+    return float(f["rpm_min"]) / 60.0, float(f["rpm_max"]) / 60.0
+
+
+# Table slots filled from ``model.derived(coef, base)``: (slot, key).
+_DERIVED_SLOTS = (
+    (C.MAX_SUBSTEP, "max_substep"),
+    (C.NOMOTO_K, "nomoto_k"),
+    (C.NOMOTO_T, "nomoto_t"),
+    (C.U_REF, "u_ref"),
+    (C.K_EXP, "k_exp"),
+    (C.T_EXP, "t_exp"),
+    (C.N_PER_U, "n_per_u"),
+)
+
+
+def _table_column(
+    spec: ShipSpec,
+    f: Mapping[str, Any],
+    model: DynamicsModel,
+    coef: Mapping[str, float],
+    base: Mapping[str, float],
+    scenario_index: int,
+    scenario: Scenario,
+) -> np.ndarray:
+    """The ``(C.COUNT,)`` column of the static parameter table of one ship.
+
+    Args:
+        spec: the validated ship.
+        f: its resolved fields (:attr:`ShipSpec.resolved`).
+        model: its dynamics model (``get_model(f["model"])``).
+        coef: the model's coefficients of the ship (``model.coefficients(f)``).
+        base: its base quantities (:func:`_base_quantities`).
+        scenario_index: the index of its scenario in the batch.
+        scenario: its scenario.
+
+    Raises:
+        ValueError: the model has more coefficients than the table holds.
+    """
+    length = base["length"]
+    n_min, n_max = _revolution_limits(f)
+    rudder_max = math.radians(float(f["rudder_max_deg"]))
+    der = model.derived(coef, base)
+    col = np.full(C.COUNT, np.nan)
+    col[C.LENGTH] = length
+    col[C.WIDTH] = base["width"]
+    col[C.MASS] = base["mass"]
+    col[C.RUDDER_MAX] = rudder_max
+    col[C.RUDDER_RATE] = 2.0 * rudder_max / float(f["rudder_hard_over_s"])
+    col[C.N_MAX] = n_max
+    col[C.N_MIN] = n_min
+    col[C.N_RATE] = (n_max - n_min) / float(f["engine_reversal_s"])
+    col[C.U_MAX] = base["u_max"]
+    col[C.U_MIN] = base["u_min"]
+    col[C.ARRIVAL_RADIUS] = float(f.get("arrival_radius_m") or length)
+    for slot, key in _DERIVED_SLOTS:
+        col[slot] = der[key]
+    col[C.BOW] = model.bow_fraction * length
+    col[C.LOOKAHEAD] = 3.0 * length
+    col[C.SCENARIO] = scenario_index
+    col[C.MODEL_KIND] = model.kind
+    col[C.COLLISION_DISTANCE] = float(scenario.simulation.collision_distance_m)
+    _put_coefficients(col, model, coef)
+    col[C.N_ROUTE] = len(_route_points(spec))
+    return col
+
+
+def _put_coefficients(col: np.ndarray, model: DynamicsModel, coef: Mapping[str, float]) -> None:
+    """Write the model's coefficient block into the rows from ``C.COEF0`` of ``col``.
+
+    Raises:
+        ValueError: the model has more coefficients than the table holds (``C.N_COEF``).
+    """
+    if len(model.coef_names) > C.N_COEF:
+        raise ValueError(f"model {model.name!r} has more than {C.N_COEF} coefficients")
+    for r, name in enumerate(model.coef_names):
+        col[C.COEF0 + r] = coef[name]
+
+
+def _route_points(spec: ShipSpec) -> list[tuple[float, float]]:
+    """The route of a ship: its waypoints then its destination; none without a destination."""
+    if spec.destination is None:
+        return []
+    return [*spec.waypoints, spec.destination]
+
+
+def _state_column(
+    spec: ShipSpec,
+    f: Mapping[str, Any],
+    model: DynamicsModel,
+    coef: Mapping[str, float],
+    base: Mapping[str, float],
+) -> np.ndarray:
+    """The ``(F.COUNT,)`` initial state column of one ship.
+
+    The start revolutions are the given ``rpm``, or else the model's steady revolutions at the
+    start speed, clipped to the propeller's limits.  Heading and speed orders are NaN (none)
+    unless the ship has a target speed.
+
+    Args:
+        spec: the validated ship.
+        f: its resolved fields (:attr:`ShipSpec.resolved`).
+        model: its dynamics model.
+        coef: the model's coefficients of the ship.
+        base: its base quantities (:func:`_base_quantities`).
+    """
+    n_min, n_max = _revolution_limits(f)
+    speed = float(f.get("speed_kn", 0.0)) * KNOT
+    rpm = f.get("rpm")
+    n0 = float(rpm) / 60.0 if rpm is not None else model.steady_revolutions(coef, base, speed)
+    n0 = min(max(n0, n_min), n_max)
+    dcol = np.zeros(F.COUNT)
+    dcol[F.HEADING_ORDER] = np.nan
+    dcol[F.SPEED_ORDER] = np.nan
+    dcol[F.X], dcol[F.Y] = spec.position
+    dcol[F.PSI] = wrap_2pi_float(math.radians(spec.heading_deg))
+    dcol[F.U] = speed
+    dcol[F.DELTA] = math.radians(spec.rudder_deg)
+    dcol[F.RUDDER_ORDER] = dcol[F.DELTA]
+    dcol[F.N] = n0
+    dcol[F.N_ORDER] = n0
+    if spec.target_speed_kn is not None:
+        dcol[F.SPEED_ORDER] = spec.target_speed_kn * KNOT
+    dcol[F.AUTOPILOT] = 1.0 if spec.autopilot else 0.0
+    return dcol
 
 
 def world_from_scenario(scenario: Scenario, *, cell_m: float | None = None) -> World | None:

@@ -1,8 +1,8 @@
 """What the ships sense (thesis 2.2 and 5.2): AIS, lidar, camera cone, impact, pair geometry.
 
-Every reading is a pure function of a :class:`~shiplab.core.state.SimState` (and, for noise, a seeded
-``numpy`` generator derived from the state unless one is passed), vectorised over ships where the
-geometry allows.  Each ship's sensors are switched on or off and set in its scenario entry
+Every reading is a pure function of a :class:`~shiplab.core.state.SimState` (and, for noise, a
+seeded ``numpy`` generator derived from the state unless one is passed), vectorised over ships
+where the geometry allows.  Each ship's sensors are switched on or off and set in its scenario entry
 (``sensors:``, see :class:`~shiplab.scenario.schema.SensorsSpec`).
 """
 

@@ -27,7 +27,7 @@ def environment(state: SimState) -> Environment:
 
 
 def specs_of(env: Environment, n_ships: int) -> tuple[SensorParams, ...]:
-    """The sensor settings of the ``n_ships`` ships of ``env`` (the defaults where none were given)."""
+    """The sensor settings of the ``n_ships`` ships of ``env`` (defaults where none were given)."""
     return env.sensors or (DEFAULT,) * n_ships
 
 
@@ -37,8 +37,11 @@ def sensor_specs(state: SimState) -> tuple[SensorParams, ...]:
 
 
 def rng_for(state: SimState, stream: int, rng: np.random.Generator | None) -> np.random.Generator:
-    """``rng``, or the generator of ``stream`` at this step: ``default_rng((seeds..., step, stream))``,
-    so the same state always reads the same noise."""
+    """``rng``, or the generator of ``stream`` at this step.
+
+    That generator is ``default_rng((seeds..., step, stream))``, so the same state always reads
+    the same noise.
+    """
     if rng is not None:
         return rng
     seeds = environment(state).seeds

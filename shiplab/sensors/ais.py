@@ -106,7 +106,7 @@ def ais(state: SimState, rng: np.random.Generator | None = None) -> AisReading:
         )
     if state.step_index == 0:
         fresh = np.ones(n, dtype=bool)
-    with np.errstate(invalid="ignore"):  # NaN: not visible (numba's ufunc loops flag NaN)
+    with np.errstate(invalid="ignore"):  # NaN: not visible (see shiplab.core.angles)
         bearing = heading_deg(np.arctan2(rdy, rdx))
     return AisReading(
         ids=state.params.ids,

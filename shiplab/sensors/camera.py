@@ -49,8 +49,10 @@ class CameraObject(NamedTuple):
 
 
 def camera(state: SimState) -> tuple[tuple[CameraObject, ...], ...]:
-    """For every ship, the objects its camera sees (empty for ships without a camera), nearest
-    first."""
+    """For every ship, the objects its camera sees, nearest first.
+
+    Empty for ships without a camera.
+    """
     env = environment(state)
     specs = specs_of(env, state.n_ships)
     n = state.n_ships

@@ -26,15 +26,20 @@ TOUCH_M = 1e-6  # slack of the touch test [m] (rounding of the hull corners)
 
 
 def impact(state: SimState) -> np.ndarray:
-    """``(n_ships,)`` bool: the ship's impact sensor has fired (it has collided); False for ships
-    whose impact sensor is off."""
+    """``(n_ships,)`` bool: the ship's impact sensor has fired (it has collided).
+
+    False for ships whose impact sensor is off.
+    """
     on = np.array([s.impact.enabled for s in sensor_specs(state)], dtype=bool)
     return (state.status == ShipStatus.COLLIDED) & on
 
 
 def contacts(state: SimState, slack: float | None = None) -> tuple[tuple[str, ...], ...]:
-    """For every ship, the names of the land pieces and ship ids within its scenario's collision
-    distance (plus ``slack`` [m], default a micrometre) of its hull."""
+    """For every ship, the land pieces and ships near enough to its hull to collide.
+
+    They are the names of the land pieces and the ship ids within its scenario's collision
+    distance (plus ``slack`` [m], default a micrometre) of its hull.
+    """
     env = environment(state)
     n = state.n_ships
     corners = hulls(state)

@@ -27,8 +27,9 @@ __all__ = ["PairGeometry", "pair_geometry"]
 
 @dataclass(frozen=True, eq=False)
 class PairGeometry:
-    """Every pair of ships of a scenario (row i: the observer, column j: the other ship; NaN on
-    the diagonal and across scenarios).
+    """Every pair of ships of a scenario.
+
+    Row i is the observer, column j the other ship; NaN on the diagonal and across scenarios.
 
     Attributes:
         distance: ``(n, n)`` distance between reference points [m].

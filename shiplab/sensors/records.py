@@ -102,7 +102,8 @@ def sensor_columns(
 
     Args:
         stack: ``(n_steps, F.COUNT, n_ships)`` the run's states.
-        times: ``(n_steps,)`` [s]; ``steps``: ``(n_steps,)`` step indices.
+        times: ``(n_steps,)`` times [s].
+        steps: ``(n_steps,)`` step indices.
         params: the run's static parameters (``params.world`` holds the environment).
         cols: the columns computed so far (``heading_deg``, ``bearing_closest_ship_deg`` are used).
     """
@@ -114,7 +115,7 @@ def sensor_columns(
     dist, land_name = _land(stack, params, env)
     out: dict[str, np.ndarray] = {"dist_land": dist.ravel(), "closest_land": land_name.ravel()}
     if "bearing_closest_ship_deg" in cols and "heading_deg" in cols:
-        with np.errstate(invalid="ignore"):  # NaN: no other ship (numba's ufunc loops flag NaN)
+        with np.errstate(invalid="ignore"):  # NaN: no other ship (see shiplab.core.angles)
             rel = wrap_deg(cols["bearing_closest_ship_deg"] - cols["heading_deg"])
         out["rel_bearing_closest_ship_deg"] = rel
     count, ais_id, ais_d = _ais(stack, times, steps, params, env)

@@ -92,9 +92,12 @@ class Environment:
         return self.worlds[scenario]
 
     def apply(self, d: np.ndarray, table: np.ndarray, prev: np.ndarray) -> None:
-        """Land collisions, in place on the step's fresh array ``d``; ``prev`` is the state array
-        before the step (for the area each hull swept on its way).  Ship-ship collisions, on
-        touch or within the collision distance, are the step kernel's (``end_step``)."""
+        """Land collisions, in place on the step's fresh array ``d``.
+
+        ``prev`` is the state array before the step (for the area each hull swept on its way).
+        Ship-ship collisions, on touch or within the collision distance, are the step kernel's
+        (``end_step``).
+        """
         for (w, index), no_range in zip(self.groups, self._no_range, strict=True):
             kernel = (
                 _land.land_check_parallel if index.size >= PARALLEL_MIN_HULLS else _land.land_check

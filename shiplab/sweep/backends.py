@@ -41,7 +41,7 @@ HEALTH_PERIOD_S = 1.0
 """How often a remote cluster is checked while no chunk completes [s]."""
 
 LOST_AFTER_S = 5.0
-"""A remote cluster unreachable this long is gone: the sweep stops with :class:`ClusterError` [s]."""
+"""A remote cluster unreachable this long is gone: the sweep stops (:class:`ClusterError`) [s]."""
 
 RAY_TASK_RETRIES = 3
 """Times Ray reruns a chunk whose worker process or node died."""
@@ -116,13 +116,16 @@ class SerialBackend:
         self._call = (fn, dict(shared), stop_at_error)
 
     def submit(self, rows: Chunk) -> Any:
+        """Start ``fn`` over ``rows`` (see :class:`Backend`)."""
         fn, shared, stop = self._call
         return _Done(run_chunk(fn, rows, shared, stop))
 
     def wait(self, handles: list[Any], timeout: float) -> list[Any]:
+        """The completed handles among ``handles``, waiting at most ``timeout`` [s]."""
         return list(handles)
 
     def result(self, handle: Any) -> list[Outcome]:
+        """The outcomes of a completed handle."""
         return list(handle.outcomes)
 
     def close(self, pending: list[Any]) -> None:
@@ -163,22 +166,26 @@ class LocalBackend:
         )
 
     def submit(self, rows: Chunk) -> Any:
+        """Start ``fn`` over ``rows`` (see :class:`Backend`)."""
         fn, shared, stop = self._call
         return self._pool.submit(run_chunk, fn, rows, shared, stop)
 
     def wait(self, handles: list[Any], timeout: float) -> list[Any]:
+        """The completed handles among ``handles``, waiting at most ``timeout`` [s]."""
         done, _ = concurrent.futures.wait(
             handles, timeout=timeout, return_when=concurrent.futures.FIRST_COMPLETED
         )
         return list(done)
 
     def result(self, handle: Any) -> list[Outcome]:
+        """The outcomes of a completed handle."""
         try:
             return list(handle.result())
         except Exception as exc:
             raise SweepError(f"a local worker process failed: {exc}") from exc
 
     def close(self, pending: list[Any]) -> None:
+        """Cancel ``pending`` and release what this backend started."""
         for future in pending:
             future.cancel()
         if any(not f.done() for f in pending):  # interrupted: stop what still runs
@@ -275,9 +282,11 @@ class RayBackend:
         return "the embedded Ray" if self._address is None else repr(self._address)
 
     def submit(self, rows: Chunk) -> Any:
+        """Start ``fn`` over ``rows`` (see :class:`Backend`)."""
         return self._task.remote(self._fn, rows, self._shared, self._stop)
 
     def wait(self, handles: list[Any], timeout: float) -> list[Any]:
+        """The completed handles among ``handles``, waiting at most ``timeout`` [s]."""
         ray = self._ray
         done, rest = ray.wait(handles, num_returns=1, timeout=timeout)
         if done and rest:
@@ -287,12 +296,14 @@ class RayBackend:
         return list(done)
 
     def result(self, handle: Any) -> list[Outcome]:
+        """The outcomes of a completed handle."""
         try:
             return list(self._ray.get(handle))
         except self._ray.exceptions.RayError as exc:
             raise SweepError(f"a chunk failed on {self._where()}: {exc}") from exc
 
     def close(self, pending: list[Any]) -> None:
+        """Cancel ``pending`` and release what this backend started."""
         ray = self._ray
         try:
             for ref in pending:
@@ -401,12 +412,14 @@ class DaskBackend:
         )
 
     def submit(self, rows: Chunk) -> Any:
+        """Start ``fn`` over ``rows`` (see :class:`Backend`)."""
         fn, stop = self._call
         future = self._client.submit(run_chunk, fn, rows, self._shared, stop, pure=False)
         future.add_done_callback(lambda _: self._changed.set())
         return future
 
     def wait(self, handles: list[Any], timeout: float) -> list[Any]:
+        """The completed handles among ``handles``, waiting at most ``timeout`` [s]."""
         # distributed.wait() needs a default client; this backend's client is nobody's default
         if self._client.status not in ("running", "connecting"):
             raise ClusterError(f"lost {self._where} during the sweep; no result was returned")
@@ -419,6 +432,7 @@ class DaskBackend:
         return done
 
     def result(self, handle: Any) -> list[Outcome]:
+        """The outcomes of a completed handle."""
         try:
             return list(handle.result())
         except (OSError, CancelledError) as exc:
@@ -433,6 +447,7 @@ class DaskBackend:
         )
 
     def close(self, pending: list[Any]) -> None:
+        """Cancel ``pending`` and release what this backend started."""
         try:
             if pending:
                 self._client.cancel(pending)

@@ -130,7 +130,7 @@ def assemble(
     errors: Sequence[str | None],
     elapsed: Sequence[float],
 ) -> pd.DataFrame:
-    """The result: parameter columns, metrics (first seen first), ``seed``, ``error``, ``elapsed_s``.
+    """The result: parameter columns, metrics (first seen first), seed, error, elapsed_s.
 
     A metric a row lacks (it failed, or ``fn`` left it out) is NaN.
     """

@@ -154,21 +154,7 @@ def train(
     Returns:
         A :class:`TrainResult` (the model, where it was saved, its last evaluation).
     """
-    import torch
-
-    from shiplab.training.callbacks import rollout_table
-
-    key = algo.lower()
-    cls = algo_class(key)
-    if steps <= 0:
-        raise ValueError(f"steps must be positive, got {steps}")
-    if threads is not None:
-        torch.set_num_threads(int(threads))
-    cfg = (config or TRAIN_CONFIG).with_(action=ALGOS[key])
-    scs = as_scenarios(scenarios)
-    folder = None if out is None else Path(out)
-    if folder is not None:
-        folder.mkdir(parents=True, exist_ok=True)
+    key, cls, cfg, scs, folder = _prepare(scenarios, algo, steps, out, config, threads)
     env = _training_env(scs, cfg, n_envs, seed)
     params = _hyperparams(key, steps, n_envs, hyperparams)
     model = cls("MlpPolicy", env, seed=seed, device="cpu", verbose=verbose, **params)
@@ -187,6 +173,57 @@ def train(
     t0 = time.perf_counter()
     model.learn(total_timesteps=steps, callback=callbacks)
     seconds = time.perf_counter() - t0
+    return _result(model, scs, cfg, key, folder, steps=steps, seed=seed, seconds=seconds)
+
+
+def _prepare(
+    scenarios: ScenarioSource,
+    algo: str,
+    steps: int,
+    out: str | os.PathLike[str] | None,
+    config: EnvConfig | None,
+    threads: int | None,
+) -> tuple[str, Any, EnvConfig, list[Scenario], Path | None]:
+    """Check the arguments of :func:`train`, set torch's threads, make the output folder.
+
+    Returns:
+        ``(key, cls, cfg, scs, folder)``: the algorithm's key and stable-baselines3 class, the
+        environment settings with the algorithm's action kind, the scenarios, and the output
+        folder (made; ``None`` without ``out``).
+
+    Raises:
+        ValueError: an unknown algorithm, or ``steps`` not positive.
+    """
+    import torch
+
+    key = algo.lower()
+    cls = algo_class(key)
+    if steps <= 0:
+        raise ValueError(f"steps must be positive, got {steps}")
+    if threads is not None:
+        torch.set_num_threads(int(threads))
+    cfg = (config or TRAIN_CONFIG).with_(action=ALGOS[key])
+    scs = as_scenarios(scenarios)
+    folder = None if out is None else Path(out)
+    if folder is not None:
+        folder.mkdir(parents=True, exist_ok=True)
+    return key, cls, cfg, scs, folder
+
+
+def _result(
+    model: Any,
+    scs: list[Scenario],
+    cfg: EnvConfig,
+    key: str,
+    folder: Path | None,
+    *,
+    steps: int,
+    seed: int,
+    seconds: float,
+) -> TrainResult:
+    """The :class:`TrainResult` of a trained ``model``: evaluated, and saved with ``folder``."""
+    from shiplab.training.callbacks import rollout_table
+
     table = rollout_table(model, scs, cfg)
     path = None
     if folder is not None:

@@ -35,7 +35,6 @@ from shiplab.rules.colreg import ColregSectors
 from shiplab.run import simulate
 from shiplab.scenario.builder import ScenarioBuilder
 from shiplab.scenario.io import load_scenario, load_scenarios
-from shiplab.scenario.resolve import resolve_ship
 from shiplab.scenario.schema import Scenario, ShipSpec
 
 if TYPE_CHECKING:
@@ -122,7 +121,7 @@ def vary_scenario(
         if sp.id == own:
             ships.append(sp)
             continue
-        length = float(resolve_ship(sp, scenario=scenario.name)["length_m"])
+        length = float(sp.resolved["length_m"])
         shift = rng.uniform(-1.0, 1.0, 2) * position_lengths * length
         turn = math.radians(rng.uniform(-heading_deg, heading_deg))
         factor = 1.0 + rng.uniform(-speed_fraction, speed_fraction)
@@ -203,45 +202,95 @@ def random_encounters(
     while len(out) < n:
         kind = len(out) % 4 if balanced else -1
         slow = 0.25 * v_max if kind == 0 else lo  # same-direction set-ups need a speed gap
-        u_o = rng.uniform(slow, hi)
-        u_t = rng.uniform(slow, hi)
-        lo_deg, hi_deg = _COURSES[kind] if kind >= 0 else (0.0, 360.0)
-        course = math.radians(rng.uniform(lo_deg, hi_deg))
-        t_meet = rng.uniform(*meet_lengths) * length / (u_o * KNOT)
-        offset = rng.uniform(-offset_lengths, offset_lengths) * length
-        meet = np.array([u_o * KNOT * t_meet, 0.0])
-        v_t = u_t * KNOT * np.array([math.cos(course), math.sin(course)])
-        start = meet + np.array([0.0, offset]) - v_t * t_meet
-        if np.hypot(*start) < min_range_lengths * length:
+        enc = _draw_encounter(rng, kind, (slow, hi), length, meet_lengths, offset_lengths)
+        if np.hypot(*enc.start) < min_range_lengths * length:
             continue
-        dest = meet + v_t * t_meet
-        steps = math.ceil(4.0 * t_meet)  # twice the direct route time
-        sc = (
-            ScenarioBuilder(f"encounter_{len(out):03d}")
-            .ship(
-                "own",
-                preset=preset,
-                position=(0.0, 0.0),
-                heading_deg=0.0,
-                speed_kn=float(u_o),
-                destination=(float(2.0 * meet[0]), 0.0),
-                autopilot=True,
-            )
-            .ship(
-                "target",
-                preset=preset,
-                position=(float(start[0]), float(start[1])),
-                heading_deg=math.degrees(course),
-                speed_kn=float(u_t),
-                target_speed_kn=float(u_t),
-                destination=(float(dest[0]), float(dest[1])),
-                autopilot=True,
-            )
-            .simulation(dt_s=1.0, max_steps=steps, seed=seed)
-            .build()
-        )
-        out.append(sc)
+        out.append(_encounter_scenario(f"encounter_{len(out):03d}", preset, enc, seed))
     return out
+
+
+class _Encounter(NamedTuple):
+    """One drawn set-up of :func:`random_encounters` (x north, y east, own ship from the origin).
+
+    Attributes:
+        u_o: own speed [kn].
+        u_t: target speed [kn].
+        course: target course [rad], clockwise from north.
+        t_meet: time to the meeting point [s].
+        meet: ``(2,)`` the meeting point on the own route [m].
+        start: ``(2,)`` the target's start [m].
+        dest: ``(2,)`` the target's destination, as far beyond the meeting point [m].
+    """
+
+    u_o: float
+    u_t: float
+    course: float
+    t_meet: float
+    meet: np.ndarray
+    start: np.ndarray
+    dest: np.ndarray
+
+
+def _draw_encounter(
+    rng: np.random.Generator,
+    kind: int,
+    speeds_kn: tuple[float, float],
+    length: float,
+    meet_lengths: tuple[float, float],
+    offset_lengths: float,
+) -> _Encounter:
+    """Draw one set-up: speeds, the target's course (band ``kind``, or any if -1), the meeting.
+
+    Args:
+        rng: the generator; drawn in this order: own speed, target speed, course, meeting time,
+            miss offset.
+        kind: index of the course band of ``_COURSES``, or -1 for a uniform course.
+        speeds_kn: range of both speeds [kn].
+        length: ship length [m].
+        meet_lengths: range of the meeting time, in units of own ``L / u``.
+        offset_lengths: largest miss distance of the undisturbed tracks, in lengths.
+    """
+    slow, hi = speeds_kn
+    u_o = rng.uniform(slow, hi)
+    u_t = rng.uniform(slow, hi)
+    lo_deg, hi_deg = _COURSES[kind] if kind >= 0 else (0.0, 360.0)
+    course = math.radians(rng.uniform(lo_deg, hi_deg))
+    t_meet = rng.uniform(*meet_lengths) * length / (u_o * KNOT)
+    offset = rng.uniform(-offset_lengths, offset_lengths) * length
+    meet = np.array([u_o * KNOT * t_meet, 0.0])
+    v_t = u_t * KNOT * np.array([math.cos(course), math.sin(course)])
+    start = meet + np.array([0.0, offset]) - v_t * t_meet
+    dest = meet + v_t * t_meet
+    return _Encounter(u_o, u_t, course, t_meet, meet, start, dest)
+
+
+def _encounter_scenario(name: str, preset: str, enc: _Encounter, seed: int) -> Scenario:
+    """The two-ship scenario of a drawn set-up; the step limit is twice the own route time."""
+    steps = math.ceil(4.0 * enc.t_meet)  # twice the direct route time
+    return (
+        ScenarioBuilder(name)
+        .ship(
+            "own",
+            preset=preset,
+            position=(0.0, 0.0),
+            heading_deg=0.0,
+            speed_kn=float(enc.u_o),
+            destination=(float(2.0 * enc.meet[0]), 0.0),
+            autopilot=True,
+        )
+        .ship(
+            "target",
+            preset=preset,
+            position=(float(enc.start[0]), float(enc.start[1])),
+            heading_deg=math.degrees(enc.course),
+            speed_kn=float(enc.u_t),
+            target_speed_kn=float(enc.u_t),
+            destination=(float(enc.dest[0]), float(enc.dest[1])),
+            autopilot=True,
+        )
+        .simulation(dt_s=1.0, max_steps=steps, seed=seed)
+        .build()
+    )
 
 
 def _one_scenario(traj: Trajectory, k: int, sc: Scenario) -> Trajectory:

@@ -120,6 +120,25 @@ def sensor_segments(static: StaticInfo, frame: np.ndarray, z: float = SENSOR_Z_M
     return np.concatenate(parts) if parts else np.zeros((0, 2, 3))
 
 
+def _water_grid(
+    extent: tuple[float, float, float, float],
+) -> tuple[tuple[float, float], tuple[float, float]]:
+    """``((cx, cy), (width, height))`` [m] in viewer axes of the water grid over ``extent``.
+
+    Centred on a whole kilometre and sized in whole 2 km, so the 100 m lines fall on whole
+    hundreds; three times the extent, so wide windows and a zoom out still show water.
+
+    Args:
+        extent: ``(x_min, x_max, y_min, y_max)`` [m] (x north, y east).
+    """
+    x0, x1, y0, y1 = extent
+    cx = 1000.0 * round(0.5 * (y0 + y1) / 1000.0)  # viewer X = east
+    cy = 1000.0 * round(0.5 * (x0 + x1) / 1000.0)  # viewer Y = north
+    w = 6000.0 * math.ceil((max(abs(y0 - cx), abs(y1 - cx)) + 1.0) / 1000.0)
+    h = 6000.0 * math.ceil((max(abs(x0 - cy), abs(x1 - cy)) + 1.0) / 1000.0)
+    return (cx, cy), (w, h)
+
+
 class SceneView:
     """The scene nodes of a timeline's ships on a viser server, and their update to a frame.
 
@@ -158,17 +177,25 @@ class SceneView:
 
     # --- static part -----------------------------------------------------------------------
     def _build(self) -> None:
+        """Add every node of the scene, in a fixed order, then the top-down camera."""
         scene = self.server.scene
         scene.set_up_direction("+z")
         scene.configure_environment_map(hdri=None)  # flat colours; software WebGL stays quick
-        st = self.static
-        x0, x1, y0, y1 = self.extent
-        # water: centred on a whole kilometre, sized in whole 2 km, so lines fall on 100 m
-        cx = 1000.0 * round(0.5 * (y0 + y1) / 1000.0)  # viewer X = east
-        cy = 1000.0 * round(0.5 * (x0 + x1) / 1000.0)  # viewer Y = north
-        # three times the extent, so wide windows and a zoom out still show water
-        w = 6000.0 * math.ceil((max(abs(y0 - cx), abs(y1 - cx)) + 1.0) / 1000.0)
-        h = 6000.0 * math.ceil((max(abs(x0 - cy), abs(x1 - cy)) + 1.0) / 1000.0)
+        self._add_water(scene)
+        if self.static.land:
+            self._add_land(scene)
+        first = self.timeline.frame(0)
+        self._add_routes(scene, first)
+        pos = self._add_ships(scene, first)
+        self._add_wakes(scene)
+        if self.static.has_sensor_shapes:
+            self._add_sensors(scene, first)
+        self._add_labels(scene, pos)
+        self.set_camera()
+
+    def _add_water(self, scene: Any) -> None:
+        """``/water``: the grid of :func:`_water_grid` over the extent, on a water plane."""
+        (cx, cy), (w, h) = _water_grid(self.extent)
         self.water_size = (w, h)
         self.water_centre = (cx, cy)
         self.nodes["water"] = scene.add_grid(
@@ -188,45 +215,63 @@ class SceneView:
             shadow_opacity=0.0,
             position=(cx, cy, -0.2),
         )
-        if st.land:
-            v, f = extrude_polygons(st.land, LAND_HEIGHT_M)
-            self.nodes["land"] = scene.add_mesh_simple(
-                "/land", vertices=v, faces=f, color=LAND_RGB, side="double", flat_shading=True
-            )
-        first = self.timeline.frame(0)
+
+    def _add_land(self, scene: Any) -> None:
+        """``/land``: every land polygon, extruded to :data:`LAND_HEIGHT_M`, in one mesh."""
+        v, f = extrude_polygons(self.static.land, LAND_HEIGHT_M)
+        self.nodes["land"] = scene.add_mesh_simple(
+            "/land", vertices=v, faces=f, color=LAND_RGB, side="double", flat_shading=True
+        )
+
+    def _add_routes(self, scene: Any, first: np.ndarray) -> None:
+        """``/routes`` from each ship's start in frame ``first``, then its route points."""
+        st = self.static
         with_route = [i for i, r in enumerate(st.routes) if len(r)]
-        if with_route:
-            segs = []
-            for i in with_route:
-                path = np.vstack([[first[F.X, i], first[F.Y, i]], st.routes[i]])
-                p = to_viewer_xyz(path[:, 0], path[:, 1], 0.3)
-                segs.append(np.stack([p[:-1], p[1:]], axis=1))
-            self.nodes["routes"] = scene.add_line_segments(
-                "/routes",
-                points=np.vstack(segs).astype(np.float32),
-                colors=ROUTE_RGB,
-                thickness=1.5,
-                thickness_units="screen",
+        if not with_route:
+            return
+        segs = []
+        for i in with_route:
+            path = np.vstack([[first[F.X, i], first[F.Y, i]], st.routes[i]])
+            p = to_viewer_xyz(path[:, 0], path[:, 1], 0.3)
+            segs.append(np.stack([p[:-1], p[1:]], axis=1))
+        self.nodes["routes"] = scene.add_line_segments(
+            "/routes",
+            points=np.vstack(segs).astype(np.float32),
+            colors=ROUTE_RGB,
+            thickness=1.5,
+            thickness_units="screen",
+        )
+        self._add_route_points(scene, with_route)
+
+    def _add_route_points(self, scene: Any, with_route: list[int]) -> None:
+        """``/destinations`` and ``/waypoints`` of the ships ``with_route``, sized by length."""
+        st = self.static
+        size = float(np.median(st.length[with_route]))
+        dest = np.array([st.routes[i][-1] for i in with_route])
+        self.nodes["destinations"] = scene.add_point_cloud(
+            "/destinations",
+            points=to_viewer_xyz(dest[:, 0], dest[:, 1], 0.5).astype(np.float32),
+            colors=(30, 60, 160),
+            point_size=max(size, 10.0),
+            point_shape="circle",
+        )
+        wps = [st.routes[i][:-1] for i in with_route if len(st.routes[i]) > 1]
+        if wps:
+            wp = np.vstack(wps)
+            self.nodes["waypoints"] = scene.add_point_cloud(
+                "/waypoints",
+                points=to_viewer_xyz(wp[:, 0], wp[:, 1], 0.5).astype(np.float32),
+                colors=(110, 130, 200),
+                point_size=max(0.5 * size, 5.0),
+                point_shape="diamond",
             )
-            size = float(np.median(st.length[with_route]))
-            dest = np.array([st.routes[i][-1] for i in with_route])
-            self.nodes["destinations"] = scene.add_point_cloud(
-                "/destinations",
-                points=to_viewer_xyz(dest[:, 0], dest[:, 1], 0.5).astype(np.float32),
-                colors=(30, 60, 160),
-                point_size=max(size, 10.0),
-                point_shape="circle",
-            )
-            wps = [st.routes[i][:-1] for i in with_route if len(st.routes[i]) > 1]
-            if wps:
-                wp = np.vstack(wps)
-                self.nodes["waypoints"] = scene.add_point_cloud(
-                    "/waypoints",
-                    points=to_viewer_xyz(wp[:, 0], wp[:, 1], 0.5).astype(np.float32),
-                    colors=(110, 130, 200),
-                    point_size=max(0.5 * size, 5.0),
-                    point_shape="diamond",
-                )
+
+    def _add_ships(self, scene: Any, first: np.ndarray) -> np.ndarray:
+        """``/ships``: one batched hull-prism mesh posed for frame ``first``.
+
+        Returns:
+            ``(n_ships, 3)`` the ships' positions (:meth:`poses`), for their labels.
+        """
         pos, wxyz, scale, rgb = self.poses(first)
         verts, faces = hull_prism()
         self.nodes["ships"] = scene.add_batched_meshes_simple(
@@ -242,6 +287,10 @@ class SceneView:
             cast_shadow=False,
             receive_shadow=False,
         )
+        return pos
+
+    def _add_wakes(self, scene: Any) -> None:
+        """``/wakes``: hidden until :meth:`show` has a wake to draw."""
         self.nodes["wakes"] = scene.add_line_segments(
             "/wakes",
             points=np.zeros((1, 2, 3), np.float32),
@@ -250,25 +299,29 @@ class SceneView:
             thickness_units="screen",
             visible=False,
         )
-        if st.has_sensor_shapes:
-            self.nodes["sensors"] = scene.add_line_segments(
-                "/sensors",
-                points=sensor_segments(st, first).astype(np.float32),
-                colors=SENSOR_RGB,
-                thickness=1.5,
-                thickness_units="screen",
-            )
-        n_lab = min(st.n_ships, self.label_limit)
+
+    def _add_sensors(self, scene: Any, first: np.ndarray) -> None:
+        """``/sensors``: the :func:`sensor_segments` of frame ``first``."""
+        self.nodes["sensors"] = scene.add_line_segments(
+            "/sensors",
+            points=sensor_segments(self.static, first).astype(np.float32),
+            colors=SENSOR_RGB,
+            thickness=1.5,
+            thickness_units="screen",
+        )
+
+    def _add_labels(self, scene: Any, pos: np.ndarray) -> None:
+        """``/labels/<k>``: the ids of the first ``label_limit`` ships, above their hulls."""
+        n_lab = min(self.static.n_ships, self.label_limit)
         for i in range(n_lab):
             self.labels.append(
                 scene.add_label(
                     f"/labels/{i}",
-                    st.labels[i],
+                    self.static.labels[i],
                     position=self._label_position(pos[i], i),
                     anchor="bottom-center",
                 )
             )
-        self.set_camera()
 
     def set_camera(self) -> None:
         """A top-down camera over the scene's extent, north up (also what "Reset View" gives)."""

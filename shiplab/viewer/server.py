@@ -317,14 +317,22 @@ class ViewerHandle:
         return last and (self.live is None or self.live.done)
 
     def _build_gui(self, speed: str) -> None:
+        """The three GUI folders (Playback, Ship, Orders), then their callbacks."""
+        self._add_playback_folder(speed)
+        self._add_ship_folder()
+        self._add_orders_folder()
+        self._wire_playback()
+        self._wire_ship()
+        self._wire_orders()
+
+    def _add_playback_folder(self, speed: str) -> None:
+        """Play/Pause/Step/Reset buttons, the time slider, the speed and the jump field."""
         import viser
 
         gui = self.server.gui
         g = self.gui
-        st = self.static
         tl = self.timeline
         dt = self._dt()
-        live = self.live is not None
         with gui.add_folder("Playback"):
             g["play"] = gui.add_button("Play", icon=viser.Icon.PLAYER_PLAY)
             g["pause"] = gui.add_button("Pause", icon=viser.Icon.PLAYER_PAUSE)
@@ -340,6 +348,12 @@ class ViewerHandle:
             g["speed"] = gui.add_dropdown("Speed", list(SPEEDS), initial_value=speed)
             g["jump_to"] = gui.add_number("Jump to [s]", tl.t_first, min=0.0, step=dt)
             g["jump"] = gui.add_button("Jump")
+
+    def _add_ship_folder(self) -> None:
+        """The selected ship, the follow and sensors checkboxes and the ship's readout."""
+        gui = self.server.gui
+        g = self.gui
+        st = self.static
         with gui.add_folder("Ship"):
             g["ship"] = gui.add_dropdown("Ship", list(st.labels), initial_value=st.labels[0])
             g["follow"] = gui.add_checkbox("Follow", False)
@@ -350,8 +364,14 @@ class ViewerHandle:
                 hint="lidar circles, camera cones",
             )
             g["info"] = gui.add_markdown("")
+
+    def _add_orders_folder(self) -> None:
+        """Rudder and engine sliders and the order buttons (enabled in live mode only)."""
+        gui = self.server.gui
+        g = self.gui
+        live = self.live is not None
         with gui.add_folder("Orders", expand_by_default=live):
-            rmax = math.degrees(st.rudder_max[0])
+            rmax = math.degrees(self.static.rudder_max[0])
             g["rudder"] = gui.add_slider(
                 "Rudder [deg]", min=-rmax, max=rmax, step=1.0, initial_value=0.0, disabled=not live
             )
@@ -361,6 +381,9 @@ class ViewerHandle:
             g["give_orders"] = gui.add_button("Give orders", disabled=not live)
             g["autopilot"] = gui.add_button("Autopilot on", disabled=not live)
 
+    def _wire_playback(self) -> None:
+        """The Playback folder's callbacks (the slider seeks unless the code is moving it)."""
+        g = self.gui
         g["play"].on_click(lambda _: self.play())
         g["pause"].on_click(lambda _: self.pause())
         g["step"].on_click(lambda _: self.step())
@@ -371,6 +394,10 @@ class ViewerHandle:
         def _(_: Any) -> None:
             if not getattr(self._local, "syncing", False):
                 self.seek(float(g["time"].value))
+
+    def _wire_ship(self) -> None:
+        """The Ship folder's callbacks: select a ship (and its rudder limits), follow, sensors."""
+        g = self.gui
 
         @g["ship"].on_update
         def _(_: Any) -> None:
@@ -385,6 +412,10 @@ class ViewerHandle:
         def _(_: Any) -> None:
             self.scene.show_sensors = bool(g["sensors"].value)
             self._show(self.scene.index)
+
+    def _wire_orders(self) -> None:
+        """The Orders folder's callbacks: give the selected ship the sliders' orders (live)."""
+        g = self.gui
 
         def give(_: Any) -> None:
             if self.live is not None:

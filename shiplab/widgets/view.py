@@ -95,29 +95,53 @@ class MapView:
         self.center = np.zeros(2)
         self.span = 1000.0
         # --- static artists (part of the background)
-        if static.land:
-            ax.add_collection(
-                PolyCollection(
-                    [to_screen(_outline(p)) for p in static.land],
-                    facecolors=LAND_COLOUR,
-                    edgecolors="#7a6a40",
-                    linewidths=0.8,
-                    zorder=1,
-                )
-            )
-        for i in range(static.n_ships):
-            n_r = int(static.n_route[i])
-            if n_r == 0:
-                continue
-            pts = to_screen(static.route[i, :n_r])
-            ax.plot(pts[:, 0], pts[:, 1], ":", color=ROUTE_COLOUR, lw=0.8, zorder=2)
-            if n_r > 1:
-                ax.plot(pts[:-1, 0], pts[:-1, 1], "o", color=ROUTE_COLOUR, ms=3, zorder=2)
-            ax.plot(pts[-1, 0], pts[-1, 1], "x", color="#b22222", ms=8, mew=2, zorder=2)
+        self._add_land()
+        self._add_routes()
         (self._scale_line,) = ax.plot([], [], "-", color="black", lw=3, zorder=8)
         self._scale_text = ax.text(0, 0, "", fontsize=8, ha="center", va="bottom", zorder=8)
         # --- moving artists (drawn over the background each frame)
         self.show_sensors = True
+        self._add_ship_artists()
+        self._labels = [
+            ax.text(0, 0, sid, fontsize=7, zorder=7, animated=True, clip_on=True)
+            for sid in (static.ids if labels and static.n_ships <= 30 else ())
+        ]
+        self._clock = ax.text(
+            0.01, 0.99, "", transform=ax.transAxes, fontsize=9, va="top", zorder=9, animated=True
+        )
+        self._background: object = None
+        self._view_key: tuple[float, float, float] | None = None
+
+    def _add_land(self) -> None:
+        """The land polygons, filled, as one collection of the background (if there is land)."""
+        if not self.static.land:
+            return
+        self.ax.add_collection(
+            PolyCollection(
+                [to_screen(_outline(p)) for p in self.static.land],
+                facecolors=LAND_COLOUR,
+                edgecolors="#7a6a40",
+                linewidths=0.8,
+                zorder=1,
+            )
+        )
+
+    def _add_routes(self) -> None:
+        """Each ship's route of the background: dotted legs, waypoint dots, a destination cross."""
+        st, ax = self.static, self.ax
+        for i in range(st.n_ships):
+            n_r = int(st.n_route[i])
+            if n_r == 0:
+                continue
+            pts = to_screen(st.route[i, :n_r])
+            ax.plot(pts[:, 0], pts[:, 1], ":", color=ROUTE_COLOUR, lw=0.8, zorder=2)
+            if n_r > 1:
+                ax.plot(pts[:-1, 0], pts[:-1, 1], "o", color=ROUTE_COLOUR, ms=3, zorder=2)
+            ax.plot(pts[-1, 0], pts[-1, 1], "x", color="#b22222", ms=8, mew=2, zorder=2)
+
+    def _add_ship_artists(self) -> None:
+        """The moving artists of the ships: sensor shapes, wakes, hulls and the highlight."""
+        ax = self.ax
         self._sensors = PolyCollection(
             [],
             facecolors=SENSOR_FILL,
@@ -137,6 +161,11 @@ class MapView:
             animated=True,
         )
         ax.add_collection(self._hulls)
+        self._add_highlight()
+
+    def _add_highlight(self) -> None:
+        """The selected ship's highlight: an outline over its hull and a ring about it."""
+        ax = self.ax
         self._highlight = Polygon(
             np.zeros((4, 2)),
             closed=True,
@@ -157,15 +186,6 @@ class MapView:
             zorder=6,
             animated=True,
         )
-        self._labels = [
-            ax.text(0, 0, sid, fontsize=7, zorder=7, animated=True, clip_on=True)
-            for sid in (static.ids if labels and static.n_ships <= 30 else ())
-        ]
-        self._clock = ax.text(
-            0.01, 0.99, "", transform=ax.transAxes, fontsize=9, va="top", zorder=9, animated=True
-        )
-        self._background: object = None
-        self._view_key: tuple[float, float, float] | None = None
 
     # --- the view ----------------------------------------------------------------------------
     def fit(self, frames: np.ndarray) -> None:

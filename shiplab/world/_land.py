@@ -3,10 +3,10 @@
 The land's boundary is a set of straight segments ``segs`` ``(n_seg, 4)`` [x0, y0, x1, y1] [m],
 registered on a coarse square grid (origin ``(gx, gy)``, cell side ``h`` [m], ``nx`` x ``ny``
 cells): ``cell_start`` ``(nx * ny + 1,)`` and ``cell_seg`` list, cell by cell (CSR, row-major
-``ix * ny + iy``), the segments that pass within ``h sqrt(2) / 2`` of the cell's centre (a superset
-of the segments that cross the cell).  Two per-cell fields come with it: ``lb`` ``(nx, ny)``, a lower
-bound [m] of the distance from any point of the cell to the boundary, and ``inside`` ``(nx, ny)``,
-whether the cell's centre is on land.
+``ix * ny + iy``), the segments that pass within ``h sqrt(2) / 2`` of the cell's centre (a
+superset of the segments that cross the cell).  Two per-cell fields come with it: ``lb``
+``(nx, ny)``, a lower bound [m] of the distance from any point of the cell to the boundary, and
+``inside`` ``(nx, ny)``, whether the cell's centre is on land.
 
 Everything here is exact: the grid only says where not to look.  A hull far from land costs one
 lookup; the others are measured edge by edge against the segments that a bounding-volume
@@ -136,8 +136,9 @@ def _box_point(ha: float, hb: float, a: float, b: float) -> float:
 
 @njit(cache=True, inline="always")
 def _box_segment(ha: float, hb: float, a0: float, b0: float, a1: float, b1: float) -> float:
-    """Exact distance [m] from the segment (a0, b0)-(a1, b1) to the box [-ha, ha] x [-hb, hb]
-    (0 where they meet).
+    """Exact distance [m] from the segment (a0, b0)-(a1, b1) to the box [-ha, ha] x [-hb, hb].
+
+    The distance is 0 where they meet.
 
     Disjoint convex polygons are nearest at a corner of one of them: the segment's two ends
     against the box, or the box's four corners against the segment.
@@ -189,8 +190,11 @@ def _crosses(
 
 @njit(cache=True)
 def _on_land(px: float, py: float, land: Land) -> bool:
-    """Whether point p is on land: the side of the cell's reference point, flipped at each
-    boundary crossing between it and p (all such crossings are registered in the cell)."""
+    """Whether point p is on land.
+
+    That is the side of the cell's reference point, flipped at each boundary crossing between it
+    and p (all such crossings are registered in the cell).
+    """
     gx, gy, h = land.origin_x, land.origin_y, land.cell
     cell_start, cell_seg, segs, inside = land.cell_start, land.cell_seg, land.segs, land.inside
     nx, ny = inside.shape
@@ -211,9 +215,12 @@ def _on_land(px: float, py: float, land: Land) -> bool:
 
 @njit(cache=True)
 def build_bvh(segs: np.ndarray, leaf: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """A bounding-volume hierarchy over ``segs``: ``(box (m, 4) [x_lo, y_lo, x_hi, y_hi],
-    child (m, 2) (-1 for leaves), span (m, 2) [first, count] into perm, perm (n_seg,))``,
-    split at the median of the segments' midpoints along the longer side."""
+    """A bounding-volume hierarchy over ``segs``, split at the median along the longer side.
+
+    It is ``(box (m, 4) [x_lo, y_lo, x_hi, y_hi], child (m, 2) (-1 for leaves), span (m, 2)
+    [first, count] into perm, perm (n_seg,))``; each node is split at the median of its
+    segments' midpoints along the longer side.
+    """
     n = segs.shape[0]
     perm = np.arange(n)
     cap = 2 * max(n, 1) + 1
@@ -304,9 +311,11 @@ def _frame_gap(
     ha: float,
     hb: float,
 ) -> float:
-    """Lower bound [m2] of the squared distance between node ``k``'s box and the rectangle of centre
-    (cx, cy), unit axes u, v and half sides ha, hb: the gap between the rectangle and the box's
-    bounding box in the rectangle's own frame."""
+    """Lower bound [m2] of the squared distance between node ``k``'s box and a rectangle.
+
+    The rectangle has centre (cx, cy), unit axes u, v and half sides ha, hb; the bound is the gap
+    between the rectangle and the box's bounding box in the rectangle's own frame.
+    """
     mx = 0.5 * (box[k, 0] + box[k, 2]) - cx
     my = 0.5 * (box[k, 1] + box[k, 3]) - cy
     wx = 0.5 * (box[k, 2] - box[k, 0])
@@ -339,9 +348,11 @@ def _nearest_segment(
     todo: np.ndarray,
     tgap: np.ndarray,
 ) -> tuple[float, int]:
-    """Exact distance [m] from the convex polygon ``q`` ``(k, 2)`` (a hull: k = 4) to the nearest
-    segment within ``limit``, by branch and bound over the hierarchy (nearer child first);
-    ``(inf, -1)`` when none."""
+    """Exact distance [m] from the convex polygon ``q`` ``(k, 2)`` to the nearest segment.
+
+    ``q`` is a hull (k = 4); only segments within ``limit`` count, found by branch and bound
+    over the hierarchy (nearer child first); ``(inf, -1)`` when none.
+    """
     m = q.shape[0]
     cx, cy = _centre(q)
     rad = 0.0
@@ -470,11 +481,14 @@ def _hull_to_land(
     todo: np.ndarray,
     tgap: np.ndarray,
 ) -> tuple[float, int]:
-    """Exact distance [m] from the convex polygon ``q`` ``(k, 2)`` (a hull: k = 4) to land and the nearest segment,
-    or ``(inf, -1)`` when the land is farther than ``limit``; ``(0, -1)`` for a hull on land.
+    """Exact distance [m] from the convex polygon ``q`` ``(k, 2)`` to land, and the nearest segment.
+
+    ``q`` is a hull (k = 4).  The answer is ``(inf, -1)`` when the land is farther than
+    ``limit`` and ``(0, -1)`` for a hull on land.
 
     The grid's lower bound rejects far hulls in one lookup; the hierarchy finds the exact
-    nearest segment of the others."""
+    nearest segment of the others.
+    """
     gx, gy, h, segs, lb = land.origin_x, land.origin_y, land.cell, land.segs, land.lower_bound
     box, child, span, perm = land.box, land.child, land.span, land.perm
     nx, ny = lb.shape
@@ -538,8 +552,11 @@ def hull_land_distance(
     limit: np.ndarray,
     land: Land,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """``(n,)`` exact distances [m] from the hulls ``corners`` ``(n, 4, 2)`` to land (inf beyond
-    ``limit`` ``(n,)`` [m]) and ``(n,)`` the nearest segment (-1: none, or the hull is on land)."""
+    """``(n,)`` exact distances [m] from the hulls ``corners`` ``(n, 4, 2)`` to land, and segments.
+
+    Distances are inf beyond ``limit`` ``(n,)`` [m]; the second array ``(n,)`` is the nearest
+    segment (-1: none, or the hull is on land).
+    """
     n = corners.shape[0]
     out = np.empty(n)
     seg = np.empty(n, dtype=np.int64)
@@ -553,8 +570,11 @@ def hull_land_distance_parallel(
     limit: np.ndarray,
     land: Land,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """:func:`hull_land_distance` on all cores, chunk by chunk (bit-identical: every hull's
-    answer is computed by the same code from the same inputs, whichever thread runs it)."""
+    """:func:`hull_land_distance` on all cores, chunk by chunk.
+
+    Bit-identical: every hull's answer is computed by the same code from the same inputs,
+    whichever thread runs it.
+    """
     n = corners.shape[0]
     out = np.empty(n)
     seg = np.empty(n, dtype=np.int64)
@@ -566,14 +586,19 @@ def hull_land_distance_parallel(
 
 @njit(cache=True, inline="always")
 def _corners(d: np.ndarray, tb: np.ndarray, i: int, q: np.ndarray) -> None:
-    """Hull corners of ship ``i`` into ``q`` ``(4, 2)`` (bow-port, bow-stbd, stern-stbd, stern-port)."""
+    """Ship ``i``'s hull corners into ``q`` ``(4, 2)``: bow-port, bow-stbd, stern-stbd, stern-port.
+
+    ``q`` is overwritten; the pose is the ship's in ``d``.
+    """
     _hull_at(d[F.X, i], d[F.Y, i], d[F.PSI, i], tb, i, q)
 
 
 @njit(cache=True, inline="always")
 def _hull_at(x: float, y: float, psi: float, tb: np.ndarray, i: int, q: np.ndarray) -> None:
-    """Hull corners into ``q`` ``(4, 2)`` of ship ``i`` with its pivot at ``(x, y)`` [m] and
-    heading ``psi`` [rad]."""
+    """Hull corners into ``q`` ``(4, 2)`` of ship ``i`` at a given pose.
+
+    The pose has its pivot at ``(x, y)`` [m] and heading ``psi`` [rad].
+    """
     c = math.cos(psi)
     s = math.sin(psi)
     bow = tb[C.BOW, i]
@@ -609,8 +634,10 @@ def _first_contact(
     tgap: np.ndarray,
     q: np.ndarray,
 ) -> None:
-    """Put ship ``i`` at the first pose within ``thr`` [m] of land on the straight path (in x, y
-    and heading) from its pose before the step to its pose after it, in place on ``d``.
+    """Put ship ``i`` at its first pose within ``thr`` [m] of land during the step (in place).
+
+    The poses lie on the straight path (in x, y and heading) from its pose before the step to
+    its pose after it; ``d`` is written in place.
 
     Poses along the path are tried at spacings of half the hull's smaller side (so that none
     steps over what the hull would touch), then the first touching one is bisected down to
@@ -657,8 +684,10 @@ def _first_contact(
 
 @njit(cache=True)
 def _convex_hull(pts: np.ndarray, out: np.ndarray) -> int:
-    """Vertices of the convex hull of ``pts`` ``(k, 2)`` into ``out`` ``(k + 1, 2)``, counter-
-    clockwise without repeats (Andrew's monotone chain; collinear points dropped); their count."""
+    """Vertices of the convex hull of ``pts`` ``(k, 2)`` into ``out`` ``(k + 1, 2)``; their count.
+
+    Counter-clockwise without repeats (Andrew's monotone chain; collinear points dropped).
+    """
     k = pts.shape[0]
     idx = np.arange(k)
     for a in range(1, k):  # by x, then y: an insertion sort of the few points
@@ -782,8 +811,11 @@ def land_check_parallel(
     limit: np.ndarray,
     land: Land,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """:func:`land_check` on all cores, chunk by chunk (bit-identical; each ship's column of
-    ``d`` is written by one thread only, and ``index`` holds no ship twice)."""
+    """:func:`land_check` on all cores, chunk by chunk.
+
+    Bit-identical; each ship's column of ``d`` is written by one thread only, and ``index`` holds
+    no ship twice.
+    """
     m = index.shape[0]
     out = np.empty(m)
     seg = np.empty(m, dtype=np.int64)
@@ -803,8 +835,10 @@ def ray_cast(
     max_range: np.ndarray,
     land: Land,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """``(n, k)`` distance [m] along each ray to the first land segment (inf: none within range)
-    and ``(n, k)`` that segment's index (-1: none).
+    """``(n, k)`` distance [m] along each ray to the first land segment, and that segment.
+
+    The distance is inf when none is within range; the second array ``(n, k)`` is that
+    segment's index (-1: none).
 
     Rays start at ``(ox[i], oy[i])`` [m] with direction ``angle[i, j]`` [rad] clockwise from north
     and length ``max_range[i]`` [m]; cells are walked in order along the ray (Amanatides-Woo).
@@ -939,8 +973,10 @@ def ray_hull_cast(
     corners: np.ndarray,
     hull_group: np.ndarray,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """``(n, k)`` distance [m] along each ray to the first edge of another hull (inf: none within
-    range) and ``(n, k)`` that hull's index (-1: none).
+    """``(n, k)`` distance [m] along each ray to the first edge of another hull, and that hull.
+
+    The distance is inf when none is within range; the second array ``(n, k)`` is that hull's
+    index (-1: none).
 
     Rays start at ``(ox[i], oy[i])`` [m] with bearing ``angle[i, j]`` [rad] clockwise from north,
     up to ``max_range[i]`` [m]; they see the hulls ``corners`` ``(m, 4, 2)`` of their own group

@@ -71,8 +71,11 @@ _CACHE_SIZE = 8
 
 
 class LandError(ValueError):
-    """Bad land input; ``item`` is its location in the scenario file (``("map", "image")``,
-    ``("land", k)``), ``message`` the text without the location."""
+    """Bad land input.
+
+    ``item`` is its location in the scenario file (``("map", "image")``, ``("land", k)``),
+    ``message`` the text without the location.
+    """
 
     def __init__(self, message: str, item: tuple[Any, ...]) -> None:
         self.item = item

@@ -165,8 +165,10 @@ _LUT_MIN_PIXELS = 1 << 21  # from this many pixels a one-pass compiled classific
 def _classify_pixels(
     rgb: np.ndarray, land: np.ndarray, water: np.ndarray, tolerance: float
 ) -> tuple[np.ndarray, int]:
-    """One pass over the pixels of ``rgb`` ``(H, W, >= 3)`` uint8: ``(H, W)`` land flags and the
-    number of pixels that match no reference colour within ``tolerance``.
+    """One pass over the pixels of ``rgb`` ``(H, W, >= 3)`` uint8: land flags and unmatched count.
+
+    The land flags are ``(H, W)``; the count is of the pixels that match no reference colour
+    within ``tolerance``.
 
     Each distinct colour is classified once, as :meth:`Palette.classify` does (the same float
     arithmetic, exact on integers), and remembered in a 2**24-entry table (0: not seen yet,
@@ -253,8 +255,10 @@ def land_mask(image: np.ndarray, palette: Palette = DEFAULT_PALETTE) -> np.ndarr
 
 
 def _land_mask_counting(rgb: np.ndarray, palette: Palette) -> np.ndarray:
-    """:func:`land_mask` of ``rgb`` ``(H, W, 3)`` uint8 by counting the distinct colours (and
-    the error naming the unmatched ones); the reference for the one-pass kernel."""
+    """:func:`land_mask` of ``rgb`` ``(H, W, 3)`` uint8 by counting the distinct colours.
+
+    Also gives the error naming the unmatched ones; the reference for the one-pass kernel.
+    """
     codes = (
         (rgb[..., 0].astype(np.uint32) << 16)
         | (rgb[..., 1].astype(np.uint32) << 8)
@@ -408,9 +412,10 @@ def _trace_rings(m: np.ndarray) -> _Rings:
     are directed with land on their right (image drawn with row 0 at the top).  A corner where
     the outline turns has one outgoing edge, a checkerboard corner two (where the incoming edge
     turns right, keeping the diagonal land pixels apart, unless they belong to the same
-    4-connected block: then it turns left and joins them, so no ring passes a corner twice).  The next vertex along an edge is the next
-    turning corner on the same line, found from the corners' row-major and column-major
-    orders; the rings are then the cycles of this successor map, found by pointer jumping.
+    4-connected block: then it turns left and joins them, so no ring passes a corner twice).
+    The next vertex along an edge is the next turning corner on the same line, found from the
+    corners' row-major and column-major orders; the rings are then the cycles of this successor
+    map, found by pointer jumping.
     """
     h, w = m.shape
     pad = np.zeros((h + 2, w + 2), dtype=bool)

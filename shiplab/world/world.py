@@ -1,8 +1,8 @@
 """The static world: land polygons, one spatial index, and exact distance queries.
 
 A :class:`World` is built once (from a map image, the scenario's ``land:`` obstacles and GeoJSON
-files, see :func:`shiplab.scenario.compile.world_from_scenario`) and never changes, like the state.  It
-holds
+files, see :func:`shiplab.scenario.compile.world_from_scenario`) and never changes, like the
+state.  It holds
 
 * the land pieces as shapely polygons with a name each (``"land obstacle #1"``, ``"map land #3"``,
   ``"coast.geojson #2"``) and one shapely ``STRtree`` over them, for exact queries by geometry;
@@ -275,8 +275,10 @@ class World:
 
     @property
     def kernel_land(self) -> _land.Land:
-        """The land as the compiled kernels of :mod:`shiplab.world._land` take it (one named
-        tuple, built once)."""
+        """The land as the compiled kernels of :mod:`shiplab.world._land` take it.
+
+        One named tuple, built once.
+        """
         return self._kernel_args
 
     def hull_distance(
@@ -294,8 +296,10 @@ class World:
     def hull_nearest(
         self, corners: np.ndarray, max_distance: float | np.ndarray = math.inf
     ) -> tuple[np.ndarray, np.ndarray]:
-        """Distances as :meth:`hull_distance` and ``(n,)`` the index of the nearest land piece
-        (-1 where none is within range)."""
+        """Distances as :meth:`hull_distance` and ``(n,)`` the index of the nearest land piece.
+
+        The index is -1 where none is within range.
+        """
         q = np.ascontiguousarray(np.asarray(corners, dtype=np.float64).reshape(-1, 4, 2))
         n = q.shape[0]
         if self.empty or n == 0:
@@ -312,9 +316,11 @@ class World:
     def _answers(
         self, dist: np.ndarray, seg: np.ndarray, centres: Any
     ) -> tuple[np.ndarray, np.ndarray]:
-        """The kernels' ``(dist, seg)`` as ``(distance with NaN beyond range, land piece)``;
-        ``centres(mask)`` gives the centres ``(k, 2)`` of the hulls that lie on land, whose
-        piece is the one under the centre."""
+        """The kernels' ``(dist, seg)`` as ``(distance with NaN beyond range, land piece)``.
+
+        ``centres(mask)`` gives the centres ``(k, 2)`` of the hulls that lie on land, whose piece
+        is the one under the centre.
+        """
         owner = np.where(seg >= 0, self.seg_owner[np.maximum(seg, 0)], -1)
         on_land = (dist == 0.0) & (seg < 0)
         if on_land.any():
@@ -369,8 +375,10 @@ class World:
         return self._answers(dist, seg, centres)
 
     def distance(self, geoms: Any, max_distance: float = math.inf) -> np.ndarray:
-        """``(n,)`` exact shapely distance [m] from each geometry to the nearest land (NaN beyond
-        ``max_distance`` or without land); the reference for the compiled queries."""
+        """``(n,)`` exact shapely distance [m] from each geometry to the nearest land.
+
+        NaN beyond ``max_distance`` or without land; the reference for the compiled queries.
+        """
         arr = np.atleast_1d(np.asarray(geoms, dtype=object))
         out = np.full(arr.shape[0], np.nan)
         if self.n_land == 0 or arr.size == 0:
@@ -387,15 +395,20 @@ class World:
     def ray_distance(
         self, x: np.ndarray, y: np.ndarray, angle: np.ndarray, max_range: float | np.ndarray
     ) -> np.ndarray:
-        """``(n, k)`` distance [m] from ``(x[i], y[i])`` along bearing ``angle[i, j]`` [rad,
-        clockwise from north] to the first land boundary, NaN beyond ``max_range`` [m]."""
+        """``(n, k)`` distance [m] along each ray to the first land boundary.
+
+        Ray ``(i, j)`` starts at ``(x[i], y[i])`` with bearing ``angle[i, j]`` [rad, clockwise
+        from north]; NaN beyond ``max_range`` [m].
+        """
         return self.ray_hits(x, y, angle, max_range)[0]
 
     def ray_hits(
         self, x: np.ndarray, y: np.ndarray, angle: np.ndarray, max_range: float | np.ndarray
     ) -> tuple[np.ndarray, np.ndarray]:
-        """Ray distances as :meth:`ray_distance` and ``(n, k)`` the land piece each ray meets
-        first (-1: none within range)."""
+        """Ray distances as :meth:`ray_distance` and ``(n, k)`` the land piece each ray meets first.
+
+        The piece is -1 when none is within range.
+        """
         ox = np.ascontiguousarray(x, dtype=np.float64).reshape(-1)
         oy = np.ascontiguousarray(y, dtype=np.float64).reshape(-1)
         ang = np.ascontiguousarray(np.asarray(angle, dtype=np.float64).reshape(ox.size, -1))

@@ -77,6 +77,10 @@ class Procs:
 
     def left(self) -> list[int]:
         """Processes still alive in this run's groups or naming this run's folder."""
+        return [pid for pid, _ in self.left_named()]
+
+    def left_named(self) -> list[tuple[int, str]]:
+        """:meth:`left` with each process's command line."""
         groups = {p.pid for p in self.procs.values()}
         out = []
         for entry in Path("/proc").iterdir():
@@ -90,8 +94,22 @@ class Procs:
             pgid = int(stat.rsplit(")", 1)[1].split()[2])
             state = stat.rsplit(")", 1)[1].split()[0]
             if state != "Z" and (pgid in groups or str(self.folder) in cmd):
-                out.append(int(entry.name))
+                out.append((int(entry.name), cmd[:300]))
         return out
+
+    def reap(self, timeout: float) -> list[tuple[int, str]]:
+        """Wait up to ``timeout`` for this run's processes to go; SIGKILL and name any left."""
+        try:
+            wait_for("no process left", lambda: not self.left(), timeout)
+        except TimeoutError:
+            pass
+        left = self.left_named()
+        for pid, _ in left:
+            try:
+                os.kill(pid, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
+        return left
 
 
 def run_in_thread(call: Callable[[], Any]) -> tuple[threading.Thread, dict[str, Any]]:
@@ -178,6 +196,20 @@ class RayNodes:
     def worker(self, procs: Procs, name: str, address: str) -> None:
         procs.start(name, str(BIN / "ray"), "start", f"--address={address}", *self.common)
 
+    def wrong_token(self, address: str) -> str:
+        """What ``sweep.run`` says when its token is not the cluster's."""
+        other = self.folder / "other_token"
+        other.write_text(secrets.token_hex(32))
+        code = (
+            "import sweepfns\nfrom shiplab import sweep\n"
+            f"sweep.run(sweepfns.draw, [{{'a': 1}}], backend='ray', address={address!r})\n"
+        )
+        env = {**self.env, "RAY_AUTH_TOKEN_PATH": str(other), "PYTHONPATH": str(HERE)}
+        run = subprocess.run(
+            [sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=120
+        )
+        return run.stderr.strip().splitlines()[-1] if run.returncode else "connected"
+
     def wait_nodes(self, address: str, n: int) -> None:
         import ray
 
@@ -237,6 +269,10 @@ def scenario(kind: str, folder: Path, out: dict[str, Any]) -> None:
         nodes.wait_nodes(address, 2)
         out["steps"]["start"] = time.monotonic() - t
 
+        if kind == "ray":
+            note("0. token auth is on: a driver with another token is refused")
+            out["wrong_token"] = nodes.wrong_token(address)
+
         note("1. a sweep over both nodes")
         t = time.monotonic()
         df = sweep.run(
@@ -272,17 +308,20 @@ def scenario(kind: str, folder: Path, out: dict[str, Any]) -> None:
         out["sweeps"]["kill"] = summary(box["result"]) if "result" in box else box
         out["steps"]["kill"] = time.monotonic() - t
 
-        note("3. a new worker node, then SIGTERM teardown of both --block processes")
+        note("3. a new worker node, then SIGTERM teardown: the workers, then the head")
         t = time.monotonic()
         nodes.worker(procs, "worker2", address)
         nodes.wait_nodes(address, 2)
         out["steps"]["rejoin"] = time.monotonic() - t
         t = time.monotonic()
         alive = [name for name, proc in procs.procs.items() if proc.poll() is None]
-        for name in alive:
-            procs.procs[name].send_signal(signal.SIGTERM)
-        out["exit_codes"] = {name: procs.procs[name].wait(60) for name in alive}
-        wait_for("no process left of cluster A", lambda: not procs.left(), 30)
+        codes = {}
+        for group in ([n for n in alive if n != "head"], ["head"]):  # the workers, then the head
+            for name in group:
+                procs.procs[name].send_signal(signal.SIGTERM)
+            codes.update({name: procs.procs[name].wait(60) for name in group})
+        out["exit_codes"] = codes
+        out["left_a"] = procs.reap(60)
         out["steps"]["sigterm"] = time.monotonic() - t
 
         note("4. cluster B goes away mid-sweep")
@@ -316,9 +355,8 @@ def scenario(kind: str, folder: Path, out: dict[str, Any]) -> None:
         t = time.monotonic()
         procs.stop()
         stopped_b.stop()
-        wait_for("no process left", lambda: not procs.left() and not stopped_b.left(), 30)
+        out["left"] = procs.reap(30) + stopped_b.reap(30)
         out["steps"]["stop"] = time.monotonic() - t
-        out["left"] = procs.left() + stopped_b.left()
 
 
 def _fn(name: str) -> Any:

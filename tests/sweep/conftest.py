@@ -58,6 +58,11 @@ def _launch() -> None:
         )
 
 
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    """Cluster tests last, so the in-process tests run while the clusters do."""
+    items.sort(key=lambda item: item.get_closest_marker("cluster") is not None)
+
+
 def pytest_collection_finish(session: pytest.Session) -> None:
     """Start the cluster runs early when this folder's tests are all that run."""
     items = session.items
@@ -110,4 +115,5 @@ def pytest_sessionfinish(session: pytest.Session) -> None:
 @pytest.fixture(params=CLUSTER_KINDS, scope="session")
 def cluster(request: pytest.FixtureRequest) -> dict[str, Any]:
     """The report of a real two-node cluster run, Ray's and then Dask's."""
+    pytest.importorskip("ray" if request.param == "ray" else "distributed")
     return cluster_run(request.param)

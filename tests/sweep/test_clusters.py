@@ -14,6 +14,14 @@ import pytest
 pytestmark = pytest.mark.cluster
 
 
+def test_ray_token_auth_is_on(cluster: dict[str, Any]) -> None:
+    if cluster["kind"] != "ray":
+        pytest.skip("Dask's scheduler runs without authentication on the loopback")
+    refused = cluster["wrong_token"]
+    assert refused.startswith("shiplab.sweep.errors.ClusterError: cannot connect"), refused
+    assert "127.0.0.1:6399" in refused and "Authentication" in refused
+
+
 def test_a_sweep_runs_on_both_nodes(cluster: dict[str, Any]) -> None:
     spread = cluster["sweeps"]["spread"]
     assert spread["n"] == 24 and spread["errors"] == 0
@@ -46,5 +54,6 @@ def test_teardown_by_sigterm_leaves_no_process(cluster: dict[str, Any]) -> None:
     expected = 1 if cluster["kind"] == "ray" else 0
     codes = cluster["exit_codes"]
     assert len(codes) >= 2 and set(codes.values()) == {expected}, codes
+    assert cluster["left_a"] == [], f"left a minute after SIGTERM: {cluster['left_a']}"
     assert cluster["left"] == [], f"processes left behind: {cluster['left']}"
     assert "failure" not in cluster, cluster.get("failure")

@@ -31,7 +31,6 @@ from shiplab.core.controls import Controls
 from shiplab.core.layout import C
 from shiplab.core.units import KNOT
 from shiplab.scenario.compile import make_state
-from shiplab.scenario.resolve import resolve_ship
 from shiplab.scenario.schema import Scenario, ShipSpec, SimulationSpec
 from shiplab.sim.engine import step
 
@@ -114,7 +113,7 @@ def trial_spec(ship: ShipLike, speed_kn: float | None) -> ShipSpec:
     fields.pop("rpm", None)
     if speed_kn is None:
         probe = ShipSpec(id="trial", **fields)
-        speed_kn = float(resolve_ship(probe)["speed_max_kn"])
+        speed_kn = float(probe.resolved["speed_max_kn"])
     fields["speed_kn"] = float(speed_kn)
     return ShipSpec(id="trial", **fields)
 
@@ -295,7 +294,7 @@ def run_trial(
     controls, or raises :class:`StopIteration` to end the run.  ``max_time_s`` defaults to the
     time to sail 100 ship lengths at the approach speed.
     """
-    length = float(resolve_ship(spec)["length_m"])
+    length = float(spec.resolved["length_m"])
     speed_kn = float(spec.speed_kn)
     if max_time_s is None:
         max_time_s = transit_time(length, speed_kn, TIME_LENGTHS)

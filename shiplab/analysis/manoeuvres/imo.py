@@ -9,7 +9,6 @@ from shiplab.analysis.manoeuvres.stopping import crash_stop
 from shiplab.analysis.manoeuvres.turning import turning_circle
 from shiplab.analysis.manoeuvres.zigzag import zigzag
 from shiplab.core.units import KNOT
-from shiplab.scenario.resolve import resolve_ship
 from shiplab.scenario.schema import ShipSpec
 
 __all__ = [
@@ -107,7 +106,7 @@ def check_imo(ship: ShipLike, speed_kn: float | None = None, dt: float = 1.0) ->
         ['advance', 'initial_turning_distance']
     """
     spec = trial_spec(ship, speed_kn)
-    length = float(resolve_ship(spec)["length_m"])
+    length = float(spec.resolved["length_m"])
     rows = [
         *_turning_rows(spec, length, dt),
         *_zigzag_10_rows(spec, length, dt),

@@ -47,8 +47,11 @@ class DynamicsModel(Protocol):
         ...
 
     def derived(self, coef: Mapping[str, float], common: Mapping[str, float]) -> dict[str, float]:
-        """Controller and integrator data: ``max_substep`` [s], ``nomoto_k`` [1/s], ``nomoto_t``
-        [s], ``u_ref`` [m/s], ``k_exp``, ``t_exp``, ``n_per_u`` [rev/s per m/s]."""
+        """Controller and integrator data of one ship.
+
+        The keys are ``max_substep`` [s], ``nomoto_k`` [1/s], ``nomoto_t`` [s], ``u_ref`` [m/s],
+        ``k_exp``, ``t_exp``, ``n_per_u`` [rev/s per m/s].
+        """
         ...
 
     def steady_revolutions(
@@ -58,9 +61,11 @@ class DynamicsModel(Protocol):
         ...
 
     def advance(self, data: np.ndarray, table: np.ndarray, index: np.ndarray, dt: float) -> None:
-        """Advance the sailing ships ``index`` by ``dt`` seconds, in place on the step's fresh
-        ``data`` (``table`` is ``ShipParams.table``; the model's coefficients start at row
-        ``C.COEF0``)."""
+        """Advance the sailing ships ``index`` by ``dt`` seconds, in place on the step's ``data``.
+
+        ``data`` is the step's fresh array; ``table`` is ``ShipParams.table`` (the model's
+        coefficients start at row ``C.COEF0``).
+        """
         ...
 
 

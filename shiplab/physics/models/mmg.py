@@ -270,8 +270,10 @@ DEFAULT_RHO = 1025.0
 
 @njit(cache=True)
 def _constants(tb: np.ndarray, i: int) -> tuple[float, ...]:
-    """Ship ``i``'s coefficients and the dimensional constants of the equations, read once per
-    step (see :func:`_accel` for the order)."""
+    """Ship ``i``'s coefficients and the dimensional constants of the equations.
+
+    Read once per step (see :func:`_accel` for the order).
+    """
     length = tb[C.LENGTH, i]
     rho = tb[RHO, i]
     q = 0.5 * rho * length * tb[DRAUGHT, i]  # 1/2 rho L d
@@ -347,8 +349,10 @@ def _accel(
     n: float,
     k: tuple[float, ...],
 ) -> tuple[float, float, float]:
-    """``(u', v', r')`` [m/s^2, m/s^2, rad/s^2] from the equations of motion (paper eq. 4), with
-    the forces of the module docstring; ``k`` is :func:`_constants`."""
+    """``(u', v', r')`` [m/s^2, m/s^2, rad/s^2] from the equations of motion (paper eq. 4).
+
+    The forces are those of the module docstring; ``k`` is :func:`_constants`.
+    """
     length = k[0]
     big_u = math.sqrt(u * u + v * v)
     rl = r * length
@@ -440,8 +444,11 @@ def accelerations(
     Args:
         table: ``(C.COUNT, n_ships)`` static table whose ship ``i`` is an MMG ship.
         i: ship index.
-        u, v, r: surge [m/s], sway at midship [m/s], yaw rate [rad/s].
-        delta: rudder angle [rad]; n: propeller revolutions [rev/s].
+        u: surge [m/s].
+        v: sway at midship [m/s].
+        r: yaw rate [rad/s].
+        delta: rudder angle [rad].
+        n: propeller revolutions [rev/s].
 
     Returns:
         Surge and sway accelerations [m/s^2] and yaw acceleration [rad/s^2].
@@ -461,8 +468,10 @@ def _accel_py(
 def _derivs(
     psi: float, u: float, v: float, r: float, args: tuple[float, float, float, tuple[float, ...]]
 ) -> tuple[float, float, float, float, float, float]:
-    """``(x', y', psi', u', v', r')``: the kinematics of the midship point and :func:`_accel`;
-    ``args = (sin(delta), cos(delta), n, constants)``, held within the sub-step."""
+    """``(x', y', psi', u', v', r')``: the kinematics of the midship point and :func:`_accel`.
+
+    ``args = (sin(delta), cos(delta), n, constants)``, held within the sub-step.
+    """
     sd, cd, n, k = args
     c = math.cos(psi)
     s = math.sin(psi)
@@ -547,6 +556,7 @@ class MMGModel:
     bow_fraction: float = 0.5  # the state's position is the midship point
 
     def coefficients(self, ship: Mapping[str, Any]) -> dict[str, float]:
+        """MMG coefficients (SI) of one ship: KVLCC2 defaults, its ``model_params``, its draught."""
         params: dict[str, float] = {
             k: float(v) for k, v in (ship.get("model_params") or {}).items()
         }
@@ -572,6 +582,7 @@ class MMGModel:
         return {k: float(out[k]) for k in COEF_NAMES}
 
     def derived(self, coef: Mapping[str, float], common: Mapping[str, float]) -> dict[str, float]:
+        """Controller and integrator data of one ship (cached per design)."""
         key = (
             tuple(float(coef[k]) for k in COEF_NAMES),
             float(common["length"]),
@@ -583,9 +594,11 @@ class MMGModel:
     def steady_revolutions(
         self, coef: Mapping[str, float], common: Mapping[str, float], speed: float
     ) -> float:
+        """Propeller revolutions [rev/s] that hold ``speed`` [m/s] straight ahead."""
         return _n_per_u(coef, common["length"]) * speed
 
     def advance(self, data: np.ndarray, table: np.ndarray, index: np.ndarray, dt: float) -> None:
+        """Advance the sailing MMG ships ``index`` by ``dt`` seconds, in place on ``data``."""
         advance_group(data, table, index, dt)
 
 
@@ -636,8 +649,10 @@ def _derived(
 def _steady_turn_rate(
     tb: np.ndarray, u0: float, n0: float, delta: float, h: float, duration: float
 ) -> float:
-    """Yaw rate [rad/s] after ``duration`` [s] of a rudder ``delta`` [rad] held from a straight
-    run at ``u0`` [m/s], ``n0`` [rev/s] (RK4 with step ``h``)."""
+    """Yaw rate [rad/s] after ``duration`` [s] of a rudder ``delta`` [rad] held.
+
+    The ship starts from a straight run at ``u0`` [m/s], ``n0`` [rev/s] (RK4 with step ``h``).
+    """
     return float(_turn_rate_after(tb, u0, n0, delta, h, math.ceil(duration / h)))
 
 
@@ -645,8 +660,11 @@ def _steady_turn_rate(
 def _turn_rate_after(
     tb: np.ndarray, u0: float, n0: float, delta: float, h: float, n_steps: int
 ) -> float:
-    """Yaw rate [rad/s] of ship 0 of ``tb`` after ``n_steps`` RK4 steps of ``h`` [s] from
-    ``(u, v, r) = (u0, 0, 0)`` with the rudder ``delta`` [rad] and revolutions ``n0`` held."""
+    """Yaw rate [rad/s] of ship 0 of ``tb`` after ``n_steps`` RK4 steps of ``h`` [s].
+
+    The start is ``(u, v, r) = (u0, 0, 0)``, with the rudder ``delta`` [rad] and revolutions
+    ``n0`` held.
+    """
     args = (math.sin(delta), math.cos(delta), n0, _constants(tb, 0))
     x = y = psi = v = r = 0.0
     u = u0
@@ -656,8 +674,10 @@ def _turn_rate_after(
 
 
 def _linearise(tb: np.ndarray, u0: float, n0: float) -> tuple[np.ndarray, np.ndarray]:
-    """Jacobian ``(3, 3)`` of ``(u', v', r')`` in ``(u, v, r)`` and ``(3,)`` in ``delta`` at a
-    straight run at ``u0`` [m/s], ``n0`` [rev/s] (central differences)."""
+    """Jacobian ``(3, 3)`` of ``(u', v', r')`` in ``(u, v, r)`` and ``(3,)`` in ``delta``.
+
+    Taken at a straight run at ``u0`` [m/s], ``n0`` [rev/s] (central differences).
+    """
     x0 = np.array([u0, 0.0, 0.0])
     steps = np.array([1e-6 * u0, 1e-6 * u0, 1e-6 * u0 / tb[C.LENGTH, 0]])
     jac = np.empty((3, 3))

@@ -68,8 +68,10 @@ U_FLOOR_FRACTION = 0.1  # T uses max(|u|, U_FLOOR_FRACTION * u_max)
 def _derivs(
     psi: float, u: float, v: float, r: float, args: tuple[float, float, np.ndarray, int]
 ) -> tuple[float, float, float, float, float, float]:
-    """``(x', y', psi', u', v', r')`` of ship ``i`` (no sway: ``v`` is 0 and ``v' = 0``);
-    ``args = (delta, n, tb, i)``, held within the sub-step."""
+    """``(x', y', psi', u', v', r')`` of ship ``i`` (no sway: ``v`` is 0 and ``v' = 0``).
+
+    ``args = (delta, n, tb, i)``, held within the sub-step.
+    """
     delta, n, tb, i = args
     m = tb[C.MASS, i]
     length = tb[C.LENGTH, i]
@@ -120,6 +122,7 @@ class NomotoModel:
     bow_fraction: float = 1.0 / 3.0
 
     def coefficients(self, ship: Mapping[str, Any]) -> dict[str, float]:
+        """Nomoto indices (nondimensional) and surge coefficients (SI) of one ship."""
         mp = {k: float(v) for k, v in (ship.get("model_params") or {}).items()}
         known = {
             "nomoto_k_prime",
@@ -163,6 +166,7 @@ class NomotoModel:
         }
 
     def derived(self, coef: Mapping[str, float], common: Mapping[str, float]) -> dict[str, float]:
+        """Controller and integrator data of one ship (its Nomoto K and T at full speed)."""
         length = common["length"]
         u_ref = max(common["u_max"], 0.1)
         t_ref = coef["nomoto_t_prime"] * length / u_ref
@@ -181,9 +185,11 @@ class NomotoModel:
     def steady_revolutions(
         self, coef: Mapping[str, float], common: Mapping[str, float], speed: float
     ) -> float:
+        """Propeller revolutions [rev/s] that hold ``speed`` [m/s] straight ahead."""
         return speed * math.sqrt(
             coef["drag_coef"] * common["mass"] / (coef["prop_coef"] * coef["prop_diameter_m"] ** 4)
         )
 
     def advance(self, data: np.ndarray, table: np.ndarray, index: np.ndarray, dt: float) -> None:
+        """Advance the sailing Nomoto ships ``index`` by ``dt`` seconds, in place on ``data``."""
         advance_group(data, table, index, dt)

@@ -1,5 +1,6 @@
-"""The thesis's ship model (Hupponen 2020, ch. 4.4, after Ueng et al. 2008), with consistent units,
-and documented extensions that let it reproduce a pilot card.
+"""The thesis's ship model (Hupponen 2020, ch. 4.4, after Ueng et al. 2008), units made consistent.
+
+It comes with documented extensions that let it reproduce a pilot card.
 
 Surge, with thrust from the propeller against the water's drag (4.4.1)::
 
@@ -12,7 +13,8 @@ Surge, with thrust from the propeller against the water's drag (4.4.1)::
 Yaw, with the rudder force turning the ship against the water's resistance (4.4.2)::
 
     I_z dr/dt = F_r * L/2 - b_y(u) * I_z * r
-    F_r = K_rd * A_rd * u |u| * delta   rudder normal force [N]; A_rd [m^2], K_rd [kg/m^3], delta [rad]
+    F_r = K_rd * A_rd * u |u| * delta   rudder normal force [N]; A_rd [m^2], K_rd [kg/m^3],
+                                        delta [rad]
     I_z = M * L^2 / 12                  yaw inertia [kg m^2] of a slender hull of length L
     b_y(u) = b_y * (1 - f_u + f_u |u| / u_max)     yaw damping [1/s] (extension 2)
 
@@ -35,10 +37,11 @@ Fixes made to the formulas as printed in the thesis, so that the units add up:
 2. ``I_z = M L^2 / 12`` (the text extraction reads "M 2L/12": the square was lost).
 3. The propeller law ``K_pt rpm^2 D_p^4`` is used with revolutions per second, as in the standard
    open-water law ``T = rho K_T n^2 D^4``; ``K_pt`` then has the units of a density (``rho K_T``).
-4. Squares carry their sign (``n|n|``, ``u|u|``), so reverse thrust, drag astern and the rudder astern
-   all act the right way.
+4. Squares carry their sign (``n|n|``, ``u|u|``), so reverse thrust, drag astern and the rudder
+   astern all act the right way.
 5. The rudder's normal force also slows the ship (``X_rudder``), the same term as MMG's
-   ``-(1 - t_R) F_N sin(delta)``; the thesis says the speed falls in a turn (5.5.2) but gives no term.
+   ``-(1 - t_R) F_N sin(delta)``; the thesis says the speed falls in a turn (5.5.2) but gives no
+   term.
 6. Speed is clipped to ``[speed_min, speed_max]`` as the thesis prescribes (4.2).
 
 Extensions (shiplab), each switched off by its default, which gives the thesis's equations back
@@ -85,8 +88,9 @@ notes and :mod:`shiplab.analysis.calibration`):
    zero sway; the reference point is not moved.
 
 Integration: classical Runge-Kutta (RK4, :func:`shiplab.physics.integrate.rk4_step`) with the
-rudder and revolutions moved at their rate limits and held within each sub-step; sub-steps are at most a quarter of the fastest time constant
-(``1 / b_y`` and the surge linearisation), which keeps the 16 m lifeboat accurate at 1 s steps.
+rudder and revolutions moved at their rate limits and held within each sub-step; sub-steps are
+at most a quarter of the fastest time constant (``1 / b_y`` and the surge linearisation), which
+keeps the 16 m lifeboat accurate at 1 s steps.
 The speed set-point controller's feed-forward inverts the thrust curve (exact steady revolutions).
 """
 
@@ -152,8 +156,11 @@ def _tau(n: float, tb: np.ndarray, i: int) -> float:
 
 @njit(cache=True, inline="always")
 def _thrust(u: float, thrust0: float, slope: float) -> float:
-    """Propeller thrust [N] at surge ``u`` [m/s]; ``thrust0 = K_pt tau(n) n|n| D^4`` and
-    ``slope = c_a / (|n| D)`` are fixed within a sub-step (the revolutions are held)."""
+    """Propeller thrust [N] at surge ``u`` [m/s].
+
+    ``thrust0 = K_pt tau(n) n|n| D^4`` and ``slope = c_a / (|n| D)`` are fixed within a sub-step
+    (the revolutions are held).
+    """
     if thrust0 * u < 0.0:  # against the motion: negative advance ratio (extension 5)
         return thrust0 * (1.0 + slope * abs(u))
     return thrust0
@@ -163,8 +170,10 @@ def _thrust(u: float, thrust0: float, slope: float) -> float:
 def _derivs(
     psi: float, u: float, v: float, r: float, args: tuple[float, float, float, np.ndarray, int]
 ) -> tuple[float, float, float, float, float, float]:
-    """``(x', y', psi', u', v', r')`` of ship ``i`` (the module docstring's equations);
-    ``args = (delta, thrust0, slope, tb, i)``, held within the sub-step (see :func:`_thrust`)."""
+    """``(x', y', psi', u', v', r')`` of ship ``i`` (the module docstring's equations).
+
+    ``args = (delta, thrust0, slope, tb, i)``, held within the sub-step (see :func:`_thrust`).
+    """
     delta, thrust0, slope, tb, i = args
     m = tb[C.MASS, i]
     length = tb[C.LENGTH, i]
@@ -295,6 +304,7 @@ class ThesisModel:
     bow_fraction: float = 1.0 / 3.0
 
     def coefficients(self, ship: Mapping[str, Any]) -> dict[str, float]:
+        """Coefficients (SI) of one ship, extensions and telegraph thrust factors included."""
         mass = float(ship["mass_t"]) * 1000.0
         length = float(ship["length_m"])
         kpt = float(ship["prop_coef"])
@@ -341,6 +351,7 @@ class ThesisModel:
         return out
 
     def derived(self, coef: Mapping[str, float], common: Mapping[str, float]) -> dict[str, float]:
+        """Controller and integrator data of one ship (sub-step from its fastest time constant)."""
         mass = common["mass"]
         length = common["length"]
         u_ref = max(common["u_max"], 0.1)
@@ -382,6 +393,7 @@ class ThesisModel:
     def steady_revolutions(
         self, coef: Mapping[str, float], common: Mapping[str, float], speed: float
     ) -> float:
+        """Propeller revolutions [rev/s] that hold ``speed`` [m/s] straight ahead."""
         if int(coef.get("thrust_nodes", 0.0)) == 0 and coef.get("astern_drag_factor", 1.0) == 1.0:
             n_per_u = math.sqrt(
                 coef["drag_coef"]
@@ -398,4 +410,5 @@ class ThesisModel:
         return float(steady_revolutions_kernel(speed, tb, 0))
 
     def advance(self, data: np.ndarray, table: np.ndarray, index: np.ndarray, dt: float) -> None:
+        """Advance the sailing ships ``index`` by ``dt`` seconds, in place on ``data``."""
         advance_group(data, table, index, dt)

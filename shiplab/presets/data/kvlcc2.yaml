@@ -99,6 +99,6 @@ notes: |
   thesis-model equivalents (0.5 rho f_alpha and rho k_0).  The state's position is the midship
   point (the MMG origin).
 
-  Turning (tests/test_mmg.py; midship point, 35 deg at 2.32 deg/s from 15.5 kn, dt = 1 s):
+  Turning (tests/physics/test_mmg.py; midship point, 35 deg at 2.32 deg/s from 15.5 kn, dt = 1 s):
   starboard advance 3.078 L, tactical diameter 3.108 L; port 3.089 L, 3.093 L (paper, for the
   L7 model: 3.31 L, 3.36 L; see kvlcc2_l7 for the gap).

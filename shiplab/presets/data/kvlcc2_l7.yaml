@@ -102,7 +102,7 @@ notes: |
   rho k_0).  The hard-over time is 2 x 35 deg / 15.68 deg/s.  The state's position is the
   midship point (the MMG origin).
 
-  Turning figures (tests/test_mmg.py; midship point, 35 deg at 15.68 deg/s from 1.18 m/s at
+  Turning figures (tests/physics/test_mmg.py; midship point, 35 deg at 15.68 deg/s from 1.18 m/s at
   the self-propulsion point, dt = 0.1 s), against the paper's calculated 3.31 L / 3.36 L:
   starboard advance 3.081 L (-6.9 %), tactical diameter 3.118 L (-7.2 %); port 3.092 L (-6.6 %),
   3.105 L (-7.6 %).  The remaining gap of about 7 % is not closed by the propeller rate: at

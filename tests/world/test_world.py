@@ -19,18 +19,16 @@ from shiplab.scenario import ScenarioError, ScenarioWarning, load_scenario
 from shiplab.sim.environment import world_of
 from shiplab.world.build import build_world, load_geojson
 from shiplab.world.world import World
+from tests.helpers import hull_outline
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 EXACT_M = 1e-6  # exact geometry: only floating-point rounding of metre coordinates
 SQUARE = [(0.0, 0.0), (0.0, 100.0), (100.0, 100.0), (100.0, 0.0)]  # 100 m island, x north, y east
 
 
 def _hull(x: float, y: float, heading_deg: float, length: float = 30.0, width: float = 6.0):
-    psi = np.radians(heading_deg)
-    return hull_corners(
-        np.array([x]), np.array([y]), np.array([psi]), np.array([length]), np.array([width]),
-        np.array([length / 3]),
-    )  # fmt: skip
+    """``(1, 4, 2)`` corners of one hull (pivot a third of the length behind the bow), by hand."""
+    return hull_outline(x, y, math.radians(heading_deg), length, width, length / 3)[None]
 
 
 def test_hull_distance_to_a_square_island_by_hand() -> None:

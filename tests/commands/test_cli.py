@@ -12,7 +12,7 @@ import pytest
 import shiplab
 from shiplab.commands.cli import main
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 SCENARIO_FILES = sorted((ROOT / "scenarios").glob("*.yaml"))
 CASES = [(f, name) for f in SCENARIO_FILES for name in shiplab.load_scenarios(f)]
 

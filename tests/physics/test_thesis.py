@@ -1,4 +1,4 @@
-"""The thesis model against hand calculations from its equations (shiplab/models/thesis.py).
+"""The thesis model (shiplab/physics/models/thesis.py) against hand calculations from its equations.
 
 Surge:  M (1 + k_x) u' = K_pt tau(n) n|n| D^4 q - b_d M u|u| (c_d astern) - F_r sin(delta)
                          + c_t M (v - r L/6) r
@@ -6,18 +6,16 @@ Yaw:    I_z r' = F_r L/2 - b_y(u) I_z r,   F_r = K_rd A_rd u|u| delta,   I_z = M
         b_y(u) = b_y (1 - f_u + f_u |u| / u_max)
 Sway:   v' = b_y(u) (-c_v L r - v)
 (the thesis's equations with tau = q = c_d = 1 and k_x = c_t = f_u = c_v = 0; see
-shiplab/models/thesis.py for the extensions).
+shiplab/physics/models/thesis.py for the extensions).
 
 Coefficients are read from the state (``ShipParams.table``) or the preset at test time, never
-hard-coded, so the tests survive a re-fit of the presets.
+hard-coded, so the tests survive a re-fit of the presets; the numbers typed in are the pilot
+card's (tests/reference/published.py), which a re-fit does not change.
 """
 
 from __future__ import annotations
 
-import importlib.util
 import math
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -26,48 +24,23 @@ from hypothesis import strategies as st
 
 import shiplab
 from shiplab import presets
+from shiplab.core.angles import wrap_pi
 from shiplab.core.state import C, F, ShipStatus
 from shiplab.physics.models import thesis
-from shiplab.scenario.schema import Scenario, ShipSpec, SimulationSpec
+from shiplab.scenario.schema import ShipSpec
+from tests.helpers import make_scenario as _scenario
+from tests.helpers import one_ship as _one
+from tests.helpers import preset_length as _length
+from tests.reference import models as reference
+from tests.reference.published import KNOT_MPS, THESIS_TANKER
 
 PRESETS = ("lifeboat", "oil_tanker")
 REL_TOL_STEADY = 1e-9  # steady speed after > 30 surge time constants
 REL_TOL_MIRROR = 1e-9  # port vs starboard turn
-REL_TOL_BASELINE = 1e-9  # pure-Python baseline vs shiplab.step
+REL_TOL_BASELINE = 1e-9  # pure-Python reference model vs shiplab.step
 REL_TOL_DT = 0.005  # dt = 1 s vs dt = 0.05 s, 0.5 % of the distance made good
 ROUNDING = 1e-12  # slack for floating-point rounding in rate-limit checks
 TWO_PI = 2.0 * math.pi
-
-BENCH_PATH = Path(__file__).resolve().parents[1] / "benchmarks" / "bench_step.py"
-
-
-def _load_bench():
-    name = "shiplab_bench_step"
-    if name in sys.modules:
-        return sys.modules[name]
-    spec = importlib.util.spec_from_file_location(name, BENCH_PATH)
-    assert spec is not None and spec.loader is not None
-    mod = importlib.util.module_from_spec(spec)
-    sys.modules[name] = mod
-    spec.loader.exec_module(mod)
-    return mod
-
-
-def _length(preset: str) -> float:
-    return float(presets.load(preset).ship["length_m"])
-
-
-def _scenario(name: str, ships: list[ShipSpec], dt: float = 1.0) -> Scenario:
-    return Scenario(name=name, ships=ships, simulation=SimulationSpec(dt_s=dt))
-
-
-def _one(preset: str, dt: float = 1.0, **kw) -> shiplab.SimState:
-    kw.setdefault("position", (0.0, 0.0))
-    return shiplab.make_state(_scenario("t", [ShipSpec(id="a", preset=preset, **kw)], dt))
-
-
-def _wrap_pi(a):
-    return (np.asarray(a) + math.pi) % TWO_PI - math.pi
 
 
 def _close(a, b, rel: float) -> bool:
@@ -152,7 +125,14 @@ def test_steady_speed_where_thrust_equals_drag():
 
 
 def test_thesis_steady_speed_without_extensions():
-    """The thesis's own law u_ss = n sqrt(K_pt D^4 / (b_d M)) when the extensions are off."""
+    """The thesis's own law u_ss = n sqrt(K_pt D^4 / (b_d M)) when the extensions are off.
+
+    With b_d set by full ahead (b_d = K_pt n_max^2 D^4 / (M u_max^2)) the law makes the steady
+    speed proportional to the revolutions, u_ss = u_max n / n_max, so the tanker's pilot card
+    (thesis appendix A.1, table 5.1 rows 7, 8 and 10: 15.6 kn at 103.7 rpm, 88.2 rpm astern)
+    gives every telegraph order's speed by hand, e.g. -0.4 -> -0.4 x 88.2 / 103.7 x 15.6 kn
+    = -5.31 kn.
+    """
     preset = "oil_tanker"
     ship = presets.load(preset).ship
     params = dict(THESIS_ONLY)  # and no telegraph table: a ship given field by field
@@ -162,22 +142,18 @@ def test_thesis_steady_speed_without_extensions():
         for k in range(len(TELEGRAPH))
     ]
     s = shiplab.make_state(_scenario("plain", ships, dt=20.0))
-    tb = s.params.table
-    n_exp = np.array(
-        [e * ship["rpm_max"] / 60.0 if e >= 0 else -e * ship["rpm_min"] / 60.0 for e in TELEGRAPH]
+    card = THESIS_TANKER
+    rpm = np.array(
+        [e * (card["full_ahead_rpm"] if e >= 0 else card["full_astern_rpm"]) for e in TELEGRAPH]
     )
-    kpt, dp, bd, mass = tb[thesis.KPT], tb[thesis.DP], tb[thesis.BD], tb[C.MASS]
-    assert bd[0] == pytest.approx(
-        kpt[0]
-        * (ship["rpm_max"] / 60) ** 2
-        * dp[0] ** 4
-        / (mass[0] * (ship["speed_max_kn"] * 1852 / 3600) ** 2)
-    )
-    u_ss = np.clip(n_exp * np.sqrt(kpt * dp**4 / (bd * mass)), tb[C.U_MIN], tb[C.U_MAX])
-    t_end = 30.0 / np.min(2.0 * bd * np.abs(u_ss))
+    u_ss = rpm / card["full_ahead_rpm"] * card["full_ahead_kn"] * KNOT_MPS
+    assert u_ss[-1] == pytest.approx(-5.307 * KNOT_MPS, abs=1e-3 * KNOT_MPS)  # by hand, above
+    bd = s.params.table[thesis.BD]
+    t_end = 30.0 / np.min(2.0 * bd * np.abs(u_ss))  # > 30 surge time constants
     s = shiplab.step(s, shiplab.Controls(engine=np.array(TELEGRAPH)))
     while s.t < t_end:
         s = shiplab.step(s, None)
+    np.testing.assert_allclose(s.n, rpm / 60.0, rtol=1e-12)
     np.testing.assert_allclose(s.u, u_ss, rtol=REL_TOL_STEADY)
 
 
@@ -245,7 +221,7 @@ def test_port_and_starboard_turns_mirror(preset):
             s = shiplab.step(s, None)
             assert _close(s.x[0], s.x[1], REL_TOL_MIRROR)
             assert _close(s.y[0], -s.y[1], REL_TOL_MIRROR)
-            assert _close(_wrap_pi(s.psi[0] + s.psi[1]), 0.0, REL_TOL_MIRROR)
+            assert _close(wrap_pi(s.psi[0] + s.psi[1]), 0.0, REL_TOL_MIRROR)
             assert _close(s.r[0], -s.r[1], REL_TOL_MIRROR)
             assert _close(s.v[0], -s.v[1], REL_TOL_MIRROR)
             assert _close(s.delta[0], -s.delta[1], REL_TOL_MIRROR)
@@ -349,30 +325,29 @@ def test_lifeboat_one_second_steps_agree_with_fine_steps():
     assert made_good > 2 * _length("lifeboat")
     err = math.hypot(coarse.x[0] - fine.x[0], coarse.y[0] - fine.y[0])
     assert err <= REL_TOL_DT * made_good, (err, made_good)
-    assert abs(_wrap_pi(coarse.psi[0] - fine.psi[0])) <= REL_TOL_DT * math.pi
+    assert abs(wrap_pi(coarse.psi[0] - fine.psi[0])) <= REL_TOL_DT * math.pi
     assert coarse.u[0] == pytest.approx(fine.u[0], rel=REL_TOL_DT)
 
 
-# --- the benchmark's baseline compares like with like ----------------------------------------
-def test_python_baseline_matches_shiplab_step():
-    bench = _load_bench()
+# --- the plain-Python reference model (also the benchmark's baseline) -------------------------
+def test_plain_python_reference_matches_shiplab_step():
     ships = [
         _scenario("a", [ShipSpec(id="a", preset="lifeboat", position=(0, 0), speed_kn=10)]),
         _scenario("b", [ShipSpec(id="b", preset="oil_tanker", position=(0, 0), speed_kn=12)]),
     ]
     s = shiplab.make_state(ships)
-    b_ships, b_params = bench.baseline_from_state(s)
+    b_ships, b_params = reference.baseline_from_state(s)
     plan = [(35.0, 1.0, 60), (-35.0, 0.5, 60), (15.0, -0.5, 80), (0.0, 0.2, 50)]
     tb = s.params.table
     for rudder_deg, engine, hold in plan:
         c = shiplab.Controls.from_degrees(rudder_deg=rudder_deg, engine=engine)
         packed = c.pack(s.n_ships, tb[C.N_MAX], tb[C.N_MIN])
         for i in range(s.n_ships):
-            bench.baseline_order(b_ships[i], b_params[i], rudder=packed[0, i], n=packed[1, i])
+            reference.baseline_order(b_ships[i], b_params[i], rudder=packed[0, i], n=packed[1, i])
         for k in range(hold):
             s = shiplab.step(s, c if k == 0 else None)
-            bench.baseline_step(b_ships, b_params, s.params.dt)
-            got = np.array([[b[j] for j in (*range(7), bench.BV)] for b in b_ships]).T
+            reference.baseline_step(b_ships, b_params, s.params.dt)
+            got = np.array([[b[j] for j in (*range(7), reference.BV)] for b in b_ships]).T
             want = s.data[[F.X, F.Y, F.PSI, F.U, F.R, F.DELTA, F.N, F.V]]
             assert _close(got, want, REL_TOL_BASELINE), np.abs(got - want).max()
     assert np.all(s.status == ShipStatus.SAILING)

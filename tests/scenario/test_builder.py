@@ -16,7 +16,7 @@ from shiplab.scenario import (
     parse_scenarios,
 )
 
-DATA = Path(__file__).parent / "data"
+DATA = Path(__file__).resolve().parents[1] / "data"
 
 
 def head_on() -> ScenarioBuilder:

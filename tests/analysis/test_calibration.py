@@ -1,7 +1,8 @@
-"""Pilot cards as data, and the calibrated presets against them (issue 3, items 5 and 6).
+"""The calibrated presets against their pilot cards (issue 3, item 6), and the calibration.
 
 The card values are those of the thesis's appendix A (deep water), read from the presets' data
-files; the simulated figures come from the standard trials (shiplab.analysis.manoeuvres, midship point).
+files; the simulated figures come from the standard trials (shiplab.analysis.manoeuvres, midship
+point).
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ import pytest
 from shiplab.analysis import calibration
 from shiplab.analysis.calibration import FreeCoefficient
 from shiplab.presets import pilot_cards
-from shiplab.presets.pilot_cards import PilotCard
+from tests.reference.published import THESIS_LIFEBOAT, THESIS_TANKER
 
 SHIPS = ("oil_tanker", "lifeboat")
 # Issue 3, item 6: every turning-circle figure, the crash stop's time and head reach and the
@@ -34,39 +35,12 @@ FIGURES = (
 )
 
 
+CARDS = {"oil_tanker": THESIS_TANKER, "lifeboat": THESIS_LIFEBOAT}  # appendix A.1, A.2
+
+
 @functools.cache
 def _table(name: str) -> pd.DataFrame:
     return calibration.card_comparison(name, pilot_cards.load(name))
-
-
-def test_load_reads_the_appendix_a_cards() -> None:
-    tanker = pilot_cards.load("oil_tanker")
-    assert isinstance(tanker, PilotCard) and tanker.propeller_type == "CPP"
-    assert (tanker.turning.advance_m, tanker.turning.transfer_m) == (844.5, 501.9)
-    assert tanker.turning.tactical_diameter_m == 1213.1 and tanker.turning.rudder_deg == 35.0
-    assert tanker.stopping["FAH_to_FAS"].time_s == 355.6
-    assert tanker.stopping["FAH_to_FAS"].head_reach_m == 1192.7
-    assert len(tanker.telegraph) == 9 and tanker.telegraph[4].pitch_ratio == 0.37
-    # a CPP's astern orders: positive shaft rpm, negative pitch -> negative revolutions here
-    assert tanker.telegraph[5].rpm == 40.0 and tanker.telegraph[5].signed_rpm == -40.0
-    boat = pilot_cards.load("lifeboat")
-    assert boat.propeller_type == "FPP" and boat.turning.final_time_s is None
-    assert [o.astern for o in boat.telegraph] == [False] * 4 + [True] * 4
-    assert set(boat.stopping) == {"FAH_to_FAS", "HAH_to_HAS", "SAH_to_SAS"}
-    assert {"oil_tanker", "lifeboat"} <= set(pilot_cards.names())
-
-
-def test_a_preset_without_a_card_is_a_key_error() -> None:
-    no_card = [n for n in ("kvlcc2_l7", "mariner_nomoto") if n not in pilot_cards.names()]
-    assert no_card, "expected a preset without a pilot card"
-    with pytest.raises(KeyError, match="no pilot card"):
-        pilot_cards.load(no_card[0])
-
-
-def test_telegraph_params_are_signed_rpm_and_speed() -> None:
-    params = pilot_cards.load("oil_tanker").telegraph_params()
-    assert params["telegraph_rpm_0"] == 103.7 and params["telegraph_speed_kn_0"] == 15.6
-    assert params["telegraph_rpm_8"] == -88.2 and params["telegraph_speed_kn_8"] == -6.2
 
 
 @pytest.mark.parametrize("name", SHIPS)
@@ -76,7 +50,8 @@ def test_comparison_table_has_every_figure(name: str) -> None:
     assert list(df.columns) == ["group", "card", "simulated", "error_pct", "unit"]
     assert set(FIGURES) <= set(df.index)
     assert (df["group"].str.startswith("telegraph")).sum() == len(card.telegraph)
-    assert df.loc["advance_m", "card"] == card.turning.advance_m
+    for fig in ("advance_m", "transfer_m", "tactical_diameter_m"):
+        assert df.loc[fig, "card"] == CARDS[name][fig], fig  # the thesis's card, transcribed
     row = df.loc["head_reach_m"]
     assert row.error_pct == pytest.approx(100 * (row.simulated / row.card - 1))
 

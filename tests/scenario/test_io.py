@@ -23,7 +23,7 @@ from shiplab.scenario import (
     parse_scenarios,
 )
 
-DATA = Path(__file__).parent / "data"
+DATA = Path(__file__).resolve().parents[1] / "data"
 
 # Every physics field of the lifeboat, for ships without a preset.
 BOAT = (
@@ -107,7 +107,7 @@ def test_unknown_scenario_name_lists_the_available_ones() -> None:
 
 
 def test_the_shipped_example_scenarios_load_and_round_trip() -> None:
-    folder = Path(__file__).parent.parent / "scenarios"
+    folder = Path(__file__).resolve().parents[2] / "scenarios"
     files = sorted(folder.glob("*.yaml"))
     assert files, "the repository ships example scenarios in scenarios/"
     for path in files:

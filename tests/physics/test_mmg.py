@@ -1,4 +1,4 @@
-"""The MMG standard model (shiplab/models/mmg.py) against the paper's equations and figures.
+"""The MMG standard model (shiplab/physics/models/mmg.py) against the paper's equations and figures.
 
 Published figures: Yasukawa & Yoshimura (2015), Table 4 (via shared/reference/kvlcc2_mmg.yaml,
 unconfirmed secondary transcription): KVLCC2 L7 model, 35 deg turning, calculated advance 3.31 L
@@ -23,34 +23,26 @@ import pytest
 
 import shiplab
 from shiplab import presets
+from shiplab.core.angles import wrap_pi_float as _wrap
 from shiplab.core.state import C, F
 from shiplab.core.units import KNOT
 from shiplab.physics.bridge import begin_step
 from shiplab.physics.contact import end_step
 from shiplab.physics.models import get_model, mmg
-from shiplab.scenario.schema import Scenario, ShipSpec, SimulationSpec
+from tests.helpers import ship_column as _scenario
+from tests.reference import models as reference
+from tests.reference import published as pub
 
-PAPER_ADVANCE_L = 3.31  # Yasukawa & Yoshimura (2015) Table 4, calculated, L7, 35 deg
-PAPER_TACTICAL_L = 3.36
+PAPER_ADVANCE_L = pub.KVLCC2_L7_TURNING_ADVANCE_L  # Yasukawa & Yoshimura (2015) Table 4, L7, 35 deg
+PAPER_TACTICAL_L = pub.KVLCC2_L7_TURNING_TACTICAL_L
 REL_TOL_PAPER = 0.10  # issue 3, item 6
 REL_TOL_DT = 0.005  # halving the step changes a figure by less than 0.5 % (issue 3, item 6)
 REL_TOL_EQUATIONS = 1e-9  # compiled forces vs the hand-written paper formulas below
 REL_TOL_MIRROR = 1e-9
 REL_TOL_STEADY = 1e-6  # steady speed after 60 surge time constants
-APPROACH_MPS = 1.18  # SIMMAN 2020 case 1.2
+APPROACH_MPS = pub.SIMMAN_L7_APPROACH_MPS  # SIMMAN 2020 case 1.2
 RUDDER_DEG = 35.0
 MIN_DRIFT_DEG = 5.0  # a 35 deg turn of a full-form ship drifts well over 5 deg
-
-
-def _scenario(preset: str, dt: float, n: int = 1, **kw: object) -> Scenario:
-    ships = [
-        ShipSpec(id=f"s{j}", preset=preset, position=(0.0, 4000.0 * j), **kw) for j in range(n)
-    ]
-    return Scenario(name="t", ships=ships, simulation=SimulationSpec(dt_s=dt))
-
-
-def _wrap(a: float) -> float:
-    return (a + math.pi) % (2.0 * math.pi) - math.pi
 
 
 @functools.cache
@@ -202,78 +194,17 @@ def test_straight_run_settles_at_the_self_propulsion_speed() -> None:
     assert state.v[0] == 0.0 and state.r[0] == 0.0 and state.y[0] == 0.0
 
 
-def _paper_accelerations(
-    u: float, v: float, r: float, delta: float, n: float
-) -> tuple[float, float, float]:
-    """The paper's equations (module docstring of shiplab.physics.models.mmg), written out afresh."""
+def _paper_coefficients() -> dict[str, float]:
+    """The L7 preset's coefficients as the paper's equations take them, read from the preset file
+    (not from the state's table)."""
     p = presets.load("kvlcc2_l7").ship
-    c = p["model_params"]
-    rho, length, d = c["rho_kg_m3"], p["length_m"], c["draught_m"]
-    m = p["mass_t"] * 1000.0
-    dp, a_r = p["prop_diameter_m"], p["rudder_area_m2"]
-    big_u = math.hypot(u, v)
-    vp, rp = v / big_u, r * length / big_u
-    beta = math.atan(-v / u)
-    q = 0.5 * rho * length * d * big_u**2
-    x_h = q * (
-        -c["r_0_prime"]
-        + c["x_vv"] * vp**2
-        + c["x_vr"] * vp * rp
-        + c["x_rr"] * rp**2
-        + c["x_vvvv"] * vp**4
-    )
-    y_h = q * (
-        c["y_v"] * vp
-        + c["y_r"] * rp
-        + c["y_vvv"] * vp**3
-        + c["y_vvr"] * vp**2 * rp
-        + c["y_vrr"] * vp * rp**2
-        + c["y_rrr"] * rp**3
-    )
-    n_h = (
-        q
-        * length
-        * (
-            c["n_v"] * vp
-            + c["n_r"] * rp
-            + c["n_vvv"] * vp**3
-            + c["n_vvr"] * vp**2 * rp
-            + c["n_vrr"] * vp * rp**2
-            + c["n_rrr"] * rp**3
-        )
-    )
-    beta_p = beta - c["x_p_prime"] * rp
-    c2 = c["c_2_pos"] if beta_p > 0 else c["c_2_neg"]
-    one_w = (1 - c["w_p0"]) * (1 + (1 - math.exp(-c["c_1"] * abs(beta_p))) * (c2 - 1))
-    j = u * one_w / (n * dp)
-    kt = c["k_0"] + c["k_1"] * j + c["k_2"] * j**2
-    x_p = (1 - c["t_p"]) * rho * n**2 * dp**4 * kt
-    eta = dp / c["rudder_height_m"]
-    kap = c["kappa"]
-    u_r = (
-        c["epsilon"]
-        * u
-        * one_w
-        * math.sqrt(
-            eta * (1 + kap * (math.sqrt(1 + 8 * kt / (math.pi * j**2)) - 1)) ** 2 + (1 - eta)
-        )
-    )
-    beta_r = beta - c["l_r_prime"] * rp
-    gamma = c["gamma_r_neg"] if beta_r < 0 else c["gamma_r_pos"]
-    v_r = big_u * gamma * beta_r
-    alpha_r = delta - math.atan(v_r / u_r)
-    f_n = 0.5 * rho * a_r * (u_r**2 + v_r**2) * c["f_alpha"] * math.sin(alpha_r)
-    x_r = -(1 - c["t_r"]) * f_n * math.sin(delta)
-    y_r = -(1 + c["a_h"]) * f_n * math.cos(delta)
-    n_r = -(c["x_r_prime"] + c["a_h"] * c["x_h_prime"]) * length * f_n * math.cos(delta)
-    half = 0.5 * rho * length**2 * d
-    mx, my, jz = c["m_x_prime"] * half, c["m_y_prime"] * half, c["j_z_prime"] * half * length**2
-    xg, izg = c["x_g_m"], m * (c["k_zz_over_l"] * length) ** 2
-    du = (x_h + x_p + x_r + (m + my) * v * r + xg * m * r**2) / (m + mx)
-    mat = np.array([[m + my, xg * m], [xg * m, izg + xg**2 * m + jz]])
-    rhs = np.array([y_h + y_r - (m + mx) * u * r, n_h + n_r - xg * m * u * r])
-    dv, dr = np.linalg.solve(mat, rhs)
-    return du, float(dv), float(dr)
+    return {
+        **p["model_params"],
+        "length_m": p["length_m"],
+        "mass_kg": p["mass_t"] * 1000.0,
+        "prop_diameter_m": p["prop_diameter_m"],
+        "rudder_area_m2": p["rudder_area_m2"],
+    }
 
 
 @pytest.mark.parametrize(
@@ -290,7 +221,7 @@ def test_compiled_forces_follow_the_paper_equations(
 ) -> None:
     state = shiplab.make_state(_scenario("kvlcc2_l7", 0.1))
     got = mmg.accelerations(state.params.table, 0, u, v, r, math.radians(delta_deg), n)
-    want = _paper_accelerations(u, v, r, math.radians(delta_deg), n)
+    want = reference.mmg_accelerations(u, v, r, math.radians(delta_deg), n, _paper_coefficients())
     np.testing.assert_allclose(got, want, rtol=REL_TOL_EQUATIONS, atol=1e-15)
 
 
@@ -324,21 +255,42 @@ def test_fused_kernel_equals_the_python_advance_path_for_a_fleet() -> None:
     assert np.all(fused.v[rudder > 0] < 0) and np.all(fused.v[rudder < 0] > 0)
 
 
-def test_presets_carry_the_papers_values_where_the_sources_disagree() -> None:
-    for name in ("kvlcc2", "kvlcc2_l7"):
-        p = presets.load(name)
-        assert p.ship["model"] == "mmg"
-        mp = p.ship["model_params"]
-        assert (mp["w_p0"], mp["k_2"], mp["x_p_prime"], mp["k_1"]) == (
-            0.40,
-            -0.1385,
-            -0.48,
-            -0.2753,
-        )
-        assert "paper's" in p.notes
-        assert set(mp) == set(mmg.COEF_NAMES) - {"prop_diameter_m", "rudder_area_m2"}
-    assert presets.load("kvlcc2").ship["length_m"] == 320.0
-    assert presets.load("kvlcc2_l7").ship["length_m"] == 7.0
+@pytest.mark.parametrize(
+    ("name", "particulars", "rudder_rate_deg_s"),
+    [
+        ("kvlcc2_l7", pub.KVLCC2_L7, pub.SIMMAN_L7_RUDDER_RATE_DEG_S),
+        ("kvlcc2", pub.KVLCC2_FULL, pub.SIMMAN_FULL_RUDDER_RATE_DEG_S),
+    ],
+)
+def test_presets_carry_the_papers_values(
+    name: str, particulars: dict[str, float], rudder_rate_deg_s: float
+) -> None:
+    """Every coefficient and particular against shared/reference/kvlcc2_mmg.yaml (cross-checked;
+    the paper's w_P0 = 0.40, k_2 = -0.1385, x'_P = -0.48 where the sources disagree) and the
+    SIMMAN 2020 rudder rates (confirmed)."""
+    p = presets.load(name)
+    assert p.ship["model"] == "mmg"
+    mp = p.ship["model_params"]
+    assert set(mp) == set(mmg.COEF_NAMES) - {"prop_diameter_m", "rudder_area_m2"}
+    paper = {
+        **pub.KVLCC2_HULL,
+        **pub.KVLCC2_PROPELLER,
+        **pub.KVLCC2_RUDDER,
+        "k_zz_over_l": pub.KVLCC2_K_ZZ_OVER_L,
+    }
+    assert {k: mp[k] for k in paper} == paper
+    assert {k: p.ship.get(k, mp.get(k)) for k in particulars} == particulars
+    hard_over_rate = 2.0 * p.ship["rudder_max_deg"] / p.ship["rudder_hard_over_s"]
+    assert hard_over_rate == pytest.approx(rudder_rate_deg_s, rel=1e-9)
+    assert "paper's" in p.notes
+
+
+def test_l7_model_is_the_simman_tank_model() -> None:
+    """SIMMAN 2020 case 1.2 (confirmed): fresh water; the mass is rho x 3.27 m^3 (cross-checked)."""
+    ship = presets.load("kvlcc2_l7").ship
+    assert ship["model_params"]["rho_kg_m3"] == pub.SIMMAN_TANK_RHO_KG_M3
+    assert ship["mass_t"] * 1000.0 == pytest.approx(pub.SIMMAN_TANK_RHO_KG_M3 * 3.27, rel=1e-12)
+    assert ship["speed_max_kn"] * pub.KNOT_MPS == pytest.approx(APPROACH_MPS, rel=1e-9)
 
 
 def test_position_reference_is_midship() -> None:
@@ -353,21 +305,10 @@ def test_unknown_model_params_are_errors() -> None:
         shiplab.make_state(_scenario("kvlcc2", 1.0, model_params={"y_vv": 1.0}))
 
 
-def test_benchmark_baseline_reproduces_the_compiled_step() -> None:
-    """benchmarks/bench_step.py's plain-Python MMG baseline is the same computation."""
-    import importlib.util
-    import sys
-    from pathlib import Path
-
-    path = Path(__file__).resolve().parents[1] / "benchmarks" / "bench_step.py"
-    name = "shiplab_bench_step"
-    bench = sys.modules.get(name)
-    if bench is None:
-        spec = importlib.util.spec_from_file_location(name, path)
-        assert spec is not None and spec.loader is not None
-        bench = importlib.util.module_from_spec(spec)
-        sys.modules[name] = bench
-        spec.loader.exec_module(bench)
+def test_plain_python_reference_reproduces_the_compiled_step() -> None:
+    """tests/reference/models.py's MMG model (the paper's forces written out afresh, plain-Python
+    RK4; also benchmarks/bench_step.py's baseline) is the same computation."""
+    bench = reference
     state = shiplab.make_state(_scenario("kvlcc2", 1.0, n=3, speed_kn=12.0))
     ships, params = bench.mmg_baseline_from_state(state)
     rudders = (35.0, -20.0, 5.0)

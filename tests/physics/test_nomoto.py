@@ -1,4 +1,4 @@
-"""The Nomoto model (shiplab/models/nomoto.py) and the K, T fit (shiplab/models/fit.py).
+"""The Nomoto model (shiplab/physics/models/nomoto.py) and the K, T fit (physics/models/fit.py).
 
 Numbers from outside the code: the Mariner's first-order K = 0.185 1/s and T = 107.3 s at
 7.7175 m/s (cybergalactic/MSS SIMmariner.m, shared/reference/nomoto_mariner.yaml), and the
@@ -18,6 +18,7 @@ import pytest
 import shiplab
 from shiplab import presets
 from shiplab.analysis.trajectory import Trajectory
+from shiplab.core.angles import wrap_pi_float
 from shiplab.core.state import C, SimState
 from shiplab.core.units import KNOT
 from shiplab.physics.bridge import begin_step
@@ -25,10 +26,12 @@ from shiplab.physics.contact import end_step
 from shiplab.physics.models import get_model
 from shiplab.physics.models.fit import fit_nomoto, simulate_nomoto
 from shiplab.scenario.schema import Scenario, ShipSpec, SimulationSpec
+from tests.helpers import ship_column
+from tests.reference import published as pub
 
-MARINER_K = 0.185  # 1/s, MSS SIMmariner.m
-MARINER_T = 107.3  # s
-MARINER_U = 7.7175  # m/s, the speed of K and T
+MARINER_K = pub.MARINER_K_PER_S  # 1/s, MSS SIMmariner.m
+MARINER_T = pub.MARINER_T_S  # s
+MARINER_U = pub.MARINER_U_MPS  # m/s, the speed of K and T
 REL_TOL_SELF_FIT = 0.01  # issue 3 / brief: the Nomoto model's own K, T within 1 %
 REL_TOL_THESIS_FIT = 0.02  # the thesis model's exact K, T within 2 %
 REL_TOL_MIRROR = 1e-12
@@ -37,11 +40,7 @@ REL_TOL_STEADY = 1e-6
 
 def _state(preset: str, dt: float, n: int = 1, **kw: object) -> SimState:
     speed = presets.load(preset).ship["speed_max_kn"]
-    ships = [
-        ShipSpec(id=f"s{j}", preset=preset, position=(0.0, 5000.0 * j), speed_kn=speed, **kw)
-        for j in range(n)
-    ]
-    return shiplab.make_state(Scenario(name="t", ships=ships, simulation=SimulationSpec(dt_s=dt)))
+    return shiplab.make_state(ship_column(preset, dt, n, spacing_m=5000.0, speed_kn=speed, **kw))
 
 
 def _step_run(
@@ -73,7 +72,7 @@ def _zigzag_run(preset: str, angle_deg: float, duration: float, dt: float) -> Tr
     state = shiplab.step(state, shiplab.Controls.from_degrees(rudder_deg=[angle_deg]))
     states.append(state)
     while state.t < duration:
-        change = math.degrees((float(state.psi[0]) + math.pi) % (2 * math.pi) - math.pi)
+        change = math.degrees(wrap_pi_float(float(state.psi[0])))
         order = None
         if side * change >= angle_deg:
             side = -side
@@ -85,15 +84,20 @@ def _zigzag_run(preset: str, angle_deg: float, duration: float, dt: float) -> Tr
 
 # --- the Nomoto model -----------------------------------------------------------------------
 def test_mariner_preset_carries_the_published_constants() -> None:
-    state = _state("mariner_nomoto", 1.0)
-    tb = state.params.table
-    length = presets.load("mariner_nomoto").ship["length_m"]
-    assert tb[C.NOMOTO_K, 0] * length / tb[C.U_REF, 0] == pytest.approx(
-        MARINER_K * length / MARINER_U, rel=1e-12
-    )
-    assert tb[C.NOMOTO_T, 0] * tb[C.U_REF, 0] / length == pytest.approx(
-        MARINER_T * MARINER_U / length, rel=1e-12
-    )
+    """K = 0.185 1/s and T = 107.3 s at U0 = 7.7175 m/s, L = 160.93 m (MSS SIMmariner.m,
+    mariner.m; shared/reference/nomoto_mariner.yaml, confirmed), T = T1 + T2 - T3 of the
+    second-order model (exNomoto.m).  The model keeps the nondimensional K' = K L / U and
+    T' = T U / L, so the table's K and T hold at its own reference speed."""
+    tb = _state("mariner_nomoto", 1.0).params.table
+    assert tb[C.LENGTH, 0] == pub.MARINER_L_M
+    assert tb[C.U_REF, 0] == pytest.approx(pub.MARINER_U_MPS, rel=2e-4)  # U0 = 15 kn
+    t1, t2, t3 = pub.MARINER_T1_T2_T3_S
+    assert pub.MARINER_T_S == pytest.approx(t1 + t2 - t3, rel=1e-12)
+    k_prime = pub.MARINER_K_PER_S * pub.MARINER_L_M / pub.MARINER_U_MPS
+    t_prime = pub.MARINER_T_S * pub.MARINER_U_MPS / pub.MARINER_L_M
+    assert (k_prime, t_prime) == pytest.approx((3.858, 5.146), abs=5e-4)  # by hand
+    assert tb[C.NOMOTO_K, 0] * tb[C.LENGTH, 0] / tb[C.U_REF, 0] == pytest.approx(k_prime, rel=1e-12)
+    assert tb[C.NOMOTO_T, 0] * tb[C.U_REF, 0] / tb[C.LENGTH, 0] == pytest.approx(t_prime, rel=1e-12)
 
 
 def test_steady_turn_rate_is_k_prime_u_delta_over_l() -> None:

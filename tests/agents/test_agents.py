@@ -24,14 +24,16 @@ from shiplab.agents import (
 from shiplab.agents.loop import AgentLoop
 from shiplab.core.layout import C, F, K
 from shiplab.training.evaluation import standard_scenarios
+from tests.helpers import add_lifeboat
 
 HEADING_TOL_DEG = 0.5  # a held heading after the controller has settled
 
 
 def _boat(agent: str | None = None, **extra: Any) -> shiplab.Scenario:
-    b = shiplab.ScenarioBuilder("solo").ship(
+    """One lifeboat heading 030 for a destination to the south-east, with ``agent``."""
+    b = add_lifeboat(
+        shiplab.ScenarioBuilder("solo"),
         "boat",
-        preset="lifeboat",
         position=(0, 0),
         heading_deg=30,
         speed_kn=8,

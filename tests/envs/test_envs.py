@@ -1,5 +1,6 @@
-"""The Gymnasium environment: conformance over every id, determinism, rewards, episodes, actions,
-and the observation layout against hand-computed geometry."""
+"""The Gymnasium environment: conformance over every id, determinism, rewards, episodes, actions.
+
+The observation vector's layout against hand geometry is in tests/observation/test_vector.py."""
 
 from __future__ import annotations
 
@@ -200,44 +201,6 @@ def test_continuous_actions_are_rudder_and_engine():
     tb = env.state.params.table
     assert math.isclose(env.state.data[F.RUDDER_ORDER, 0], 0.5 * tb[C.RUDDER_MAX, 0])
     assert math.isclose(env.state.data[F.N_ORDER, 0], 0.25 * tb[C.N_MIN, 0])
-
-
-def test_observation_layout_against_hand_geometry():
-    # own ship north at 5 m/s; target 1000 m north and 1000 m east, heading west at 5 m/s:
-    # relative velocity (-5, -5) m/s, TCPA = 2000 m^2/s / 50 m^2/s^2 = 200 s, CPA = 0
-    sc = (
-        _builder()
-        .ship(
-            "own",
-            preset="oil_tanker",
-            position=(0, 0),
-            heading_deg=0,
-            speed_kn=5 / KNOT,
-            destination=(3000, 0),
-        )
-        .ship("tgt", preset="oil_tanker", position=(1000, 1000), heading_deg=270, speed_kn=5 / KNOT)
-        .build()
-    )
-    cfg = EnvConfig()
-    obs = observe(shiplab.make_state(sc), 0, cfg)
-    names = shiplab.envs.observation_names(cfg)
-    o = dict(zip(names, obs.tolist(), strict=True))
-    r = cfg.ais_range_m
-    assert o["cos_psi"] == 1.0 and o["sin_psi"] == 0.0
-    assert math.isclose(o["goal_dist"], 3000 / cfg.goal_range_m, abs_tol=FLOAT32)
-    assert o["goal_cos"] == 1.0
-    assert o["target0_present"] == 1.0
-    assert math.isclose(o["target0_ahead"], 1000 / r, abs_tol=FLOAT32)
-    assert math.isclose(o["target0_starboard"], 1000 / r, abs_tol=FLOAT32)
-    assert math.isclose(o["target0_dist"], math.sqrt(2) * 1000 / r, abs_tol=FLOAT32)
-    u_max = shiplab.make_state(sc).params.table[C.U_MAX, 0]
-    assert math.isclose(o["target0_vel_ahead"], -5 / (2 * u_max), abs_tol=FLOAT32)
-    assert math.isclose(o["target0_vel_starboard"], -5 / (2 * u_max), abs_tol=FLOAT32)
-    assert math.isclose(o["target0_course_sin"], -1.0, abs_tol=FLOAT32)
-    assert math.isclose(o["target0_cpa"], 0.0, abs_tol=FLOAT32)
-    assert math.isclose(o["target0_tcpa"], 200 / cfg.tcpa_scale_s, abs_tol=FLOAT32)
-    assert o["target1_present"] == 0.0 and o["target2_present"] == 0.0
-    assert len(obs) == shiplab.envs.obs_size(cfg) == len(names)
 
 
 def test_observations_stay_in_bounds_and_match_observe():

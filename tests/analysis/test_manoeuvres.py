@@ -29,6 +29,7 @@ from shiplab.analysis.manoeuvres.spiral import _loop_width
 from shiplab.analysis.manoeuvres.turning import _turning_figures
 from shiplab.core.units import KNOT
 from shiplab.scenario.schema import Scenario
+from tests.reference import published as pub
 
 matplotlib.use("Agg")
 
@@ -36,7 +37,7 @@ SHIPS = ("oil_tanker", "lifeboat")
 CONVERGENCE_REL = 0.005  # halving dt changes no figure by more than 0.5 % (issue 3, item 6)
 SPIRAL_REL = 2e-3  # steady yaw rates agree to a few times the holds' steadiness test (5e-4)
 OTHER_MODELS = ("kvlcc2_l7", "mariner_nomoto")  # presets of the MMG and Nomoto models
-THESIS_ONLY = {  # the thesis model's extensions switched off (shiplab/models/thesis.py)
+THESIS_ONLY = {  # the thesis model's extensions switched off (shiplab/physics/models/thesis.py)
     "surge_added_mass": 0.0,
     "turn_drag": 0.0,
     "yaw_damping_speed_fraction": 0.0,
@@ -341,18 +342,20 @@ def test_check_imo_tanker(imo_tanker: object, tanker: TurningCircleResult) -> No
     assert list(df.columns) == ["criterion", "side", "measured", "limit", "unit", "passed"]
     row = df[(df.criterion == "advance") & (df.side == "starboard")].iloc[0]
     assert row.measured == pytest.approx(tanker.advance / 235.0)
-    assert row.limit == 4.5 and row.unit == "L" and bool(row.passed)
+    assert row.limit == pub.IMO_ADVANCE_MAX_L and row.unit == "L" and bool(row.passed)
     # the card's tactical diameter 1213.1 m is 5.16 L: the tanker fails 5.3.1's 5 L
     td = df[df.criterion == "tactical_diameter"]
-    assert td.measured.min() > 5.0 and not td.passed.any()
+    assert (td.limit == pub.IMO_TACTICAL_DIAMETER_MAX_L).all()
+    assert td.measured.min() > pub.IMO_TACTICAL_DIAMETER_MAX_L and not td.passed.any()
     l_over_v = 235.0 / (15.6 * KNOT)  # 29.3 s
     first = df[df.criterion == "zigzag_10_first_overshoot"]
     assert first.limit.iloc[0] == pytest.approx(5.0 + 0.5 * l_over_v)
     second = df[df.criterion == "zigzag_10_second_overshoot"]
     assert second.limit.iloc[0] == pytest.approx(17.5 + 0.75 * l_over_v)
-    assert (df[df.criterion == "zigzag_20_first_overshoot"].limit == 25.0).all()
+    z20 = df[df.criterion == "zigzag_20_first_overshoot"]
+    assert (z20.limit == pub.IMO_ZIGZAG_20_FIRST_OVERSHOOT_MAX_DEG).all()
     stop = df[df.criterion == "track_reach"].iloc[0]
-    assert stop.limit == 15.0 and bool(stop.passed)
+    assert stop.limit == pub.IMO_TRACK_REACH_MAX_L and bool(stop.passed)
     assert set(df.side) == {"starboard", "port", "ahead"} and len(df) == 13
     assert (df.passed == (df.measured <= df.limit)).all()
 

@@ -27,7 +27,7 @@ from shiplab.widgets import Player
 from shiplab.widgets.panel import ship_info
 from shiplab.widgets.view import MapView, _nice_length
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 DT_TOL = 1e-9  # times are sums of dt = 1 s or 0.5 s: exact in binary, slack for rounding only
 
 

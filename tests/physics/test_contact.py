@@ -1,4 +1,5 @@
-"""Collisions: bow to bow, ship to land, within a threshold distance; events and dist_land."""
+"""The contact stage: collisions bow to bow, ship to land, within a threshold distance, inside one
+step; ships of other scenarios never collide; events and dist_land."""
 
 from __future__ import annotations
 
@@ -7,17 +8,19 @@ import math
 import numpy as np
 import pytest
 import shapely
+from shapely.geometry import Polygon
 
 import shiplab
+from shiplab import presets
 from shiplab.core.hull import hull_polygons
-from shiplab.core.state import ShipStatus
+from shiplab.core.state import C, F, ShipStatus, SimState
+from shiplab.scenario.schema import ShipSpec
+from tests.helpers import add_lifeboat as _boat
+from tests.helpers import hull_outline
+from tests.helpers import make_scenario as _scenario
 
 EXACT_M = 1e-6
 ISLAND = [(500.0, -100.0), (500.0, 100.0), (700.0, 100.0), (700.0, -100.0)]  # south edge x = 500
-
-
-def _boat(builder: shiplab.ScenarioBuilder, ship_id: str, **kw: object) -> shiplab.ScenarioBuilder:
-    return builder.ship(ship_id, preset="lifeboat", **kw)  # type: ignore[arg-type]
 
 
 def test_ship_runs_onto_land_and_stops() -> None:
@@ -31,7 +34,7 @@ def test_ship_runs_onto_land_and_stops() -> None:
     assert final.status.tolist() == [ShipStatus.COLLIDED]
     assert final.u[0] == 0.0 and final.n[0] == 0.0
     # it collided in the first step whose hull touches the island, not before
-    k = int(np.argmax(traj.stack[:, shiplab.core.state.F.STATUS, 0] == ShipStatus.COLLIDED))
+    k = int(np.argmax(traj.stack[:, F.STATUS, 0] == ShipStatus.COLLIDED))
     touching = [
         shapely.intersects(hull_polygons(traj[j])[0], shapely.Polygon(ISLAND)) for j in (k - 1, k)
     ]
@@ -51,7 +54,7 @@ def test_threshold_distance_to_land() -> None:
         b = _boat(shiplab.ScenarioBuilder("t"), "a", position=(0, 0), speed_kn=8, heading_deg=0)
         sc = b.land(ISLAND).simulation(collision_distance_m=threshold).build()
         traj = shiplab.simulate(sc, steps=400)
-        k = int(np.argmax(traj.stack[:, shiplab.core.state.F.STATUS, 0] == ShipStatus.COLLIDED))
+        k = int(np.argmax(traj.stack[:, F.STATUS, 0] == ShipStatus.COLLIDED))
         bow = 16.0 / 3.0
         return float(500.0 - (traj.stack[k, 0, 0] + bow)), float(
             500.0 - (traj.stack[k - 1, 0, 0] + bow)
@@ -86,7 +89,7 @@ def test_threshold_between_ships() -> None:
         b = _boat(b, "a", position=(0, 0), heading_deg=0, speed_kn=8)
         b = _boat(b, "b", position=(400, 0), heading_deg=180, speed_kn=8)
         traj = shiplab.simulate(b.build(), steps=200)
-        k = int(np.argmax(traj.stack[:, shiplab.core.state.F.STATUS, 0] == ShipStatus.COLLIDED))
+        k = int(np.argmax(traj.stack[:, F.STATUS, 0] == ShipStatus.COLLIDED))
         p = hull_polygons(traj[k])
         q = hull_polygons(traj[k - 1])
         assert shapely.distance(q[0], q[1]) > threshold
@@ -152,8 +155,6 @@ def _pair(a_prev: tuple, a_end: tuple, b_pose: tuple) -> tuple[np.ndarray, np.nd
     """``(prev, d, table)`` of two 30 m x 6 m hulls (pivot 10 m behind the bow): ship 0 moves
     from pose ``a_prev`` to ``a_end`` ``(x, y, heading_deg)`` in one step, ship 1 lies still at
     ``b_pose``; both sailing."""
-    from shiplab.core.state import C, F
-
     tb = np.zeros((C.COUNT, 2))
     tb[C.LENGTH], tb[C.WIDTH], tb[C.BOW] = 30.0, 6.0, 10.0
     prev = np.zeros((F.COUNT, 2))
@@ -173,8 +174,6 @@ def _end_step(prev: np.ndarray, d: np.ndarray, tb: np.ndarray) -> np.ndarray:
 
 
 def test_a_hull_cannot_pass_through_another_in_one_step() -> None:
-    from shiplab.core.state import F
-
     # ship 1 heads east: hull x in [-3, 3], y in [-20, 10]. Ship 0 heads east too at x = 4
     # (hull x in [1, 7]: 2 m into ship 1's) and jumps from y = -45 (hull y in [-65, -35]) to
     # y = 45 (y in [25, 55]) in one step
@@ -191,8 +190,6 @@ def test_a_hull_cannot_pass_through_another_in_one_step() -> None:
 
 
 def test_a_corner_clipped_within_a_step_is_a_collision() -> None:
-    from shiplab.core.state import F
-
     # ship 1 heads east: hull x in [-3, 3], y in [-20, 10]. Ship 0 heads north, its bow-
     # starboard corner at (xA + 10, yA + 3), and moves (+2, -2) m in the step: the corner goes
     # from (-4, -18.8) to (-2, -20.8), inside ship 1's stern-port corner (-3, -20) while
@@ -212,7 +209,6 @@ def test_a_corner_clipped_within_a_step_is_a_collision() -> None:
 
 def hull_polygons_of(d: np.ndarray) -> np.ndarray:
     from shiplab.core.hull import hull_corners
-    from shiplab.core.state import F
 
     q = hull_corners(
         d[F.X], d[F.Y], d[F.PSI], np.full(2, 30.0), np.full(2, 6.0), np.full(2, 10.0)
@@ -235,8 +231,6 @@ def test_fast_boats_crossing_in_long_steps_collide() -> None:
 
 
 def test_a_near_miss_within_the_threshold_inside_one_step_collides() -> None:
-    from shiplab.core.state import C, F
-
     # the corner-clip geometry of the test above moved 0.5 m west: ship 0's hull spans x in
     # [-34.5 + 2t, -4.5 + 2t], y in [-24.8 - 2t, -18.8 - 2t] at time t of the step, so ship 1's
     # stern-port corner (-3, -20) is 1.5 - 2t away while t <= 0.6, then hypot(1.5 - 2t,
@@ -253,3 +247,89 @@ def test_a_near_miss_within_the_threshold_inside_one_step_collides() -> None:
     assert end[F.X, 0] == pytest.approx(-13.5, abs=1e-6)  # at t = 0.5
     tb[C.COLLISION_DISTANCE] = 0.2  # the path never comes that close (0.212 m)
     assert _end_step(prev, d, tb)[F.STATUS].tolist() == [ShipStatus.SAILING] * 2
+
+
+# --- ship to ship in one step: scenarios, hull edges, a brute-force check ----------------------
+def test_overlapping_ships_of_different_scenarios_never_collide():
+    ships = [ShipSpec(id="a", preset="lifeboat", position=(0, 0), speed_kn=5)]
+    tanker = [ShipSpec(id="t", preset="oil_tanker", position=(0, 0), speed_kn=5)]
+    s = shiplab.make_state(
+        [_scenario("one", ships), _scenario("two", ships), _scenario("3", tanker)]
+    )
+    for _ in range(20):
+        s = shiplab.step(s, None)
+    assert s.status.tolist() == [ShipStatus.SAILING] * 3
+    assert np.all(s.u > 0)
+
+
+def test_overlapping_ships_of_one_scenario_collide_and_stop():
+    sc_same = _scenario(
+        "same",
+        [
+            ShipSpec(id="a", preset="lifeboat", position=(0, 0), speed_kn=5),
+            ShipSpec(id="b", preset="lifeboat", position=(3, 1), heading_deg=90, speed_kn=5),
+        ],
+    )
+    sc_other = _scenario(
+        "other", [ShipSpec(id="c", preset="lifeboat", position=(0, 0), speed_kn=5)]
+    )
+    s = shiplab.make_state([sc_same, sc_other])
+    s = shiplab.step(s, None)
+    assert s.status.tolist() == [ShipStatus.COLLIDED, ShipStatus.COLLIDED, ShipStatus.SAILING]
+    assert s.u.tolist()[:2] == [0.0, 0.0]
+    assert s.r.tolist()[:2] == [0.0, 0.0]
+    assert s.n.tolist()[:2] == [0.0, 0.0]
+    frozen = s.data[[F.X, F.Y, F.PSI], :2].copy()
+    for _ in range(5):
+        s = shiplab.step(s, shiplab.Controls.from_degrees(rudder_deg=30, engine=1.0))
+    np.testing.assert_array_equal(s.data[[F.X, F.Y, F.PSI], :2], frozen)
+    assert s.status.tolist()[:2] == [ShipStatus.COLLIDED] * 2
+    assert s.u[2] > 0
+
+
+@pytest.mark.parametrize("gap", [0.05, -0.05])
+def test_collision_at_the_hull_edge(gap):
+    """Two lifeboats abreast on parallel courses: apart by their breadth +/- a few cm."""
+    width = float(presets.load("lifeboat").ship["width_m"])
+    ships = [
+        ShipSpec(id="a", preset="lifeboat", position=(0, 0), speed_kn=6),
+        ShipSpec(id="b", preset="lifeboat", position=(0, width + gap), speed_kn=6),
+    ]
+    s = shiplab.make_state(_scenario("t", ships))
+    for _ in range(3):
+        s = shiplab.step(s, None)
+    expected = ShipStatus.SAILING if gap > 0 else ShipStatus.COLLIDED
+    assert s.status.tolist() == [expected, expected]
+
+
+def _hull(s: SimState, i: int) -> Polygon:
+    tb = s.params.table
+    return Polygon(
+        hull_outline(s.x[i], s.y[i], s.psi[i], tb[C.LENGTH, i], tb[C.WIDTH, i], tb[C.BOW, i])
+    )
+
+
+def test_collisions_match_a_brute_force_hull_check():
+    rng = np.random.default_rng(7)
+    scenarios = []
+    for k in range(3):
+        ships = [
+            ShipSpec(
+                id=f"s{j}",
+                preset="lifeboat",
+                position=tuple(rng.uniform(0, 150, 2)),
+                heading_deg=float(rng.uniform(0, 360)),
+                speed_kn=float(rng.uniform(0, 8)),
+            )
+            for j in range(25)
+        ]
+        scenarios.append(_scenario(f"sc{k}", ships))
+    s1 = shiplab.step(shiplab.make_state(scenarios), None)
+    hulls = [_hull(s1, i) for i in range(s1.n_ships)]
+    expected = np.zeros(s1.n_ships, dtype=bool)
+    for i in range(s1.n_ships):
+        for j in range(i + 1, s1.n_ships):
+            if s1.scenario[i] == s1.scenario[j] and hulls[i].intersects(hulls[j]):
+                expected[i] = expected[j] = True
+    assert 0 < expected.sum() < s1.n_ships  # the check is not vacuous
+    np.testing.assert_array_equal(s1.status == ShipStatus.COLLIDED, expected)

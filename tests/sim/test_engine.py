@@ -1,4 +1,6 @@
-"""shiplab.step: purity, determinism, orders, time, validation, collisions, arrival, guidance."""
+"""shiplab.step: purity, determinism, orders, time, validation, arrival, guidance.
+
+Its collision stage is tested in tests/physics/test_contact.py."""
 
 from __future__ import annotations
 
@@ -6,13 +8,16 @@ import math
 
 import numpy as np
 import pytest
-from shapely.geometry import Polygon
 
 import shiplab
 from shiplab import presets
+from shiplab.core.angles import wrap_pi
 from shiplab.core.state import C, F, ShipStatus, SimState
 from shiplab.core.units import KNOT
-from shiplab.scenario.schema import Scenario, ShipSpec, SimulationSpec
+from shiplab.scenario.schema import ShipSpec
+from tests.helpers import make_scenario as _scenario
+from tests.helpers import one_ship as _one
+from tests.helpers import preset_length as _length
 
 PRESETS = ("lifeboat", "oil_tanker")
 TWO_PI = 2.0 * math.pi
@@ -20,23 +25,6 @@ HEADING_TOL_DEG = 2.0  # heading set-point reached within a few degrees
 HEADING_OVERSHOOT_TOL_DEG = 2.0  # heading set-point: largest overshoot past the new heading
 OVERSHOOT_TOL_DEG = 5.0  # autopilot: largest heading error after the first zero crossing
 SPEED_REL_TOL = 1e-6  # speed set-point: steady error (feed-forward + P is exact at steady state)
-
-
-def _length(preset: str) -> float:
-    return float(presets.load(preset).ship["length_m"])
-
-
-def _scenario(name: str, ships: list[ShipSpec], dt: float = 1.0) -> Scenario:
-    return Scenario(name=name, ships=ships, simulation=SimulationSpec(dt_s=dt))
-
-
-def _one(preset: str, dt: float = 1.0, **kw) -> SimState:
-    kw.setdefault("position", (0.0, 0.0))
-    return shiplab.make_state(_scenario("t", [ShipSpec(id="a", preset=preset, **kw)], dt))
-
-
-def _wrap_pi(a):
-    return (np.asarray(a) + math.pi) % TWO_PI - math.pi
 
 
 def _mixed_fleet() -> SimState:
@@ -192,97 +180,6 @@ def test_wrong_control_shapes_raise():
         shiplab.step(s, shiplab.Controls(engine=1.5))  # telegraph beyond full ahead
 
 
-# --- collisions ------------------------------------------------------------------------------
-def test_overlapping_ships_of_different_scenarios_never_collide():
-    ships = [ShipSpec(id="a", preset="lifeboat", position=(0, 0), speed_kn=5)]
-    tanker = [ShipSpec(id="t", preset="oil_tanker", position=(0, 0), speed_kn=5)]
-    s = shiplab.make_state(
-        [_scenario("one", ships), _scenario("two", ships), _scenario("3", tanker)]
-    )
-    for _ in range(20):
-        s = shiplab.step(s, None)
-    assert s.status.tolist() == [ShipStatus.SAILING] * 3
-    assert np.all(s.u > 0)
-
-
-def test_overlapping_ships_of_one_scenario_collide_and_stop():
-    sc_same = _scenario(
-        "same",
-        [
-            ShipSpec(id="a", preset="lifeboat", position=(0, 0), speed_kn=5),
-            ShipSpec(id="b", preset="lifeboat", position=(3, 1), heading_deg=90, speed_kn=5),
-        ],
-    )
-    sc_other = _scenario(
-        "other", [ShipSpec(id="c", preset="lifeboat", position=(0, 0), speed_kn=5)]
-    )
-    s = shiplab.make_state([sc_same, sc_other])
-    s = shiplab.step(s, None)
-    assert s.status.tolist() == [ShipStatus.COLLIDED, ShipStatus.COLLIDED, ShipStatus.SAILING]
-    assert s.u.tolist()[:2] == [0.0, 0.0]
-    assert s.r.tolist()[:2] == [0.0, 0.0]
-    assert s.n.tolist()[:2] == [0.0, 0.0]
-    frozen = s.data[[F.X, F.Y, F.PSI], :2].copy()
-    for _ in range(5):
-        s = shiplab.step(s, shiplab.Controls.from_degrees(rudder_deg=30, engine=1.0))
-    np.testing.assert_array_equal(s.data[[F.X, F.Y, F.PSI], :2], frozen)
-    assert s.status.tolist()[:2] == [ShipStatus.COLLIDED] * 2
-    assert s.u[2] > 0
-
-
-@pytest.mark.parametrize("gap", [0.05, -0.05])
-def test_collision_at_the_hull_edge(gap):
-    """Two lifeboats abreast on parallel courses: apart by their breadth +/- a few cm."""
-    width = float(presets.load("lifeboat").ship["width_m"])
-    ships = [
-        ShipSpec(id="a", preset="lifeboat", position=(0, 0), speed_kn=6),
-        ShipSpec(id="b", preset="lifeboat", position=(0, width + gap), speed_kn=6),
-    ]
-    s = shiplab.make_state(_scenario("t", ships))
-    for _ in range(3):
-        s = shiplab.step(s, None)
-    expected = ShipStatus.SAILING if gap > 0 else ShipStatus.COLLIDED
-    assert s.status.tolist() == [expected, expected]
-
-
-def _hull(s: SimState, i: int) -> Polygon:
-    tb = s.params.table
-    length, width, bow = tb[C.LENGTH, i], tb[C.WIDTH, i], tb[C.BOW, i]
-    c, sn = math.cos(s.psi[i]), math.sin(s.psi[i])
-    fwd = np.array([c, sn])
-    stbd = np.array([-sn, c])
-    p = np.array([s.x[i], s.y[i]])
-    front, back = p + bow * fwd, p - (length - bow) * fwd
-    half = 0.5 * width * stbd
-    return Polygon([front + half, front - half, back - half, back + half])
-
-
-def test_collisions_match_a_brute_force_hull_check():
-    rng = np.random.default_rng(7)
-    scenarios = []
-    for k in range(3):
-        ships = [
-            ShipSpec(
-                id=f"s{j}",
-                preset="lifeboat",
-                position=tuple(rng.uniform(0, 150, 2)),
-                heading_deg=float(rng.uniform(0, 360)),
-                speed_kn=float(rng.uniform(0, 8)),
-            )
-            for j in range(25)
-        ]
-        scenarios.append(_scenario(f"sc{k}", ships))
-    s1 = shiplab.step(shiplab.make_state(scenarios), None)
-    hulls = [_hull(s1, i) for i in range(s1.n_ships)]
-    expected = np.zeros(s1.n_ships, dtype=bool)
-    for i in range(s1.n_ships):
-        for j in range(i + 1, s1.n_ships):
-            if s1.scenario[i] == s1.scenario[j] and hulls[i].intersects(hulls[j]):
-                expected[i] = expected[j] = True
-    assert 0 < expected.sum() < s1.n_ships  # the check is not vacuous
-    np.testing.assert_array_equal(s1.status == ShipStatus.COLLIDED, expected)
-
-
 # --- arrival and routes ----------------------------------------------------------------------
 @pytest.mark.parametrize("preset", PRESETS)
 def test_autopilot_arrives_and_stops(preset):
@@ -357,7 +254,7 @@ def test_autopilot_turns_onto_destination_abeam_without_oscillating(preset):
         s = shiplab.step(s, None)
         dx, dy = dest[0] - s.x[0], dest[1] - s.y[0]
         if math.hypot(dx, dy) > 3 * length:  # near the goal the bearing swings fast
-            errors.append(math.degrees(_wrap_pi(math.atan2(dy, dx) - s.psi[0])))
+            errors.append(math.degrees(wrap_pi(math.atan2(dy, dx) - s.psi[0])))
     e = np.array(errors)
     assert e[0] > 45.0  # it starts with the destination on the starboard beam
     signs = np.sign(e[np.abs(e) > 1e-6])
@@ -385,7 +282,7 @@ def test_heading_set_point_converges(preset, change_deg):
     overshoot = 0.0  # deg past the set-point, in the direction of the turn
     while s.t < t_end:
         s = shiplab.step(s, None)
-        err = math.degrees(_wrap_pi(s.psi[0] - target))
+        err = math.degrees(wrap_pi(s.psi[0] - target))
         overshoot = max(overshoot, math.copysign(1.0, change_deg) * err)
         if s.t > 0.8 * t_end:
             late.append(abs(err))

@@ -1,6 +1,7 @@
 """The shipped presets: loading, consistency with their pilot cards, the fitting script.
 
-The calibrated presets' figures against their cards are tested in tests/test_pilot_cards.py.
+The calibrated presets' figures against their cards are tested in
+tests/analysis/test_calibration.py.
 """
 
 from __future__ import annotations
@@ -17,6 +18,7 @@ import shiplab
 from shiplab import presets
 from shiplab.core.units import CABLE_M, KNOT
 from shiplab.scenario.schema import Scenario, ShipSpec
+from tests.reference import published as pub
 
 SHIPS = ("oil_tanker", "lifeboat")
 SHIP_FIELDS = (
@@ -36,8 +38,17 @@ SHIP_FIELDS = (
     "engine_reversal_s",
     "yaw_damping_per_s",
 )
+# Full-ahead (design / approach) speed of every preset [m/s] from outside the code, and the
+# tolerance of that source's rounding.
+FULL_AHEAD_MPS = {
+    "oil_tanker": (pub.THESIS_TANKER["full_ahead_kn"] * pub.KNOT_MPS, 1e-12),  # card, A.1
+    "lifeboat": (pub.THESIS_LIFEBOAT["full_ahead_kn"] * pub.KNOT_MPS, 1e-12),  # card, A.2
+    "kvlcc2": (pub.SIMMAN_FULL_APPROACH_KN * pub.KNOT_MPS, 1e-12),  # SIMMAN 2020 case 1.2
+    "kvlcc2_l7": (pub.SIMMAN_L7_APPROACH_MPS, 1e-9),  # SIMMAN 2020 case 1.2
+    "mariner_nomoto": (pub.MARINER_U_MPS, 2e-4),  # MSS mariner.m U0 = 7.7175 m/s = "15 knots"
+}
 CARD_ROUNDING_M = 0.05  # the cards' metre values are their cable values rounded to 0.1 m
-FIT_SCRIPT = Path(__file__).resolve().parents[1] / "tools" / "fit_thesis_presets.py"
+FIT_SCRIPT = Path(__file__).resolve().parents[2] / "tools" / "fit_thesis_presets.py"
 
 
 def _fit_script() -> Any:
@@ -108,6 +119,8 @@ def test_card_metres_are_its_cables(name: str) -> None:
 @pytest.mark.parametrize("name", presets.names())
 def test_every_preset_builds_a_state_at_steady_full_ahead(name: str) -> None:
     ship = presets.load(name).ship
+    outside, rel = FULL_AHEAD_MPS[name]  # every preset has an outside full-ahead speed
+    assert ship["speed_max_kn"] * KNOT == pytest.approx(outside, rel=rel)
     sc = Scenario(
         name="t",
         ships=[ShipSpec(id="a", preset=name, position=(0, 0), speed_kn=ship["speed_max_kn"])],
