@@ -1,10 +1,15 @@
-# conda users: `conda env create -f environment.yml && conda activate shiplab`
-# Same dependencies as pyproject.toml (core + dev); the package itself is installed by pip.
+# conda users: `conda env create -f environment.yml && conda activate shiplab`, then `jupyter lab`.
+# The whole Jupyter environment: pyproject.toml's dependencies and every extra (rl, notebook,
+# viewer, ray, dask, rllib, dev) under their conda-forge names; the package itself is installed
+# by pip. tests/test_environment_yml.py checks that this list covers pyproject.toml.
+# conda-forge names that differ from PyPI: torch -> pytorch (CPU build: pytorch-cpu),
+# ray -> ray-core, ray[rllib] -> ray-rllib, dask[distributed] -> dask + distributed.
 name: shiplab
 channels:
   - conda-forge
 dependencies:
   - python>=3.11
+  # core
   - numpy>=1.26
   - numba>=0.59
   - shapely>=2.0
@@ -16,6 +21,26 @@ dependencies:
   - pydantic>=2.5
   - tqdm>=4.60
   - scipy>=1.10
+  - joblib>=1.3
+  - cloudpickle>=2.2
+  # notebook: widgets and the player
+  - ipywidgets>=8.0
+  - anywidget
+  - jupyterlab>=4.0
+  - ipykernel>=6.0
+  - pillow>=9
+  # rl: environments, agents, training (the CPU build of torch)
+  - gymnasium>=0.29.1
+  - stable-baselines3>=2.3
+  - pytorch>=2.8,<3.0
+  - pytorch-cpu
+  - pettingzoo>=1.24
+  # scale-out backends of shiplab.sweep, and distributed training
+  - ray-core>=2.9
+  - ray-rllib>=2.9
+  - dask>=2024.1
+  - distributed>=2024.1
+  # dev
   - pytest>=8
   - hypothesis>=6.0
   - ruff>=0.5
@@ -23,7 +48,9 @@ dependencies:
   - types-pyyaml
   - pandas-stubs
   - nbmake>=1.5
-  - ipykernel>=6.0
   - pip
   - pip:
+      # not taken from conda-forge: the viewer, and the browser tests' driver
+      - viser>=1.0
+      - playwright>=1.40
       - -e .

@@ -7,6 +7,8 @@ Import them as ``from tests.helpers import ...`` (pytest puts the repository roo
 from __future__ import annotations
 
 import math
+import threading
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -95,3 +97,25 @@ def head_on_pair(agent_a: str | None = "colreg", agent_b: str | None = None) -> 
         .simulation(max_steps=300)
         .build()
     )
+
+
+def in_own_thread(fn: Callable[[], None], timeout: float = 120.0) -> None:
+    """Run ``fn`` in a fresh thread and re-raise what it raised.
+
+    Playwright's sync API refuses a thread whose asyncio loop another test left running, so the
+    browser tests drive Chromium from a thread of their own.
+    """
+    errors: list[BaseException] = []
+
+    def target() -> None:
+        try:
+            fn()
+        except BaseException as exc:
+            errors.append(exc)
+
+    th = threading.Thread(target=target, name="browser-test")
+    th.start()
+    th.join(timeout)
+    assert not th.is_alive(), "the browser test thread did not finish"
+    if errors:
+        raise errors[0]

@@ -31,6 +31,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("run",),
     ("envs", "replay"),
     ("training",),
+    ("benchmark",),
     ("plots", "widgets", "viewer"),
     ("commands",),
 )

@@ -77,8 +77,16 @@ class RandomAgent(_Scripted):
     engine_min: float = 0.2
 
     def load(self, path: str | Path) -> RandomAgent:
-        """A copy seeded by the integer written in the file."""
-        return replace(self, seed=int(Path(path).read_text().strip()))
+        """A copy seeded by the integer written in the file.
+
+        Raises:
+            ValueError: when the file does not hold one integer (the message never quotes it).
+        """
+        with open(path, "rb") as f:
+            text = f.read(65).strip()
+        if len(text) > 64 or not text.lstrip(b"+-").isdigit():
+            raise ValueError(f"{path}: a random agent's weights file holds one integer seed")
+        return replace(self, seed=int(text))
 
     def decide(self, observation: AgentObservation, memory: Any) -> tuple[Action | None, Any]:
         """Draw a random rudder and telegraph order every ``hold_s`` seconds; else no order."""

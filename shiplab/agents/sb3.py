@@ -15,8 +15,10 @@ Examples:
 
 from __future__ import annotations
 
+import io
 import json
 import os
+import zipfile
 from pathlib import Path
 from typing import Any
 
@@ -29,6 +31,7 @@ __all__ = [
     "ALGOS",
     "SHIPPED_AGENT",
     "SB3Agent",
+    "WeightsError",
     "algo_class",
     "shipped_agent",
     "shipped_agent_path",
@@ -64,6 +67,154 @@ def sidecar_path(weights: str | os.PathLike[str]) -> Path:
     return p.with_name(p.name.removesuffix(".zip") + ".shiplab.json")
 
 
+class WeightsError(ValueError):
+    """A weights file that shiplab will not load (it names the file and the field)."""
+
+
+#: Largest weights file read [bytes] (the shipped agent is about 0.2 MB).
+MAX_WEIGHTS_BYTES = 256 * 2**20
+
+#: Members of the zip that are read (nothing else in it is opened).
+_DATA, _POLICY = "data", "policy.pth"
+
+#: The policy keyword arguments a weights file may set, each a plain JSON value.
+_POLICY_KWARGS = frozenset(
+    {
+        "net_arch",
+        "n_critics",
+        "use_sde",
+        "log_std_init",
+        "full_std",
+        "use_expln",
+        "squash_output",
+        "ortho_init",
+        "normalize_images",
+        "share_features_extractor",
+    }
+)
+
+
+def _read_zip(p: Path) -> tuple[dict[str, Any], bytes]:
+    """The ``data`` JSON (as plain data) and the ``policy.pth`` bytes of the weights zip ``p``.
+
+    Nothing of the file is unpickled: the ``:serialized:`` entries (cloudpickle) stay strings.
+    """
+    if not p.is_file():
+        raise WeightsError(f"{p}: the weights file is not a regular file")
+    if p.stat().st_size > MAX_WEIGHTS_BYTES:
+        raise WeightsError(f"{p}: the weights file is larger than {MAX_WEIGHTS_BYTES} bytes")
+    try:
+        with zipfile.ZipFile(p) as z:
+            sizes = {i.filename: i.file_size for i in z.infolist()}
+            for member in (_DATA, _POLICY):
+                if member not in sizes:
+                    raise WeightsError(f"{p}: the weights zip has no {member!r} member")
+                if sizes[member] > MAX_WEIGHTS_BYTES:
+                    raise WeightsError(f"{p}: the {member!r} member is too large")
+            raw, pth = z.read(_DATA), z.read(_POLICY)
+    except (zipfile.BadZipFile, OSError, EOFError) as exc:
+        kind = type(exc).__name__
+        raise WeightsError(f"{p}: not a stable-baselines3 weights zip ({kind})") from None
+    try:
+        data = json.loads(raw)
+    except (ValueError, RecursionError):
+        raise WeightsError(f"{p}: the {_DATA!r} member is not JSON") from None
+    if not isinstance(data, dict):
+        raise WeightsError(f"{p}: the {_DATA!r} member is not a JSON object")
+    return data, pth
+
+
+def _plain(data: dict[str, Any], key: str, p: Path, default: Any = None) -> Any:
+    """``data[key]`` when it is plain JSON; a pickled (``:serialized:``) value is refused."""
+    value = data.get(key, default)
+    if isinstance(value, dict) and ":serialized:" in value:
+        raise WeightsError(
+            f"{p}: field {key!r} of the {_DATA!r} member is pickled; shiplab never unpickles a "
+            "weights file (save the model with plain JSON settings)"
+        )
+    return value
+
+
+def _policy_kwargs(data: dict[str, Any], p: Path) -> dict[str, Any]:
+    """The policy keyword arguments of the file, checked to be plain known settings."""
+    kwargs = _plain(data, "policy_kwargs", p, {}) or {}
+    if not isinstance(kwargs, dict):
+        raise WeightsError(f"{p}: field 'policy_kwargs' is not a JSON object")
+    unknown = sorted(set(kwargs) - _POLICY_KWARGS)
+    if unknown:
+        raise WeightsError(
+            f"{p}: field 'policy_kwargs' sets {unknown[0]!r}, which shiplab does not load "
+            f"(allowed: {sorted(_POLICY_KWARGS)})"
+        )
+    return dict(kwargs)
+
+
+def _check_shape(data: dict[str, Any], key: str, expected: tuple[int, ...], p: Path) -> None:
+    """Compare the space shape the file states (a plain field) with the one shiplab builds."""
+    space = data.get(key)
+    shape = space.get("_shape") if isinstance(space, dict) else None
+    if isinstance(shape, list) and tuple(shape) != expected:
+        raise WeightsError(
+            f"{p}: field {key!r} has shape {tuple(shape)}, but the environment settings give "
+            f"{expected} (is the .shiplab.json beside it the one it was trained with?)"
+        )
+
+
+class _Policy:
+    """A stable-baselines3 policy rebuilt by shiplab, with the algorithm's ``predict``.
+
+    Attributes:
+        policy: the torch policy (its tensors from ``policy.pth``).
+        action_space: the action space (seeded as stable-baselines3's ``load`` seeds it).
+        exploration_rate: DQN's epsilon of non-deterministic predictions, else 0.
+    """
+
+    def __init__(self, policy: Any, action_space: Any, exploration_rate: float) -> None:
+        self.policy = policy
+        self.action_space = action_space
+        self.exploration_rate = exploration_rate
+
+    def predict(
+        self, observation: Any, state: Any = None, episode_start: Any = None, det: bool = False
+    ) -> tuple[Any, Any]:
+        """The policy's action (DQN: epsilon-greedy when not deterministic, as in SB3)."""
+        # the global RNG, as stable-baselines3's DQN.predict draws it
+        if not det and np.random.rand() < self.exploration_rate:  # noqa: NPY002
+            if self.policy.is_vectorized_observation(observation):
+                n = np.asarray(observation).shape[0]
+                return np.array([self.action_space.sample() for _ in range(n)]), state
+            return np.array(self.action_space.sample()), state
+        return self.policy.predict(observation, state, episode_start, det)
+
+
+def _build(name: str, data: dict[str, Any], pth: bytes, config: EnvConfig, p: Path) -> _Policy:
+    """The policy of algorithm ``name`` with the file's tensors (``weights_only`` torch load)."""
+    import torch
+    from stable_baselines3.common.utils import set_random_seed
+
+    from shiplab.observation.spaces import action_space, observation_space
+
+    obs_space, act_space = observation_space(config), action_space(config)
+    _check_shape(data, "observation_space", tuple(obs_space.shape), p)
+    kwargs = _policy_kwargs(data, p)
+    cls = algo_class(name)
+    policy_class = cls.policy_aliases["MlpPolicy"]
+    if name == "ppo":
+        kwargs.setdefault("use_sde", bool(_plain(data, "use_sde", p, False)))
+    seed = _plain(data, "seed", p)
+    if isinstance(seed, int) and not isinstance(seed, bool):
+        set_random_seed(seed)  # as stable-baselines3's load does
+        act_space.seed(seed)
+    policy = policy_class(obs_space, act_space, lambda _: 0.0, **kwargs)
+    tensors = torch.load(io.BytesIO(pth), map_location="cpu", weights_only=True)
+    policy.load_state_dict(tensors)
+    if kwargs.get("use_sde"):
+        policy.reset_noise()
+    policy.set_training_mode(False)
+    rate = _plain(data, "exploration_rate", p, 0.0) if name == "dqn" else 0.0
+    return _Policy(policy, act_space, float(rate) if isinstance(rate, int | float) else 0.0)
+
+
 class SB3Agent:
     """A trained stable-baselines3 model as a shiplab agent (the SB3 ``predict`` shape).
 
@@ -90,31 +241,49 @@ class SB3Agent:
             self.load(weights)
 
     def load(self, path: str | os.PathLike[str]) -> SB3Agent:
-        """Load the model from ``path`` (and its environment settings); returns ``self``."""
+        """Load the model from ``path`` (and its environment settings); returns ``self``.
+
+        The zip is read by shiplab, never by stable-baselines3's ``load``: its ``data`` JSON is
+        parsed with the pickled (``:serialized:``) entries left unread, the policy is rebuilt
+        from the algorithm's own class, the environment settings (``.shiplab.json``) and the
+        plain ``policy_kwargs``, and ``policy.pth`` is read with ``torch.load(weights_only=True)``.
+        Nothing a file holds is ever run.
+
+        Raises:
+            FileNotFoundError: when there is no such file.
+            WeightsError: a file that is not such a zip, with pickled settings shiplab needs,
+                or whose tensors fit none of the algorithms (the message names the file and the
+                field, never the file's content).
+        """
         p = Path(path)
         if not p.exists() and p.with_suffix(".zip").exists():
             p = p.with_suffix(".zip")
         if not p.exists():
             raise FileNotFoundError(f"no weights file {p}")
+        data, pth = _read_zip(p)
         side = sidecar_path(p)
         algo = self.algo
-        if side.exists():
-            meta = json.loads(side.read_text())
-            algo = algo or meta.get("algo")
-            self.config = EnvConfig.from_dict(meta["config"])
+        config = self.config
+        if side.is_file():
+            try:
+                meta = json.loads(side.read_text())
+                algo = algo or meta.get("algo")
+                config = EnvConfig.from_dict(meta["config"])
+            except (ValueError, KeyError, TypeError, AttributeError, RecursionError):
+                raise WeightsError(f"{side}: not a shiplab settings file") from None
         names = [algo] if algo else list(ALGOS)
-        err: Exception | None = None
+        err = ""
         for name in names:
             try:
-                self.model = algo_class(name).load(p, device="cpu")
-                self.algo = name
-                break
-            except Exception as exc:  # try the next algorithm
-                err = exc
-        if self.model is None:
-            raise ValueError(f"{p} is not a model of {names}: {err}")
-        self.weights = p
-        return self
+                model = _build(name, data, pth, config, p)
+            except WeightsError:
+                raise
+            except Exception as exc:  # the tensors fit another algorithm: try it
+                err = type(exc).__name__
+                continue
+            self.model, self.algo, self.config, self.weights = model, name, config, p
+            return self
+        raise WeightsError(f"{p}: field 'policy.pth' fits no policy of {names} ({err})")
 
     def predict(
         self,

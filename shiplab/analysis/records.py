@@ -18,7 +18,10 @@ One row per ship per step.  Columns (units in the names where they are not SI):
 ``speed_order_kn``          speed set-point [kn] (NaN: none)
 ``autopilot``, ``waypoint`` autopilot on; index of the route point being steered for
 ``dist_destination``        distance to the destination [m] (NaN: none)
-``dist_closest_ship``       distance to the closest other ship of the scenario [m]
+``dist_closest_ship``       centre-to-centre distance (pivot points) to the closest other ship of
+                            the scenario [m]
+``gap_closest_ship``        hull-to-hull gap to that ship [m] (:func:`hull_gaps`; 0 when the
+                            hulls touch or overlap; NaN when alone)
 ``bearing_closest_ship_deg`` true bearing to that ship [deg]
 ``closest_ship``            its id ("" when alone)
 ``encounter_closest``       COLREG encounter with that ship (:mod:`shiplab.rules.colreg`)
@@ -34,18 +37,22 @@ and the world's and sensors' columns (:mod:`shiplab.sensors.records`): ``dist_la
 
 from __future__ import annotations
 
+import os
+import stat
 from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
+import shapely
 
 from shiplab.core.angles import heading_deg
-from shiplab.core.layout import F
+from shiplab.core.hull import hull_corners
+from shiplab.core.layout import C, F
 from shiplab.core.state import ShipParams, ShipStatus
 from shiplab.core.units import KNOT
 
-__all__ = ["STATUS_NAMES", "load_records", "records_frame", "save_records"]
+__all__ = ["STATUS_NAMES", "hull_gaps", "load_records", "records_frame", "save_records"]
 
 STATUS_NAMES = tuple(s.name.lower() for s in ShipStatus)
 
@@ -76,6 +83,39 @@ def _closest(stack: np.ndarray, scenario: np.ndarray) -> tuple[np.ndarray, np.nd
             bearing[a : a + chunk, idx] = np.arctan2(by, bx)
             index[a : a + chunk, idx] = idx[j]
     return dist, bearing, index
+
+
+def hull_gaps(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """The gap [m] between hull outlines: the one definition of a ship-to-ship distance.
+
+    Args:
+        a: ``(..., m, 2)`` corners of hull outlines [m] (e.g. of
+            :func:`shiplab.core.hull.hull_corners`).
+        b: ``(..., m, 2)`` the other hulls' corners [m], broadcast against ``a``.
+
+    Returns:
+        ``(...)`` the shortest distance between the outlines [m]; 0 where they touch or overlap.
+
+    Examples:
+        >>> sq = np.array([[0.0, 0.0], [0.0, 1.0], [1.0, 1.0], [1.0, 0.0]])
+        >>> hull_gaps(sq, sq + [3.0, 0.0]).item(), hull_gaps(sq, sq + 0.5).item()
+        (2.0, 0.0)
+    """
+    return np.asarray(shapely.distance(shapely.polygons(a), shapely.polygons(b)), dtype=float)
+
+
+def _gap_closest(stack: np.ndarray, params: ShipParams, closest: np.ndarray) -> np.ndarray:
+    """``(t, n)`` hull-to-hull gap [m] of each ship to its closest ship (NaN when alone)."""
+    tb = params.table
+    corners = hull_corners(
+        stack[:, F.X], stack[:, F.Y], stack[:, F.PSI], tb[C.LENGTH], tb[C.WIDTH], tb[C.BOW]
+    )  # (t, n, 4, 2)
+    gap = np.full(closest.shape, np.nan)
+    has = closest >= 0
+    if has.any():
+        t_idx = np.nonzero(has)[0]
+        gap[has] = hull_gaps(corners[has], corners[t_idx, closest[has]])
+    return gap
 
 
 def records_frame(
@@ -121,6 +161,7 @@ def records_frame(
             dest[:, 0] - stack[:, F.X], dest[:, 1] - stack[:, F.Y]
         ).ravel(),
         "dist_closest_ship": dist.ravel(),
+        "gap_closest_ship": _gap_closest(stack, params, closest).ravel(),
         "bearing_closest_ship_deg": bearing_deg.ravel(),
         "closest_ship": closest_id.ravel(),
         "status": np.array(STATUS_NAMES, dtype=object)[stack[:, F.STATUS].astype(np.int64)].ravel(),
@@ -168,31 +209,263 @@ _STRING_COLUMNS: Sequence[str] = (
 _INT_COLUMNS: Sequence[str] = ("step", "waypoint", "ais_n_targets")
 _BOOL_COLUMNS: Sequence[str] = ("autopilot", "impact")
 
+_NUMBER_COLUMNS: frozenset[str] = frozenset(
+    "t x y heading_deg course_deg sog_kn speed_kn u v r yaw_rate_deg_min rudder_deg rpm "
+    "rudder_order_deg rpm_order heading_order_deg speed_order_kn dist_destination "
+    "dist_closest_ship gap_closest_ship bearing_closest_ship_deg cpa_closest_m tcpa_closest_s "
+    "dist_land "
+    "rel_bearing_closest_ship_deg ais_closest_m lidar_min_m lidar_min_bearing_deg".split()
+)
 
-def load_records(path: str | Path) -> pd.DataFrame:
-    """Records saved by :func:`save_records` (or ``Trajectory.save``), with their dtypes."""
-    path = Path(path)
-    if path.suffix == ".parquet":
-        df = pd.read_parquet(path)
-    elif path.suffix == ".csv":
-        df = pd.read_csv(
-            path,
-            dtype={c: str for c in _STRING_COLUMNS},
-            keep_default_na=False,
-            na_values=[""],
+#: Columns every records table must have.
+REQUIRED_COLUMNS: tuple[str, ...] = ("step", "t", "ship", "x", "y")
+#: Columns whose values must be finite (the others may be NaN: "none").
+FINITE_COLUMNS: tuple[str, ...] = ("t", "x", "y")
+
+
+class RecordsError(ValueError):
+    """A records file or table that does not hold records.
+
+    The message names the file, the column and the first offending row (counted from 1; in a
+    CSV file also its line).
+
+    Attributes:
+        source: the file (or ``<records>`` for a table).
+        column: the offending column, when one is.
+        row: the first offending row (0-based position in the table), when one is.
+    """
+
+    def __init__(
+        self, message: str, *, source: str, column: str | None = None, row: int | None = None
+    ) -> None:
+        self.source = source
+        self.column = column
+        self.row = row
+        super().__init__(message)
+
+
+def _where(source: str, column: str | None, row: int | None, csv: bool) -> str:
+    parts = [source]
+    if column is not None:
+        parts.append(f"column {column!r}")
+    if row is not None:
+        parts.append(f"row {row + 1}" + (f" (line {row + 2})" if csv else ""))
+    return ", ".join(parts)
+
+
+def _fail(
+    source: str, column: str | None, row: int | None, text: str, csv: bool = False
+) -> RecordsError:
+    where = _where(source, column, row, csv)
+    return RecordsError(f"{where}: {text}", source=source, column=column, row=row)
+
+
+def _got(value: object) -> str:
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def _first(mask: np.ndarray) -> int | None:
+    """Position of the first True of ``mask``, or None."""
+    hits = np.flatnonzero(mask)
+    return int(hits[0]) if hits.size else None
+
+
+def _bools(df: pd.DataFrame, c: str, source: str, csv: bool) -> pd.Series:
+    """Column ``c`` as booleans; only true/false (any case) and True/False are booleans."""
+    col = df[c]
+    if col.dtype == bool:
+        return col
+    text = col.astype(str).str.strip().str.lower()
+    ok = text.isin(("true", "false")).to_numpy()
+    bad = _first(~ok)
+    if bad is not None:
+        raise _fail(source, c, bad, f"expected true or false, got {_got(col.iloc[bad])}", csv)
+    return text.eq("true")
+
+
+def _ints(df: pd.DataFrame, c: str, source: str, csv: bool) -> pd.Series:
+    """Column ``c`` as whole numbers (int64)."""
+    col = df[c]
+    if col.dtype.kind in "iu":
+        return col.astype(np.int64)
+    values = pd.to_numeric(col, errors="coerce").to_numpy(dtype=np.float64)
+    with np.errstate(invalid="ignore"):
+        ok = np.isfinite(values) & (values == np.round(values)) & (np.abs(values) < 2.0**62)
+    if col.dtype == bool:
+        ok[:] = False
+    bad = _first(~ok)
+    if bad is not None:
+        raise _fail(source, c, bad, f"expected a whole number, got {_got(col.iloc[bad])}", csv)
+    return pd.Series(values.astype(np.int64), index=df.index, name=c)
+
+
+def _floats(df: pd.DataFrame, c: str, source: str, csv: bool) -> pd.Series:
+    """Column ``c`` as float64 (empty cells NaN)."""
+    col = df[c]
+    if col.dtype.kind in "fiu":
+        return col.astype(np.float64)
+    values = pd.to_numeric(col, errors="coerce")
+    nan_text = col.astype(str).str.strip().str.lower().isin(("nan", "none", ""))
+    bad = _first((values.isna() & col.notna() & ~nan_text).to_numpy() | (col.dtype == bool))
+    if bad is not None:
+        raise _fail(source, c, bad, f"expected a number, got {_got(col.iloc[bad])}", csv)
+    return values.astype(np.float64)
+
+
+def check_records(
+    df: pd.DataFrame,
+    source: str = "<records>",
+    required: Sequence[str] = REQUIRED_COLUMNS,
+    *,
+    csv: bool = False,
+) -> pd.DataFrame:
+    """Check a records table and return it with its columns' dtypes.
+
+    The schema: the ``required`` columns are present; ``step``, ``waypoint``, ``ais_n_targets``
+    are whole numbers, ``autopilot`` and ``impact`` strictly booleans, the text columns texts and
+    every other column numbers; ``t``, ``x``, ``y`` are finite; ``status`` is one of
+    :data:`STATUS_NAMES`; each ``(scenario, step, ship)`` (``(step, ship)`` without a scenario
+    column) appears once, and each ship's steps do not decrease from row to row.
+
+    Args:
+        df: the table (as read from a file, or built).
+        source: its name in messages (the file).
+        required: the columns it must have.
+        csv: whether it was read from CSV (messages then give the file's line too).
+
+    Returns:
+        The table with the checked dtypes (a new frame where a column was converted).
+
+    Raises:
+        RecordsError: the first problem, naming the file, the column and the first offending row.
+
+    Examples:
+        >>> import pandas as pd
+        >>> table = pd.DataFrame({"step": [0, 0], "t": [0.0, 0.0], "ship": ["a", "a"],
+        ...                       "x": [0.0, 1.0], "y": [0.0, 0.0]})
+        >>> try:
+        ...     check_records(table, "run.csv")
+        ... except RecordsError as err:
+        ...     print(err)
+        run.csv, column 'step', row 2: step 0 of ship 'a' appears twice (first at row 1)
+    """
+    missing = [c for c in required if c not in df.columns]
+    if missing:
+        raise _fail(
+            source, None, None, f"missing column(s) {', '.join(map(repr, missing))} of records"
         )
-        for c in df.columns:
-            if c in _STRING_COLUMNS:
-                df[c] = df[c].fillna("").astype(str)
-            elif c in _INT_COLUMNS:
-                df[c] = df[c].astype(np.int64)
-            elif c in _BOOL_COLUMNS:
-                df[c] = df[c].astype(str).str.lower().eq("true")
-            elif df[c].dtype != object:
-                df[c] = df[c].astype(np.float64)
-    else:
-        raise ValueError(f"{path}: records are read from .parquet or .csv, not {path.suffix!r}")
-    for c in _STRING_COLUMNS:
-        if c in df:
-            df[c] = df[c].astype(str)
-    return df
+    if df.columns.duplicated().any():
+        twice = str(df.columns[df.columns.duplicated()][0])
+        raise _fail(source, twice, None, "the column appears twice")
+    out = {}
+    for c in df.columns:
+        name = str(c)
+        if name in _STRING_COLUMNS:
+            col = df[c]
+            out[name] = col.where(col.notna(), "").astype(str)
+        elif name in _INT_COLUMNS:
+            out[name] = _ints(df, name, source, csv)
+        elif name in _BOOL_COLUMNS:
+            out[name] = _bools(df, name, source, csv)
+        elif name in _NUMBER_COLUMNS or df[c].dtype != object:
+            out[name] = _floats(df, name, source, csv)
+        else:
+            out[name] = df[c]  # a column of the caller's own
+    checked = pd.DataFrame(out, index=df.index)
+    for c in FINITE_COLUMNS:
+        if c in checked:
+            bad = _first(~np.isfinite(checked[c].to_numpy()))
+            if bad is not None:
+                got = _got(df[c].iloc[bad])
+                raise _fail(source, c, bad, f"expected a finite number, got {got}", csv)
+    if "status" in checked:
+        bad = _first(~checked["status"].isin(STATUS_NAMES).to_numpy())
+        if bad is not None:
+            got = _got(checked["status"].iloc[bad])
+            valid = ", ".join(STATUS_NAMES)
+            raise _fail(source, "status", bad, f"expected one of {valid}, got {got}", csv)
+    keys = ["scenario", "ship"] if "scenario" in checked else ["ship"]
+    dup = checked.duplicated([*keys, "step"], keep=False).to_numpy()
+    if dup.any():
+        rows = np.flatnonzero(dup)
+        second = int(rows[checked.iloc[rows].duplicated([*keys, "step"]).to_numpy()][0])
+        ship = checked["ship"].iloc[second]
+        step = int(checked["step"].iloc[second])
+        head = f"step {step} of ship {ship!r}"
+        if "scenario" in checked:
+            head += f" (scenario {checked['scenario'].iloc[second]!r})"
+        first = int(rows[0])
+        for r in rows:
+            if r >= second:
+                break
+            same = all(checked[k].iloc[r] == checked[k].iloc[second] for k in [*keys, "step"])
+            if same:
+                first = int(r)
+                break
+        text = f"{head} appears twice (first at row {first + 1})"
+        raise _fail(source, "step", second, text, csv)
+    if len(checked):
+        back = (checked.groupby(keys, sort=False)["step"].diff() < 0).to_numpy()
+        bad = _first(back)
+        if bad is not None:
+            ship = checked["ship"].iloc[bad]
+            text = f"the steps of ship {ship!r} go back to {int(checked['step'].iloc[bad])}"
+            raise _fail(source, "step", bad, text + "; they may not decrease", csv)
+    return checked
+
+
+def load_records(path: str | Path, required: Sequence[str] = REQUIRED_COLUMNS) -> pd.DataFrame:
+    """Records saved by :func:`save_records` (or ``Trajectory.save``), checked, with their dtypes.
+
+    Args:
+        path: a ``.parquet`` or ``.csv`` file (a regular file: never a FIFO or a device).
+        required: the columns the records must have (default :data:`REQUIRED_COLUMNS`).
+
+    Returns:
+        The records table.
+
+    Raises:
+        RecordsError: a missing, unreadable or malformed file (see :func:`check_records`); the
+            message names the file, and the column and first offending row where it can.
+    """
+    path = Path(path)
+    source = str(path)
+    if path.suffix not in (".parquet", ".csv"):
+        raise RecordsError(
+            f"{path}: records are read from .parquet or .csv, not {path.suffix!r}", source=source
+        )
+    try:
+        info = os.stat(path)
+    except FileNotFoundError:
+        raise RecordsError(f"{path}: no such records file", source=source) from None
+    except OSError as exc:
+        raise RecordsError(f"{path}: cannot read: {exc.strerror or exc}", source=source) from None
+    if not stat.S_ISREG(info.st_mode):
+        raise RecordsError(
+            f"{path}: not a regular file (a folder, FIFO or device); expected records",
+            source=source,
+        )
+    csv = path.suffix == ".csv"
+    try:
+        if csv:
+            df = pd.read_csv(
+                path,
+                dtype={c: str for c in _STRING_COLUMNS},
+                keep_default_na=False,
+                na_values=[""],
+                low_memory=False,
+            )
+        else:
+            df = pd.read_parquet(path)
+    except (ValueError, OSError, UnicodeDecodeError, pd.errors.ParserError) as exc:
+        text = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        raise RecordsError(f"{path}: cannot read records: {text[:200]}", source=source) from None
+    except Exception as exc:  # pyarrow's own errors (ArrowException is not always a ValueError)
+        if type(exc).__module__.startswith("pyarrow"):
+            text = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+            raise RecordsError(
+                f"{path}: cannot read records: {text[:200]}", source=source
+            ) from None
+        raise
+    return check_records(df, source, required, csv=csv)

@@ -76,14 +76,23 @@ class Trajectory:
         k = int(np.searchsorted(self.times, t + 1e-9, side="right")) - 1
         return self.states[max(k, 0)]
 
-    def to_dataframe(self) -> pd.DataFrame:
-        """One row per ship per step (columns in :mod:`shiplab.analysis.records`)."""
+    @cached_property
+    def _records(self) -> pd.DataFrame:
+        """The records, built once (sensors make that slow); never handed out, only copies."""
         steps = np.array([s.step_index for s in self.states])
         return records_frame(self.stack, self.times, steps, self.params)
 
+    def to_dataframe(self) -> pd.DataFrame:
+        """One row per ship per step (columns in :mod:`shiplab.analysis.records`).
+
+        The frame is built once per trajectory; each call returns a copy of it, so a caller
+        may change its frame freely.
+        """
+        return self._records.copy()
+
     def save(self, path: str | Path) -> Path:
         """Write the records to ``.parquet`` or ``.csv``."""
-        return save_records(self.to_dataframe(), path)
+        return save_records(self._records, path)
 
     @cached_property
     def events(self) -> pd.DataFrame:
@@ -137,16 +146,22 @@ class Trajectory:
         """Per ship: final status, time to complete, distance sailed and minimum distances.
 
         The columns are the final status, time to complete [s] (NaN if it did not arrive),
-        distance sailed [m], minimum distance to another ship [m] and when, and minimum distance
-        to destination [m].
+        distance sailed [m]; ``min_dist_ship_m`` the smallest centre-to-centre distance to
+        another ship [m] (pivot points) and ``min_dist_ship_t`` when; ``min_gap_ship_m`` the
+        smallest hull-to-hull gap to another ship [m] (0: the hulls touched) and
+        ``min_gap_ship_t`` when; ``min_gap_land_m`` the smallest hull-to-land gap [m] (NaN: no
+        land within range); the minimum distance to destination [m]; whether it collided.
         """
-        df = self.to_dataframe()
+        df = self._records  # read only: no copy
         rows = []
         for (scen, ship), g in df.groupby(["scenario", "ship"], sort=False):
             arrived = g.loc[g["status"] == "arrived", "t"]
             step_len = np.hypot(np.diff(g["x"].to_numpy()), np.diff(g["y"].to_numpy()))
             dmin = g["dist_closest_ship"]
             k: Any = dmin.idxmin() if dmin.notna().any() else None
+            gmin = g["gap_closest_ship"]
+            kg: Any = gmin.idxmin() if gmin.notna().any() else None
+            land = g["dist_land"]
             rows.append(
                 {
                     "scenario": scen,
@@ -157,6 +172,9 @@ class Trajectory:
                     "min_dist_ship_m": float(dmin.min()) if k is not None else np.nan,
                     "min_dist_ship_t": float(g.loc[k, "t"]) if k is not None else np.nan,
                     "closest_ship": str(g.loc[k, "closest_ship"]) if k is not None else "",
+                    "min_gap_ship_m": float(gmin.min()) if kg is not None else np.nan,
+                    "min_gap_ship_t": float(g.loc[kg, "t"]) if kg is not None else np.nan,
+                    "min_gap_land_m": float(land.min()) if land.notna().any() else np.nan,
                     "min_dist_destination_m": float(g["dist_destination"].min()),
                     "collided": bool((g["status"] == "collided").any()),
                 }

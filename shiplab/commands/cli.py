@@ -2,20 +2,74 @@
 
 The other sub-commands come from :mod:`shiplab.commands`: each module there adds its own.
 
-Exit codes: 0 done, 2 bad input (unreadable or invalid scenario, bad arguments).
+Exit codes: 0 done, 2 bad input (unreadable or invalid scenario, bad arguments, an output folder
+that cannot be written, a run too long to hold in memory, values the simulation cannot compute).
+A failure never shows a traceback: it prints one ``shiplab: error:`` line naming the file or the
+option (set ``SHIPLAB_TRACEBACK=1`` to see the traceback of an unexpected error).
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import sys
+import tempfile
 import warnings
 from collections.abc import Sequence
 from importlib import resources
 from pathlib import Path
 from typing import Any
 
-__all__ = ["main", "run_scenario_file"]
+__all__ = ["check_out_folder", "check_run_fits", "main", "run_scenario_file"]
+
+#: Memory a run takes per ship and step [bytes]: the state, the records frame and the copy that
+#: the records file is written from (measured about 140; rounded up).
+BYTES_PER_SHIP_STEP = 400
+
+#: Share of the machine's memory that one run may take.
+MEMORY_SHARE = 0.5
+
+
+def check_out_folder(out: Path, option: str = "--out") -> Path:
+    """Make the output folder ``out`` (with its parents) and check it can be written.
+
+    Raises:
+        ValueError: naming ``option`` and the path, when ``out`` is a file, cannot be created or
+            is not writable.
+    """
+    if out.exists() and not out.is_dir():
+        raise ValueError(f"{option} {out}: exists and is not a folder")
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=out):
+            pass
+    except OSError as exc:
+        raise ValueError(f"{option} {out}: cannot write there ({exc.strerror or exc})") from None
+    return out
+
+
+def _memory_bytes() -> int:
+    """The machine's physical memory [bytes] (a large default where it cannot be read)."""
+    try:
+        return int(os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES"))
+    except (ValueError, OSError, AttributeError):
+        return 16 * 2**30
+
+
+def check_run_fits(steps: int, n_ships: int, option: str = "--steps") -> None:
+    """Refuse a run whose records would not fit in memory (``MEMORY_SHARE`` of it).
+
+    Raises:
+        ValueError: naming ``option``, with the memory needed and the memory there is.
+    """
+    need = (steps + 1) * max(n_ships, 1) * BYTES_PER_SHIP_STEP
+    have = MEMORY_SHARE * _memory_bytes()
+    if need > have:
+        raise ValueError(
+            f"{option} {steps}: the records of {n_ships} ships over {steps} steps need about "
+            f"{need / 2**30:.1f} GiB, more than {MEMORY_SHARE:.0%} of this machine's memory "
+            f"({have / 2**30:.1f} GiB); run fewer steps"
+        )
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -84,9 +138,12 @@ def run_scenario_file(
     scenario = load_scenario(path, name)
     if steps is not None and steps <= 0:
         raise ValueError(f"--steps must be positive, got {steps}")
+    limit = steps if steps is not None else scenario.simulation.max_steps
+    check_run_fits(
+        limit, len(scenario.ships), "--steps" if steps is not None else f"{path}: max_steps"
+    )
+    folder = check_out_folder(out / scenario.name)
     traj = simulate(scenario, steps=steps, progress=progress)
-    folder = out / scenario.name
-    folder.mkdir(parents=True, exist_ok=True)
     written = {"records": traj.save(folder / f"records.{fmt}")}
     summary = traj.summary()
     summary.to_csv(folder / "summary.csv", index=False)
@@ -105,8 +162,28 @@ def run_scenario_file(
     return written
 
 
+def _inputs(args: argparse.Namespace) -> str:
+    """The input files (or the command) that a failure of ``args`` is reported against."""
+    found: list[str] = []
+    for key in ("scenario_file", "source", "scenario_files"):
+        value = getattr(args, key, None)
+        for v in value if isinstance(value, list) else [value]:
+            if v is not None:
+                found.append(str(v))
+    return ", ".join(found) or f"shiplab {args.command}"
+
+
+def _fail(message: str) -> int:
+    print(f"shiplab: error: {message}", file=sys.stderr)
+    return 2
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point of the ``shiplab`` command."""
+    """Entry point of the ``shiplab`` command.
+
+    Returns:
+        0 when done, 2 on any failure (one ``shiplab: error:`` line on stderr, no traceback).
+    """
     args = _parser().parse_args(argv)
     from shiplab.scenario.errors import ScenarioError, ScenarioWarning
 
@@ -116,24 +193,43 @@ def main(argv: Sequence[str] | None = None) -> int:
     warnings.showwarning = show_warning
     warnings.simplefilter("always", ScenarioWarning)
     try:
-        if getattr(args, "func", None) is not None:
-            return int(args.func(args))
-        if args.command == "demo":
-            with resources.as_file(resources.files("shiplab") / "data" / "demo.yaml") as demo:
-                run_scenario_file(demo, None, args.steps, args.out, progress=not args.quiet)
-        else:
-            run_scenario_file(
-                args.scenario_file,
-                args.scenario,
-                args.steps,
-                args.out,
-                fmt=args.format,
-                plot=not args.no_plot,
-                progress=not args.quiet,
-            )
+        return _dispatch(args)
     except (ScenarioError, ValueError, FileNotFoundError) as exc:
-        print(f"shiplab: error: {exc}", file=sys.stderr)
-        return 2
+        return _fail(str(exc))
+    except OSError as exc:
+        where = exc.filename if exc.filename is not None else _inputs(args)
+        return _fail(f"{where}: {exc.strerror or exc}")
+    except (ArithmeticError, RecursionError, MemoryError) as exc:
+        what = {
+            RecursionError: "nested too deeply",
+            MemoryError: "needs more memory than there is",
+        }.get(type(exc), "values the simulation cannot compute")
+        return _fail(f"{_inputs(args)}: {what} ({type(exc).__name__}: {exc})"[:500])
+    except Exception as exc:
+        if os.environ.get("SHIPLAB_TRACEBACK"):
+            raise
+        return _fail(f"{_inputs(args)}: {type(exc).__name__}: {exc}"[:500])
+
+
+def _dispatch(args: argparse.Namespace) -> int:
+    """Run the sub-command of ``args``; returns its exit code."""
+    if getattr(args, "func", None) is not None:
+        return int(args.func(args))
+    if args.command == "demo":
+        if args.steps is not None and args.steps <= 0:
+            raise ValueError(f"--steps must be positive, got {args.steps}")
+        with resources.as_file(resources.files("shiplab") / "data" / "demo.yaml") as demo:
+            run_scenario_file(demo, None, args.steps, args.out, progress=not args.quiet)
+    else:
+        run_scenario_file(
+            args.scenario_file,
+            args.scenario,
+            args.steps,
+            args.out,
+            fmt=args.format,
+            plot=not args.no_plot,
+            progress=not args.quiet,
+        )
     return 0
 
 

@@ -57,6 +57,7 @@ def run(args: argparse.Namespace) -> int:
 
     from shiplab import presets
     from shiplab.analysis import manoeuvres as m
+    from shiplab.commands.cli import check_out_folder
 
     if args.ship not in presets.names():
         raise ValueError(f"unknown preset {args.ship!r}; available: {presets.names()}")
@@ -84,8 +85,7 @@ def run(args: argparse.Namespace) -> int:
         ax = result.plot()
     else:
         ax = _imo_plot(table)
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
+    out = check_out_folder(Path(args.out))
     stem = f"{args.trial}_{args.ship}"
     png, csv = out / f"{stem}.png", out / f"{stem}.csv"
     ax.figure.savefig(png, dpi=100)

@@ -40,6 +40,7 @@ def run(args: argparse.Namespace) -> int:
     """Run ``shiplab train``; returns the exit code."""
     import pandas as pd
 
+    from shiplab.commands.cli import check_out_folder
     from shiplab.training import TRAIN_CONFIG, train
 
     if args.steps <= 0:
@@ -48,6 +49,7 @@ def run(args: argparse.Namespace) -> int:
     for p in args.scenario_files:
         if not p.exists():
             raise FileNotFoundError(f"no scenario file {p}")
+    check_out_folder(args.out)
     result = train(
         scenarios,
         algo=args.algo,

@@ -41,6 +41,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 
 def run(args: argparse.Namespace) -> int:
     """Serve (or export) until ``--seconds`` pass or Ctrl-C; returns the exit code."""
+    from shiplab.commands.cli import check_out_folder
     from shiplab.viewer import SPEEDS, export_html, serve
 
     if args.speed not in SPEEDS:
@@ -48,6 +49,9 @@ def run(args: argparse.Namespace) -> int:
     if not args.source.exists():
         raise FileNotFoundError(f"{args.source}: no such file")
     if args.export is not None:
+        if args.export.is_dir():
+            raise ValueError(f"--export {args.export}: is a folder, not an HTML file")
+        check_out_folder(args.export.parent, f"--export {args.export}: folder")
         out = export_html(args.source, args.export, scenario=args.scenario)
         print(f"export: {out}")
         return 0

@@ -15,6 +15,8 @@ Examples:
     (-1.5707963267948966, True)
     >>> float(wrap_deg(-90.0)), float(heading_deg(math.pi))
     (270.0, 180.0)
+    >>> float(wrap_2pi(-1e-17)), float(wrap_pi(-math.pi - 1e-17)) == -math.pi  # stay half-open
+    (0.0, True)
 """
 
 from __future__ import annotations
@@ -40,14 +42,18 @@ def wrap_pi_float(a: float) -> float:
     """Angle [rad] wrapped to [-pi, pi) (one Python float)."""
     if math.isnan(a):  # NaN passes through quietly (an ordered NaN comparison flags 'invalid')
         return a
-    return (a + math.pi) % TWO_PI - math.pi
+    r = (a + math.pi) % TWO_PI
+    if r >= TWO_PI:  # a tiny negative ``a + pi`` rounds up to 2 pi: the range stays half-open
+        r = 0.0
+    return r - math.pi
 
 
 def wrap_2pi_float(a: float) -> float:
     """Angle [rad] wrapped to [0, 2 pi) (one Python float)."""
     if math.isnan(a):
         return a
-    return a % TWO_PI
+    r = a % TWO_PI
+    return 0.0 if r >= TWO_PI else r  # a tiny negative ``a`` rounds up to 2 pi
 
 
 wrap_pi = vectorize(["float64(float64)"], cache=True)(wrap_pi_float)
@@ -61,7 +67,8 @@ def wrap_deg(deg: float) -> float:  # pragma: no cover - compiled
     """Angle [deg] wrapped to [0, 360)."""
     if math.isnan(deg):
         return deg
-    return deg % 360.0
+    r = deg % 360.0
+    return 0.0 if r >= 360.0 else r
 
 
 @vectorize(["float64(float64)"], cache=True)
@@ -69,4 +76,5 @@ def heading_deg(psi: float) -> float:  # pragma: no cover - compiled
     """Heading [rad] as compass degrees in [0, 360)."""
     if math.isnan(psi):
         return psi
-    return math.degrees(psi) % 360.0
+    r = math.degrees(psi) % 360.0
+    return 0.0 if r >= 360.0 else r

@@ -66,7 +66,8 @@ def trajectory_svg(traj: Trajectory, size_px: int = 360, max_points: int = 400) 
         )
         parts.append(
             f'<polygon points="{px(corners[:, 0], corners[:, 1])}" fill="{SHIP_COLOUR}" '
-            f'stroke="#333" stroke-width="1"><title>{escape(traj.params.ids[i])}</title></polygon>'
+            f'stroke="#333" stroke-width="1">'
+            f"<title>{escape(str(traj.params.ids[i]))}</title></polygon>"
         )
         if np.isfinite(dest[i, 0]):
             parts.append(
@@ -101,7 +102,7 @@ def state_svg(state: SimState, size_px: int = 360) -> str:
         pts = " ".join(f"{a:.1f},{b:.1f}" for a, b in zip(px, py, strict=True))
         shapes.append(
             f'<polygon points="{pts}" fill="{SHIP_COLOUR}" stroke="#333" stroke-width="1">'
-            f"<title>{escape(state.params.ids[i])}</title></polygon>"
+            f"<title>{escape(str(state.params.ids[i]))}</title></polygon>"
         )
     head = (
         f'<svg xmlns="http://www.w3.org/2000/svg" width="{size_px}" height="{size_px}" '

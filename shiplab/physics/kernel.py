@@ -19,7 +19,7 @@ from shiplab.physics.bridge import begin_step
 from shiplab.physics.contact import end_step
 from shiplab.physics.models import mmg, nomoto, thesis
 
-__all__ = ["advance_compiled", "advance_compiled_parallel", "step_kernel"]
+__all__ = ["advance_compiled", "advance_compiled_parallel", "first_non_finite", "step_kernel"]
 
 
 @njit(cache=True)
@@ -59,10 +59,30 @@ def advance_compiled_parallel(d: np.ndarray, tb: np.ndarray, dt: float) -> None:
 @njit(cache=True)
 def step_kernel(
     data: np.ndarray, controls: np.ndarray, tb: np.ndarray, route: np.ndarray, dt: float
-) -> np.ndarray:
-    """The new state array one step of ``dt`` seconds after ``data`` (inputs are not written)."""
+) -> tuple[np.ndarray, int]:
+    """The new state array one step of ``dt`` seconds after ``data`` (inputs are not written).
+
+    Returns:
+        The new array and :func:`first_non_finite` of it (checked here, in the same call, so
+        that the check costs no second dispatch).
+    """
     d = data.copy()
     begin_step(d, controls, tb, route)
     advance_compiled(d, tb, dt)
     end_step(d, tb, route, data)
-    return d
+    return d, first_non_finite(d)
+
+
+N_CHECKED = int(F.R) + 1
+"""Rows ``F.X..F.R`` (position, heading, velocities) are checked for non-finite values."""
+
+
+@njit(cache=True, nogil=True)
+def first_non_finite(d: np.ndarray) -> int:  # pragma: no cover - compiled
+    """Index of the first ship whose rows ``F.X..F.R`` hold a NaN or infinity, else -1."""
+    for j in range(d.shape[1]):
+        for i in range(N_CHECKED):
+            v = d[i, j]
+            if v - v != 0.0:  # NaN or +-inf (x - x is 0 for every finite x)
+                return j
+    return -1

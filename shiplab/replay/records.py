@@ -12,25 +12,59 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from shiplab.analysis.records import STATUS_NAMES
+from shiplab.analysis.records import STATUS_NAMES, check_records
 from shiplab.core.layout import F
 from shiplab.core.units import KNOT
 from shiplab.replay.static import ship_keys
 
-__all__ = ["frames_from_records"]
+__all__ = ["REPLAY_COLUMNS", "frames_from_records"]
+
+#: The columns a replay reads from records.
+REPLAY_COLUMNS: tuple[str, ...] = (
+    "step",
+    "t",
+    "scenario",
+    "ship",
+    "x",
+    "y",
+    "heading_deg",
+    "u",
+    "v",
+    "r",
+    "rudder_deg",
+    "rpm",
+    "rudder_order_deg",
+    "rpm_order",
+    "heading_order_deg",
+    "speed_order_kn",
+    "status",
+    "autopilot",
+    "waypoint",
+)
 
 
 def frames_from_records(
-    df: pd.DataFrame,
+    df: pd.DataFrame, source: str = "<records>"
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[tuple[str, str]]]:
     """Rebuild the packed frames of a records table.
+
+    The table is checked first (:func:`~shiplab.analysis.records.check_records`, with the
+    :data:`REPLAY_COLUMNS`).
+
+    Args:
+        df: the records table.
+        source: its name in messages (the file it came from).
 
     Returns:
         ``(stack, times, steps, ships)``: ``stack`` ``(n_steps, F.COUNT, n_ships)`` float64 (NaN
         where the table has no value: the heading integral, missing rows), ``times``
         ``(n_steps,)`` [s], ``steps`` ``(n_steps,)`` step indices and ``ships`` the
         ``(scenario, ship)`` of each column, in the order of their first rows.
+
+    Raises:
+        RecordsError: the table is not valid records (names the column and the first bad row).
     """
+    df = check_records(df, source, REPLAY_COLUMNS)
     keys = ship_keys(df)
     col = {k: j for j, k in enumerate(keys)}
     steps, row = np.unique(df["step"].to_numpy(), return_inverse=True)

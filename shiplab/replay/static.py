@@ -20,7 +20,9 @@ import numpy as np
 import pandas as pd
 import shapely
 
-from shiplab.core.layout import C
+from shiplab.analysis.records import hull_gaps
+from shiplab.core.hull import hull_corners
+from shiplab.core.layout import C, F
 from shiplab.core.state import ShipParams
 from shiplab.scenario.schema import Scenario
 
@@ -135,6 +137,35 @@ class StaticInfo:
         if not self.land:
             return None
         return shapely.make_valid(shapely.union_all(list(self.land)))
+
+    def corners(self, frame: np.ndarray) -> np.ndarray:
+        """``(n_ships, 4, 2)`` hull corners [m] of every ship in ``frame`` (``(F.COUNT, n)``)."""
+        return hull_corners(frame[F.X], frame[F.Y], frame[F.PSI], self.length, self.width, self.bow)
+
+    def gaps(self, frame: np.ndarray, i: int) -> tuple[int, float, float]:
+        """Ship ``i``'s closest ship and gaps in ``frame``: what the panel and the viewer show.
+
+        The same definitions as the records (:func:`shiplab.analysis.records.hull_gaps`): the
+        closest ship is the one of the same scenario closest by centre, its gap hull to hull;
+        the land gap is from the hull outline to the nearest land.
+
+        Returns:
+            ``(closest ship index or -1 when alone, hull-to-hull gap to it [m] (NaN when
+            alone), hull-to-land gap [m] (NaN without land))``.
+        """
+        c = self.corners(frame)
+        n = np.arange(self.n_ships)
+        same = np.nonzero((self.scenario == self.scenario[i]) & (n != i))[0]
+        j, gap_ship = -1, math.nan
+        if same.size:
+            d = np.hypot(frame[F.X, same] - frame[F.X, i], frame[F.Y, same] - frame[F.Y, i])
+            j = int(same[int(np.argmin(d))])
+            gap_ship = float(hull_gaps(c[i], c[j]))
+        land = self.land_geometry
+        gap_land = (
+            math.nan if land is None else float(shapely.distance(shapely.Polygon(c[i]), land))
+        )
+        return j, gap_ship, gap_land
 
     @classmethod
     def from_params(cls, params: ShipParams, scenarios: Sequence[Scenario] = ()) -> StaticInfo:

@@ -49,7 +49,36 @@ from shiplab.scenario.compile import make_state
 from shiplab.scenario.schema import Scenario
 from shiplab.sim.engine import step
 
-__all__ = ["Agent", "Source", "Timeline", "is_ship_agent", "load_source"]
+__all__ = [
+    "ENGINE_ORDERS",
+    "RUDDER_ORDERS",
+    "Agent",
+    "Source",
+    "Timeline",
+    "is_ship_agent",
+    "load_source",
+]
+
+ENGINE_ORDERS: tuple[tuple[str, float], ...] = (
+    ("Full astern", -1.0),
+    ("Half astern", -0.5),
+    ("Stop", 0.0),
+    ("Half ahead", 0.5),
+    ("Full ahead", 1.0),
+)
+"""The engine telegraph orders as named on a bridge (the player's and the viewer's buttons):
+``(label, engine order in [-1, 1])``, the order a fraction of the full ahead (positive) or full
+astern (negative) revolutions."""
+
+RUDDER_ORDERS: tuple[tuple[str, float], ...] = (
+    ("Port 35", -35.0),
+    ("Port 10", -10.0),
+    ("Midships", 0.0),
+    ("Stbd 10", 10.0),
+    ("Stbd 35", 35.0),
+)
+"""The rudder orders (the player's buttons): ``(label, rudder order [deg])``, positive to
+starboard."""
 
 Agent = Any
 """Either a *policy*: a plain function ``f(state) -> Controls | packed array | None`` over all the
@@ -166,6 +195,7 @@ class Timeline:
         self._set_agent(agent, None)
         self._manual: np.ndarray | None = None
         self._orders: RunOrders | None = None
+        self._set_aside: dict[str, Any] | None = None
         if live:
             self._start_orders(self._n - 1)
 
@@ -424,8 +454,9 @@ class Timeline:
     def branch(self, k: int, agent: Agent = None, ship: int | None = None) -> None:
         """Continue live from frame ``k``.
 
-        Frames after ``k`` and orders not yet stepped are dropped, and later steps start from the
-        recorded state of frame ``k``.
+        Frames after ``k`` and orders not yet stepped are dropped from the timeline, and later
+        steps start from the recorded state of frame ``k``.  The dropped frames are kept aside
+        (:attr:`n_set_aside`) until the next branch: :meth:`restore` puts them back.
 
         Args:
             k: the frame to continue from.
@@ -438,6 +469,9 @@ class Timeline:
         with self._lock:
             state = self.state(k)
             assert self._states is not None
+            if k < self._n - 1:
+                self._set_aside = self._snapshot()
+                self._set_aside["branched_at"] = k
             del self._states[k + 1 :]
             del self._actions[k:]
             self._actions.append(None)
@@ -447,3 +481,66 @@ class Timeline:
             self.live = True
             self.max_steps = max(self.max_steps, state.step_index + 1)
             self._start_orders(k)
+
+    @property
+    def n_set_aside(self) -> int:
+        """Frames the last :meth:`branch` dropped, kept for :meth:`restore` (0: none)."""
+        with self._lock:
+            snap = self._set_aside
+            return 0 if snap is None else len(snap["times"]) - snap["branched_at"] - 1
+
+    @property
+    def branched_at(self) -> int | None:
+        """The frame the last :meth:`branch` continued from, while its dropped frames are kept."""
+        with self._lock:
+            return None if self._set_aside is None else int(self._set_aside["branched_at"])
+
+    def restore(self) -> None:
+        """Undo the last :meth:`branch`: put its dropped frames back.
+
+        The frames made since that branch are kept in turn, so a second ``restore`` goes back
+        to them: one can switch between the two histories.
+
+        Raises:
+            ValueError: if no branch dropped any frames.
+        """
+        with self._lock:
+            snap = self._set_aside
+            if snap is None:
+                raise ValueError("nothing to restore: no branch dropped recorded frames")
+            mine = self._snapshot()
+            mine["branched_at"] = snap["branched_at"]
+            self._buf = snap["frames"]
+            self._times = snap["times"]
+            self._n = len(snap["times"])
+            self._states = snap["states"]
+            self._actions = snap["actions"]
+            self.live = snap["live"]
+            self.max_steps = snap["max_steps"]
+            self.agent = snap["agent"]
+            self.overrides = snap["overrides"]
+            self._manual = None
+            self._set_aside = mine
+            self._orders = None
+            if self.live:
+                self._start_orders(self._n - 1)
+
+    def _snapshot(self) -> dict[str, Any]:
+        """A copy of the recorded history (states shared by reference) for :meth:`restore`."""
+        return {
+            "frames": self._buf[: self._n].copy(),
+            "times": self._times[: self._n].copy(),
+            "states": None if self._states is None else list(self._states),
+            "actions": list(self._actions),
+            "live": self.live,
+            "max_steps": self.max_steps,
+            "agent": self.agent,
+            "overrides": dict(self.overrides),
+            "branched_at": -1,
+        }
+
+    @property
+    def pending(self) -> np.ndarray | None:
+        """``(K.COUNT, n_ships)`` manual orders given for the next live step, not yet stepped."""
+        with self._lock:
+            return None if self._manual is None else self._manual.copy()

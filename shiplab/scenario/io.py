@@ -17,9 +17,10 @@ shares::
 
 A scenario is ``name: {ships: [...]}`` or, shorter, ``name: [...]`` (the list of ships).
 
-Files are read with ``yaml.safe_load`` only, and nothing a file names is ever imported: ``agent``
-must be a registered agent (:mod:`shiplab.agents`) or be in the caller's ``allowed_agents``;
-``preset`` and ``model`` must be registered names too.
+Files are read once, by PyYAML's safe C loader, within bounds on their size, nesting, aliases,
+texts, ships, image pixels and land files (:mod:`shiplab.scenario.limits`), and nothing a file
+names is ever imported: ``agent`` must be a registered agent (:mod:`shiplab.agents`) or be in
+the caller's ``allowed_agents``; ``preset`` and ``model`` must be registered names too.
 
 The checks are the pydantic validators of :class:`~shiplab.scenario.schema.ScenarioFile` and the
 models below it; :func:`~shiplab.scenario.errors.format_errors` turns their errors into text.
@@ -47,6 +48,7 @@ import yaml
 from pydantic import ValidationError
 
 from shiplab.scenario.errors import Locator, ScenarioError, ScenarioWarning, format_errors
+from shiplab.scenario.limits import Limits, compose_bounded, get_limits, read_regular_file
 from shiplab.scenario.schema import ROOT_KEYS, Scenario, ScenarioFile, clean_id
 
 __all__ = [
@@ -67,14 +69,14 @@ Path_ = tuple[Any, ...]
 # --------------------------------------------------------------------------------------------
 
 
-def _node_lines(text: str) -> tuple[dict[Path_, int], list[tuple[Path_, int, int]]]:
-    """Line (1-based) of every key and list item of ``text``, by path; and the duplicate keys.
+def _node_lines(
+    root: yaml.Node | None,
+) -> tuple[dict[Path_, int], list[tuple[Path_, int, int]]]:
+    """Line (1-based) of every key and list item below ``root``, by path; and the duplicate keys.
 
-    Paths run from the root; the duplicate keys come as ``(path, line, first_line)``.
-
-    Composition only builds the node graph; no Python object is constructed from it.
+    Paths run from the root; the duplicate keys come as ``(path, line, first_line)``.  ``root``
+    is the node graph of :func:`~shiplab.scenario.limits.compose_bounded` (the file's one parse).
     """
-    root = yaml.compose(text, Loader=yaml.SafeLoader)
     lines: dict[Path_, int] = {}
     duplicates: list[tuple[Path_, int, int]] = []
     seen: set[int] = set()
@@ -186,6 +188,7 @@ def _parse(
     lines: Mapping[Path_, int] | None = None,
     duplicates: Iterable[tuple[Path_, int, int]] = (),
     base_dir: Path | None = None,
+    limits: Limits | None = None,
 ) -> tuple[dict[str, Scenario], list[tuple[str | None, str]]]:
     """The scenarios of a file's data and its warnings ``(scenario or None, text)``.
 
@@ -198,7 +201,12 @@ def _parse(
     spec = None
     try:
         spec = ScenarioFile.model_validate(
-            data, context={"allowed_agents": frozenset(allowed), "base_dir": base_dir}
+            data,
+            context={
+                "allowed_agents": frozenset(allowed),
+                "base_dir": base_dir,
+                "limits": get_limits(limits),
+            },
         )
     except ValidationError as exc:
         found += format_errors(exc, ScenarioFile, where)
@@ -210,27 +218,29 @@ def _parse(
     return spec.to_scenarios(), _warnings(spec, data, where)
 
 
-def _read(path: PathLike) -> tuple[Any, str, dict[Path_, int], list[tuple[Path_, int, int]]]:
-    """``(data, source, lines, duplicate keys)`` of a scenario file."""
+def _read(
+    path: PathLike, limits: Limits
+) -> tuple[Any, str, dict[Path_, int], list[tuple[Path_, int, int]]]:
+    """``(data, source, lines, duplicate keys)`` of a scenario file, read within ``limits``."""
     source = os.fspath(path)
-    p = Path(source)
     try:
-        text = p.read_text(encoding="utf-8")
+        raw = read_regular_file(source, "scenario file", limits.file_bytes)
+        text = raw.decode("utf-8")
     except FileNotFoundError:
         raise ScenarioError(f"{source}: no such scenario file", source=source) from None
-    except IsADirectoryError:
-        raise ScenarioError(f"{source}: is a folder, not a scenario file", source=source) from None
     except UnicodeDecodeError as exc:
         raise ScenarioError(
             f"{source}: cannot read the file: not UTF-8 text ({exc.reason})", source=source
         ) from None
+    except ValueError as exc:
+        raise ScenarioError(str(exc), source=source) from None
     except OSError as exc:
         raise ScenarioError(
             f"{source}: cannot read the file: {exc.strerror or exc}", source=source
         ) from None
     try:
-        data = yaml.safe_load(text)
-        lines, duplicates = _node_lines(text)
+        data, root = compose_bounded(text, source, limits)
+        lines, duplicates = _node_lines(root)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None) or getattr(exc, "context_mark", None)
         problem = getattr(exc, "problem", None) or str(exc)
@@ -251,14 +261,17 @@ def _emit(messages: Iterable[str], stacklevel: int) -> None:
 
 
 def _parse_any(
-    source_or_data: PathLike | Mapping[str, Any], allowed_agents: Iterable[str]
+    source_or_data: PathLike | Mapping[str, Any],
+    allowed_agents: Iterable[str],
+    limits: Limits | Mapping[str, int] | None = None,
 ) -> tuple[dict[str, Scenario], list[tuple[str | None, str]], str]:
+    bounds = get_limits(limits)
     if isinstance(source_or_data, Mapping):
-        scenarios, found = _parse(source_or_data, "<data>", allowed_agents)
+        scenarios, found = _parse(source_or_data, "<data>", allowed_agents, limits=bounds)
         return scenarios, found, "<data>"
-    data, source, lines, duplicates = _read(source_or_data)
+    data, source, lines, duplicates = _read(source_or_data, bounds)
     base_dir = Path(os.path.abspath(source)).parent
-    scenarios, found = _parse(data, source, allowed_agents, lines, duplicates, base_dir)
+    scenarios, found = _parse(data, source, allowed_agents, lines, duplicates, base_dir, bounds)
     return scenarios, found, source
 
 
@@ -271,6 +284,8 @@ def parse_scenarios(
     data: Mapping[str, Any] | Any,
     source: str = "<data>",
     allowed_agents: Iterable[str] = (),
+    *,
+    limits: Limits | Mapping[str, int] | None = None,
 ) -> dict[str, Scenario]:
     """Validate already parsed scenario-file data (what ``yaml.safe_load`` gives).
 
@@ -282,6 +297,9 @@ def parse_scenarios(
             ``land`` and ``simulation`` roots.
         source: name of the data's origin in messages (a file name, ``"<builder>"``...).
         allowed_agents: agent names accepted in ``agent:`` besides the registered ones.
+        limits: bounds on ship counts, image pixels and land files
+            (:class:`~shiplab.scenario.limits.Limits` or a mapping of some of its fields);
+            default the module's, with the ``SHIPLAB_LIMITS`` overrides.
 
     Returns:
         The scenarios by name, in file order; each carries the file's map, land and simulation.
@@ -301,13 +319,16 @@ def parse_scenarios(
         ...     print(err)
         <data>: scenario 's', ship 'a', field 'mass_t': expected a number [t], got 'heavy'
     """
-    scenarios, found = _parse(data, source, allowed_agents)
+    scenarios, found = _parse(data, source, allowed_agents, limits=get_limits(limits))
     _emit((text for _, text in found), stacklevel=2)
     return scenarios
 
 
 def load_scenarios(
-    path: PathLike | Mapping[str, Any], *, allowed_agents: Iterable[str] = ()
+    path: PathLike | Mapping[str, Any],
+    *,
+    allowed_agents: Iterable[str] = (),
+    limits: Limits | Mapping[str, int] | None = None,
 ) -> dict[str, Scenario]:
     """All scenarios of a scenario file, by name in file order.
 
@@ -315,6 +336,9 @@ def load_scenarios(
         path: the YAML file (``str`` or ``Path``), or already parsed data (a mapping).
         allowed_agents: agent names accepted in ``agent:`` besides the registered ones (nothing
             a file names is ever imported).
+        limits: bounds on the file's size, nesting, aliases, texts, ships, image pixels and
+            land files (:class:`~shiplab.scenario.limits.Limits`, or a mapping of some of its
+            fields); default the module's, with the ``SHIPLAB_LIMITS`` overrides.
 
     Returns:
         The scenarios by name; each carries the file's map, land and simulation roots.
@@ -326,7 +350,7 @@ def load_scenarios(
     Warns:
         ScenarioWarning: an obstacle corner or a ship's start outside the map (with a map root).
     """
-    scenarios, found, _ = _parse_any(path, allowed_agents)
+    scenarios, found, _ = _parse_any(path, allowed_agents, limits)
     _emit((text for _, text in found), stacklevel=2)
     return scenarios
 
@@ -336,6 +360,7 @@ def load_scenario(
     name: str | None = None,
     *,
     allowed_agents: Iterable[str] = (),
+    limits: Limits | Mapping[str, int] | None = None,
 ) -> Scenario:
     """One scenario of a scenario file: the one called ``name``, or the first in the file.
 
@@ -346,6 +371,7 @@ def load_scenario(
         name: the scenario's name under the ``scenarios`` root; None takes the first one.
         allowed_agents: agent names accepted in ``agent:`` besides the registered ones (nothing
             a file names is ever imported).
+        limits: bounds of the reading, as in :func:`load_scenarios`.
 
     Returns:
         The scenario, with the file's map, land and simulation roots.
@@ -383,7 +409,7 @@ def load_scenario(
         ...
         shiplab.scenario.errors.ScenarioError: <data>: no scenario named 'b'; available: 'a'
     """
-    scenarios, found, source = _parse_any(path, allowed_agents)
+    scenarios, found, source = _parse_any(path, allowed_agents, limits)
     if name is None:
         chosen = next(iter(scenarios))
     elif name in scenarios:

@@ -33,7 +33,8 @@ from pydantic import (
 from pydantic_core import PydanticKnownError
 
 from shiplab.core.registry import AGENTS
-from shiplab.scenario.errors import ScenarioError, problem, problems, short
+from shiplab.scenario.errors import ScenarioError, _unit, problem, problems, short
+from shiplab.scenario.limits import Limits, get_limits, read_regular_file
 from shiplab.sensors.params import DEFAULT as _SENSORS
 
 __all__ = [
@@ -138,8 +139,77 @@ MANDATORY_PHYSICS: tuple[str, ...] = (
 )
 
 
+def _limits(info: ValidationInfo | None) -> Limits:
+    """The loader's limits (its context), else the defaults (with ``SHIPLAB_LIMITS``)."""
+    found = (info.context or {}).get("limits") if info is not None else None
+    return found if isinstance(found, Limits) else get_limits(found)
+
+
+def _outside(value: float, bounds: tuple[float, float]) -> bool:
+    return not (bounds[0] <= value <= bounds[1])
+
+
+def _range_text(name: str, bounds: tuple[float, float], value: Any) -> str:
+    unit = "m" if name == "land" else _unit(name)
+    in_unit = f" [{unit}]" if unit else ""
+    return (
+        f"expected a value in [{bounds[0]:g}, {bounds[1]:g}]{in_unit}, got {short(value)} "
+        "(the plausible range; research beyond it: limits=Limits(ranges=...) or "
+        "unchecked_ranges, see shiplab.scenario.limits)"
+    )
+
+
+def _points(value: tuple[Any, ...], loc: tuple[Any, ...]) -> list[tuple[tuple[Any, ...], Any]]:
+    """The numeric points ``(loc, point)`` of a nested tuple (a point, a route, polygons)."""
+    if all(isinstance(c, int | float) for c in value):
+        return [(loc, value)]
+    out: list[tuple[tuple[Any, ...], Any]] = []
+    for k, item in enumerate(value):
+        if isinstance(item, tuple):
+            out += _points(item, (*loc, k))
+    return out
+
+
+def _out_of_range(model: BaseModel, limits: Limits) -> list[tuple[tuple[Any, ...], str, Any]]:
+    """``(loc, message, value)`` of each physical field of ``model`` outside its range."""
+    found: list[tuple[tuple[Any, ...], str, Any]] = []
+    for name in type(model).model_fields:
+        bounds = limits.range_of(name)
+        value = getattr(model, name)
+        if bounds is None or value is None or isinstance(value, BaseModel | bool | str):
+            continue
+        if isinstance(value, int | float):
+            if _outside(value, bounds):
+                found.append(((name,), _range_text(name, bounds, value), value))
+        elif isinstance(value, Mapping):  # model_params
+            for key, v in value.items():
+                if _outside(v, bounds):
+                    found.append(((name, key), _range_text(name, bounds, v), v))
+        elif isinstance(value, tuple):  # a point, or points (waypoints, land polygons)
+            for loc, point in _points(value, (name,)):
+                if any(_outside(c, bounds) for c in point):
+                    found.append((loc, _range_text(name, bounds, list(point)), point))
+    return found
+
+
 class _Strict(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True, strict=False, allow_inf_nan=False)
+
+    _ranges_checked: bool = PrivateAttr(default=False)
+
+    @model_validator(mode="after")
+    def _in_range(self, info: ValidationInfo) -> Self:
+        """Every physical field within its plausible range (:data:`~.limits.RANGES`).
+
+        Checked once, with the loader's limits: a validated model passed on is not checked again.
+        """
+        if self._ranges_checked:
+            return self
+        found = _out_of_range(self, _limits(info))
+        if found:
+            raise problems(found)
+        self._ranges_checked = True
+        return self
 
 
 class OrderSpec(_Strict):
@@ -368,6 +438,12 @@ class ShipSpec(_Strict):
         close = difflib.get_close_matches(name, known, n=1)
         hint = f"; did you mean {close[0]!r}?" if close else ""
         raise problem(f"unknown preset {name!r}{hint} (available: {', '.join(known)})")
+
+    @field_validator("weights")
+    @classmethod
+    def _weights_path(cls, path: str | None, info: ValidationInfo) -> str | None:
+        """A relative weights path starts from the scenario file's folder (as images do)."""
+        return None if path is None else _absolute(path, info)
 
     @field_validator("agent")
     @classmethod
@@ -604,7 +680,14 @@ def _land_item(value: Any, info: ValidationInfo) -> tuple[Point, ...] | str:
         path = value.get("file")
         if not isinstance(path, str) or not path:
             raise problems([(("file",), f"expected a file path, got {short(path)}", path)])
-        return _absolute(path, info)
+        full = _absolute(path, info)
+        try:
+            read_regular_file(full, "GeoJSON file", _limits(info).file_bytes)
+        except FileNotFoundError:
+            pass  # reported by the world's builder, at this item
+        except (ValueError, OSError) as exc:
+            raise problems([(("file",), f"cannot read GeoJSON file: {exc}", path)]) from None
+        return full
     if not isinstance(value, list | tuple):
         raise problem(
             "expected a list of corners [[x, y], ...] [m] or {file: path.geojson}, "
@@ -619,6 +702,14 @@ def _land_item(value: Any, info: ValidationInfo) -> tuple[Point, ...] | str:
     if bad:
         raise problems(bad)
     points = [p for p in corners if p is not None]
+    bounds = _limits(info).range_of("land")
+    far = [
+        ((c,), _range_text("land", bounds, list(p)), list(p))
+        for c, p in enumerate(points)
+        if bounds is not None and (_outside(p[0], bounds) or _outside(p[1], bounds))
+    ]
+    if far:
+        raise problems(far)
     distinct = len(set(points))
     if distinct < 3:
         raise problem(
@@ -667,9 +758,15 @@ class _Body(_Strict):
 
     @field_validator("ships", mode="wrap")
     @classmethod
-    def _unique_ids(cls, value: Any, handler: Any) -> Any:
+    def _unique_ids(cls, value: Any, handler: Any, info: ValidationInfo) -> Any:
         if not isinstance(value, list | tuple) or not value:
             raise problem(f"expected a non-empty list of ships, got {short(value)}")
+        most = _limits(info).ships_per_scenario
+        if len(value) > most:
+            raise problem(
+                f"{len(value)} ships, more than the limit of {most} per scenario "
+                "(limit: ships_per_scenario, see shiplab.scenario.limits)"
+            )
         duplicates = []
         first: dict[str, int] = {}
         for i, raw in enumerate(value):
@@ -729,9 +826,19 @@ class ScenarioFile(_Strict):
 
     @field_validator("scenarios", mode="before")
     @classmethod
-    def _named(cls, value: Any) -> Any:
+    def _named(cls, value: Any, info: ValidationInfo) -> Any:
         if not isinstance(value, Mapping) or not value:
             raise problem(f"expected a mapping of scenario names to scenarios, got {short(value)}")
+        n_ships = 0
+        for body in value.values():
+            ships = body.get("ships") if isinstance(body, Mapping) else body
+            n_ships += len(ships) if isinstance(ships, list | tuple) else 0
+        most = _limits(info).ships_per_file
+        if n_ships > most:
+            raise problem(
+                f"{n_ships} ships in the file, more than the limit of {most} "
+                "(limit: ships_per_file, see shiplab.scenario.limits)"
+            )
         return {key if isinstance(key, str) else str(key): body for key, body in value.items()}
 
     @field_validator("map", "simulation", mode="before")
@@ -759,20 +866,29 @@ class ScenarioFile(_Strict):
         if spec.image is None:
             return spec
         path = _absolute(spec.image, info)
+        limits = _limits(info)
         try:
             from PIL import Image, UnidentifiedImageError
 
-            with Image.open(path) as im:
+            if not os.path.isfile(path) and os.path.exists(path):
+                raise ValueError("not a regular file (a folder, FIFO or device)")
+            with Image.open(path) as im:  # reads the header only
                 size = (int(im.size[0]), int(im.size[1]))
         except FileNotFoundError:
             raise problems([(("image",), f"map image {path!r} not found", spec.image)]) from None
-        except (UnidentifiedImageError, OSError, ValueError) as exc:
+        except (UnidentifiedImageError, OSError, ValueError, Image.DecompressionBombError) as exc:
             message = f"cannot read map image {path!r}: {exc}"
             raise problems([(("image",), message, spec.image)]) from None
+        if size[0] * size[1] > limits.image_pixels:
+            message = (
+                f"map image {path!r} has {size[0]} x {size[1]} pixels, more than the limit of "
+                f"{limits.image_pixels} (limit: image_pixels, see shiplab.scenario.limits)"
+            )
+            raise problems([(("image",), message, spec.image)])
         return spec.model_copy(update={"image": path, "size": size})
 
     @model_validator(mode="after")
-    def _world(self) -> Self:
+    def _world(self, info: ValidationInfo) -> Self:
         """Build the land once (it is cached for ``make_state``), to report bad items now.
 
         Bad images, palettes and GeoJSON files are so reported at validation, at their item.
@@ -782,7 +898,11 @@ class ScenarioFile(_Strict):
         from shiplab.world.build import LandError, build_world
 
         try:
-            build_world(self.map, self.polygons, self.land_files)
+            world = build_world(self.map, self.polygons, self.land_files)
+        except RecursionError:
+            raise problems(
+                [(("land",), "a GeoJSON land file is nested too deeply", None)]
+            ) from None
         except LandError as exc:
             item = exc.item
             if item and item[0] == "land_files":
@@ -790,6 +910,13 @@ class ScenarioFile(_Strict):
             elif item and item[0] == "land":
                 item = ("land", self.items(tuple)[item[1]])
             raise problems([(item, exc.message, None)]) from None
+        bounds = _limits(info).range_of("land")
+        if world is not None and bounds is not None:
+            for j, poly in enumerate(world.polygons):
+                if any(_outside(c, bounds) for c in poly.bounds):
+                    text = _range_text("land", bounds, [round(c) for c in poly.bounds])
+                    name = world.names[j]
+                    raise problems([(("land",), f"land polygon {name}: {text}", None)])
         return self
 
     def items(self, kind: type) -> tuple[int, ...]:

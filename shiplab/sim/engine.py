@@ -17,8 +17,6 @@ bit-identical outputs.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from shiplab.core.controls import Controls
@@ -26,14 +24,34 @@ from shiplab.core.layout import C, K
 from shiplab.core.state import ShipParams, SimState
 from shiplab.physics.bridge import begin_step
 from shiplab.physics.contact import end_step
-from shiplab.physics.kernel import advance_compiled, advance_compiled_parallel, step_kernel
+from shiplab.physics.kernel import (
+    advance_compiled,
+    advance_compiled_parallel,
+    first_non_finite,
+    step_kernel,
+)
 from shiplab.physics.models import DynamicsModel, get_model
 
-__all__ = ["step"]
+__all__ = ["NonFiniteStateError", "step"]
 
+MAX_DT_S = 3600.0  # longest step [s]: the sub-step count grows with dt (a 1e10 s step hangs)
 PARALLEL_MIN_SHIPS = 4096  # from this fleet size the ships are advanced on all cores
 _NO_CONTROLS = np.empty((K.COUNT, 0))
 _NO_CONTROLS.setflags(write=False)
+
+
+class NonFiniteStateError(ValueError):
+    """A step gave a ship a non-finite position, heading or velocity (NaN or infinity).
+
+    Attributes:
+        ship: the id of the first such ship.
+        step_index: the index of the step that would have been returned.
+    """
+
+    def __init__(self, message: str, *, ship: str, step_index: int) -> None:
+        self.ship = ship
+        self.step_index = step_index
+        super().__init__(message)
 
 
 def _python_models(params: ShipParams) -> list[tuple[DynamicsModel, np.ndarray]]:
@@ -53,8 +71,14 @@ def step(
     """The state ``dt`` seconds later (default: the scenario's step, 1 s), under ``controls``.
 
     Pure: ``state`` and ``controls`` are not modified and the result depends on nothing else.
+    A step that would give a ship a non-finite position, heading or velocity (rows ``F.X`` to
+    ``F.R``) raises :class:`NonFiniteStateError` naming the ship, instead of returning it.
     ``controls=None`` keeps every ship's standing orders.  ``controls`` may also be an already
     packed ``(K.COUNT, n_ships)`` array (see :meth:`Controls.pack`).
+
+    Raises:
+        ValueError: packed controls of the wrong shape, or a dt that is not in (0, MAX_DT_S].
+        NonFiniteStateError: a ship's state went non-finite (the message names it).
 
     Examples:
         >>> import shiplab
@@ -76,11 +100,13 @@ def step(
                 f"packed controls must have shape {(K.COUNT, p.n_ships)}, got {packed.shape}"
             )
     h = p.dt if dt is None else float(dt)
-    if not (h > 0.0 and math.isfinite(h)):
-        raise ValueError(f"dt must be a positive finite number of seconds, got {h}")
+    if not (0.0 < h <= MAX_DT_S):
+        raise ValueError(
+            f"dt must be a positive number of seconds, at most {MAX_DT_S:g} s, got {h}"
+        )
     slow = _python_models(p)
     if not slow and p.n_ships < PARALLEL_MIN_SHIPS:
-        d = step_kernel(state.data, packed, p.table, p.route, h)
+        d, bad = step_kernel(state.data, packed, p.table, p.route, h)
     else:
         d = state.data.copy()
         begin_step(d, packed, p.table, p.route)
@@ -91,7 +117,19 @@ def step(
         for model, index in slow:
             model.advance(d, p.table, index, h)
         end_step(d, p.table, p.route, state.data)
+        bad = first_non_finite(d)
     env = p.world
     if env is not None and getattr(env, "active", False):  # land (shiplab.world)
         env.apply(d, p.table, state.data)
+        bad = first_non_finite(d)
+    if bad >= 0:
+        ship = str(p.ids[bad])
+        at_step = state.step_index + 1
+        raise NonFiniteStateError(
+            f"step {at_step} (t = {state.t + h:g} s): ship {ship!r} went non-finite (x, y, heading "
+            "or velocity is NaN or infinite); its parameters or orders are out of the model's "
+            "range",
+            ship=ship,
+            step_index=at_step,
+        )
     return SimState._trusted(d, state.t + h, state.step_index + 1, p)

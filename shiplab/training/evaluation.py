@@ -1,8 +1,9 @@
 """Honest, repeatable comparison of agents: the same scenarios, the same seeds, one tidy table.
 
 :func:`evaluate` runs every agent on every scenario ``episodes`` times (episode 0 as written, the
-others seeded random variations of it, :func:`vary_scenario`), all episodes of one agent side by
-side in one batch, and returns one row per episode with the metrics of
+others seeded random variations of it, :func:`vary_scenario`), each episode one row of a
+:func:`shiplab.sweep.run` sweep (``backend=``: this process, this machine's cores, Ray or Dask;
+the same table on each), and returns one row per episode with the metrics of
 :func:`shiplab.analysis.episode_metrics`.  :func:`summarize` compares the agents side by side and
 :func:`plot_evaluation` draws the comparison.
 
@@ -18,7 +19,7 @@ import math
 from collections.abc import Mapping, Sequence
 from importlib import resources
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, NamedTuple
+from typing import TYPE_CHECKING, Any, Literal, NamedTuple
 
 import numpy as np
 import pandas as pd
@@ -36,6 +37,8 @@ from shiplab.run import simulate
 from shiplab.scenario.builder import ScenarioBuilder
 from shiplab.scenario.io import load_scenario, load_scenarios
 from shiplab.scenario.schema import Scenario, ShipSpec
+from shiplab.sweep import run as sweep_run
+from shiplab.sweep.table import RESERVED
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -390,8 +393,17 @@ def evaluate(
     steps: int | None = None,
     trajectories: dict[tuple[str, str], Trajectory] | None = None,
     progress: bool = False,
+    backend: str = "serial",
+    address: Any = None,
+    max_workers: int | None = None,
+    chunksize: int | Literal["auto"] = "auto",
 ) -> pd.DataFrame:
     """Run each agent on each scenario ``episodes`` times and tabulate every episode.
+
+    On another backend every episode is one row of a :func:`shiplab.sweep.run` sweep, simulated on
+    its own; the serial default runs each agent's episodes side by side in one batch.  The table
+    is the same on every backend and worker count (the variations are drawn here, before the
+    sweep, from ``seed``).
 
     Args:
         agents: a registered agent name, an agent object, a list of them, or a mapping
@@ -411,7 +423,14 @@ def evaluate(
             manoeuvre of a tanker costs).
         trajectories: a dict to fill with ``{(agent label, run name): Trajectory}`` (run names
             are ``<scenario>#<episode>``), each run on its own, up to its end.
-        progress: show a progress bar per agent.
+        progress: show a progress bar over the episodes.
+        backend: where the episodes run: ``"serial"`` (this process), ``"local"`` (this
+            machine's cores), ``"ray"`` or ``"dask"``; see :func:`shiplab.sweep.run`.
+            ``trajectories`` needs ``"serial"``.
+        address: the Ray or Dask cluster (None: an embedded one on this machine).
+        max_workers: workers used at most (default every core, or the cluster's CPUs).
+        chunksize: episodes per task, or ``"auto"`` (about 0.3 s of work each); on a large
+            cluster larger chunks (e.g. 50) keep the driver's per-task cost small.
 
     Returns:
         One row per episode: ``agent``, ``scenario`` (the family), ``episode``, ``variant`` (the
@@ -424,8 +443,61 @@ def evaluate(
         >>> df[["agent", "success", "collision"]].values.tolist()
         [['keep_course', False, True], ['colreg', True, False]]
     """
+    if trajectories is not None and backend != "serial":
+        raise ValueError(f"trajectories= needs backend='serial' (got {backend!r})")
     table = _agent_table(agents)
     runs = _episode_runs(_scenario_list(scenarios, tuple(allowed or ())), episodes, seed, steps)
+    if backend == "serial" and address is None:
+        rows = _batched_rows(table, runs, allowed, safe_distance_m, sectors, trajectories, progress)
+        return _episode_table(rows)
+    order = [k for group in _by_dt(runs) for k in group]
+    # each row carries its own episode (sent to the one worker that runs it); the agents and
+    # options are shared (sent to every worker once)
+    params = pd.DataFrame(
+        {
+            "agent": [label for label in table for _ in order],
+            "run": [runs[k] for _ in table for k in order],
+        }
+    )
+    shared = {
+        "agents": table,
+        "allowed": allowed,
+        "safe_distance_m": safe_distance_m,
+        "sectors": sectors,
+        "trajectories": trajectories,
+    }
+    out = sweep_run(
+        run_episode,
+        params,
+        backend=backend,
+        address=address,
+        max_workers=max_workers,
+        chunksize=chunksize,
+        seed=seed,
+        shared=shared,
+        progress=progress,
+    )
+    names = [c for c in out.columns if c not in ("run", *RESERVED)]
+    return _episode_table(
+        [{str(k): v for k, v in r.items()} for r in out[names].to_dict("records")]
+    )
+
+
+def _batched_rows(
+    table: Mapping[str, Any],
+    runs: Sequence[_Run],
+    allowed: Mapping[str, Any] | None,
+    safe_distance_m: float | None,
+    sectors: ColregSectors | None,
+    trajectories: dict[tuple[str, str], Trajectory] | None,
+    progress: bool,
+) -> list[dict[str, Any]]:
+    """The serial default: each agent's episodes side by side in one batch per step length.
+
+    One simulation steps every episode of a group at once (ships see only their own scenario),
+    which is faster in one process than one simulation per episode; the rows are the same as
+    :func:`run_episode` gives one by one (``tests/sweep/test_evaluate.py`` checks it).
+    """
     rows: list[dict[str, Any]] = []
     for label, agent in table.items():
         for group in _by_dt(runs):
@@ -438,7 +510,40 @@ def evaluate(
             if trajectories is not None:
                 for k, sc in enumerate(items):
                     trajectories[(label, sc.name)] = _one_scenario(traj, k, sc)
-    return _episode_table(rows)
+    return rows
+
+
+def run_episode(
+    row: Mapping[str, Any],
+    agents: Mapping[str, Any],
+    allowed: Mapping[str, Any] | None,
+    safe_distance_m: float | None,
+    sectors: ColregSectors | None,
+    trajectories: dict[tuple[str, str], Trajectory] | None,
+) -> dict[str, Any]:
+    """One episode of :func:`evaluate` (a sweep row ``{"agent": label, "run": episode}``).
+
+    Args:
+        row: the sweep row: the agent's label and the episode (its scenario, family, number).
+        agents: ``{label: agent name or object}``.
+        allowed: the caller's allowed agents ``{name: factory}``.
+        safe_distance_m: safe passing distance of the metrics [m].
+        sectors: COLREG sector limits of the metrics.
+        trajectories: a dict to fill with the run's trajectory (serial backend only), or None.
+
+    Returns:
+        The episode's table row without ``agent`` (the sweep's own column).
+    """
+    label = str(row["agent"])
+    run = _Run(*row["run"])
+    sc = run.scenario
+    loop = AgentLoop([sc], agents=allowed, overrides={(sc.name, agent_ship(sc)): agents[label]})
+    traj = simulate([sc], agents=loop)
+    if trajectories is not None:
+        trajectories[(label, sc.name)] = _one_scenario(traj, 0, sc)
+    episode = _episode_row(label, run, traj, safe_distance_m, sectors)
+    del episode["agent"]
+    return episode
 
 
 class _Run(NamedTuple):

@@ -11,7 +11,6 @@ import math
 from typing import Any
 
 import numpy as np
-import shapely
 
 from shiplab.analysis.records import STATUS_NAMES
 from shiplab.core.angles import heading_deg
@@ -19,7 +18,10 @@ from shiplab.core.layout import F
 from shiplab.core.units import KNOT
 from shiplab.replay.static import StaticInfo
 
-__all__ = ["readout_markdown", "ship_readout"]
+__all__ = ["markdown_text", "readout_markdown", "ship_readout"]
+
+#: Characters of HTML and of markdown syntax, each written as an HTML character reference.
+_MARKUP = {c: f"&#{ord(c)};" for c in "<>&\"'/\\`*_[]#!|~="} | {"\n": " ", "\r": " "}
 
 
 def ship_readout(
@@ -32,7 +34,7 @@ def ship_readout(
         frame: the state array of the shown frame.
         t: its time [s].
         i: the ship's index.
-        land: the land geometry (``static.land_geometry``), or None.
+        land: the land geometry (``static.land_geometry``), or None: no land gap.
 
     Returns:
         A dict of named values (keys carry their units), NaN where a value does not apply.
@@ -46,9 +48,9 @@ def ship_readout(
         closest, d_ship = static.ids[same[j]], float(d[j])
     route = static.route[i, : int(static.n_route[i])]
     d_dest = float(np.hypot(*(route[-1] - (x[i], y[i])))) if len(route) else math.nan
-    d_land = (
-        float(shapely.distance(land, shapely.Point(x[i], y[i]))) if land is not None else math.nan
-    )
+    _, gap_ship, gap_land = static.gaps(frame, i)
+    if land is None:
+        gap_land = math.nan
     return {
         "ship": static.labels[i],
         "t_s": float(t),
@@ -68,7 +70,8 @@ def ship_readout(
         "dist_destination_m": d_dest,
         "closest_ship": closest,
         "dist_closest_ship_m": d_ship,
-        "dist_land_m": d_land,
+        "gap_closest_ship_m": gap_ship,
+        "dist_land_m": gap_land,
     }
 
 
@@ -81,10 +84,24 @@ def _f(v: float, fmt: str) -> str:
     return "-" if not math.isfinite(v) else format(v, fmt)
 
 
+def markdown_text(value: Any) -> str:
+    """``value`` as literal text inside markdown that is rendered as HTML (viser's markdown).
+
+    Every HTML (``<>&"'/``) and markdown syntax character becomes a character reference,
+    so an id such as ``<img src=x onerror=...>`` or ``**x** | y`` shows as written and never as
+    markup, a link or a table cell.
+
+    Examples:
+        >>> markdown_text("<b>a|b</b>")
+        '&#60;b&#62;a&#124;b&#60;&#47;b&#62;'
+    """
+    return "".join(_MARKUP.get(c, c) for c in str(value))
+
+
 def readout_markdown(r: dict[str, Any]) -> str:
-    """The readout as a small markdown table for the GUI panel."""
+    """The readout as a small markdown table for the GUI panel (every string escaped)."""
     rows = [
-        ("status", r["status"]),
+        ("status", markdown_text(r["status"])),
         ("time", f"{r['t_s']:.0f} s"),
         ("position", f"x {r['x_m']:.0f} m N, y {r['y_m']:.0f} m E"),
         ("speed", f"{r['sog_kn']:.1f} kn"),
@@ -98,8 +115,13 @@ def readout_markdown(r: dict[str, Any]) -> str:
             + f", speed set {_f(r['speed_order_kn'], '.1f')} kn",
         ),
         ("destination", f"{_f(r['dist_destination_m'], '.0f')} m (waypoint {r['waypoint']})"),
-        ("closest ship", f"{r['closest_ship'] or '-'} {_f(r['dist_closest_ship_m'], '.0f')} m"),
-        ("closest land", f"{_f(r['dist_land_m'], '.0f')} m"),
+        (
+            "closest ship",
+            f"{markdown_text(r['closest_ship'] or '-')}"
+            f" gap {_f(r['gap_closest_ship_m'], '.0f')} m hull to hull"
+            f" (centres {_f(r['dist_closest_ship_m'], '.0f')} m)",
+        ),
+        ("closest land", f"gap {_f(r['dist_land_m'], '.0f')} m from the hull"),
     ]
     body = "\n".join(f"| {k} | {v} |" for k, v in rows)
-    return f"**{r['ship']}**\n\n| | |\n|---|---|\n{body}"
+    return f"**{markdown_text(r['ship'])}**\n\n| | |\n|---|---|\n{body}"

@@ -22,11 +22,12 @@ from typing import Any
 import numpy as np
 
 from shiplab.replay.static import StaticInfo
-from shiplab.replay.timeline import Timeline
+from shiplab.replay.timeline import ENGINE_ORDERS, Timeline
+from shiplab.viewer.frames import VIEWER_UP
 from shiplab.viewer.readout import readout_markdown, ship_readout
 from shiplab.viewer.scene import SceneView, scene_extent
 
-__all__ = ["SPEEDS", "ViewerHandle", "free_port", "resolve_source", "serve"]
+__all__ = ["SPEEDS", "ViewerHandle", "follow_top_down", "free_port", "resolve_source", "serve"]
 
 SPEEDS: dict[str, float] = {
     "1x": 1.0,
@@ -44,6 +45,32 @@ it goes (the scene redrawn about 20 times a second) and plays a replay through i
 
 FPS = 20.0
 """Redraws per second while playing."""
+
+
+def follow_top_down(
+    position: Any, look_at: Any, ship: Any
+) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
+    """The camera ``(position, look_at)`` that follows a ship looking straight down.
+
+    The camera keeps its distance from what it looks at (the user's zoom) but stands right
+    above the ship, so following never tilts the view (a camera moved by its old offset keeps
+    any tilt and lets the ship drift out of sight).
+
+    Args:
+        position: ``(3,)`` the camera's position (viewer frame, z up).
+        look_at: ``(3,)`` the point it looks at.
+        ship: ``(3,)`` the followed ship's position.
+
+    Returns:
+        The new position and look-at point.
+
+    Examples:
+        >>> follow_top_down((0.0, -30.0, 40.0), (0.0, 0.0, 0.0), (10.0, 20.0, 0.0))
+        ((10.0, 20.0, 50.0), (10.0, 20.0, 0.0))
+    """
+    height = float(np.linalg.norm(np.asarray(position, float) - np.asarray(look_at, float)))
+    x, y, z = (float(c) for c in ship)
+    return (x, y, z + height), (x, y, z)
 
 
 def free_port(host: str = "127.0.0.1") -> int:
@@ -256,12 +283,16 @@ class ViewerHandle:
             )
 
     def info(self, ship: int | str | None = None) -> dict[str, Any]:
-        """The readout of a ship (default: the selected one) at the frame shown."""
-        i = self._selected if ship is None else self._ship_index(ship)
-        k = self.scene.index
-        return ship_readout(
-            self.static, self.timeline.frame(k), self.timeline.time(k), i, self._land
-        )
+        """The readout of a ship (default: the selected one) at the frame shown.
+
+        Read under the handle's lock, so a concurrent :meth:`order` or :meth:`reset` (which
+        branch or cut the timeline) never leaves the shown index past its end.
+        """
+        with self._lock:
+            i = self._selected if ship is None else self._ship_index(ship)
+            k = self.scene.index
+            frame, t = self.timeline.frame(k), self.timeline.time(k)
+        return ship_readout(self.static, frame, t, i, self._land)
 
     def stop(self) -> None:
         """Stop the playback thread and the server; frees the port. Safe to call twice."""
@@ -318,6 +349,7 @@ class ViewerHandle:
 
     def _build_gui(self, speed: str) -> None:
         """The three GUI folders (Playback, Ship, Orders), then their callbacks."""
+        self.server.gui.configure_theme(control_width="small", show_share_button=False)
         self._add_playback_folder(speed)
         self._add_ship_folder()
         self._add_orders_folder()
@@ -373,12 +405,31 @@ class ViewerHandle:
         with gui.add_folder("Orders", expand_by_default=live):
             rmax = math.degrees(self.static.rudder_max[0])
             g["rudder"] = gui.add_slider(
-                "Rudder [deg]", min=-rmax, max=rmax, step=1.0, initial_value=0.0, disabled=not live
+                "Rudder [deg]",
+                min=-rmax,
+                max=rmax,
+                step=1.0,
+                initial_value=0.0,
+                disabled=not live,
+                hint="negative: to port, positive: to starboard",
             )
             g["engine"] = gui.add_slider(
-                "Engine", min=-1.0, max=1.0, step=0.05, initial_value=1.0, disabled=not live
+                "Engine",
+                min=-1.0,
+                max=1.0,
+                step=0.05,
+                initial_value=1.0,
+                marks=((-1.0, "Full astern"), (0.0, "Stop"), (1.0, "Full ahead")),
+                disabled=not live,
+                hint="telegraph: -1 full astern, 0 stop, +1 full ahead",
             )
             g["give_orders"] = gui.add_button("Give orders", disabled=not live)
+            g["telegraph"] = gui.add_button_group(
+                "Telegraph",
+                [label for label, _ in ENGINE_ORDERS],
+                disabled=not live,
+                hint="engine order at once, as on a bridge telegraph",
+            )
             g["autopilot"] = gui.add_button("Autopilot on", disabled=not live)
 
     def _wire_playback(self) -> None:
@@ -429,7 +480,14 @@ class ViewerHandle:
             if self.live is not None:
                 self.order(self._selected, autopilot=True)
 
+        def telegraph(_: Any) -> None:
+            engine = dict(ENGINE_ORDERS)[str(g["telegraph"].value)]
+            g["engine"].value = engine
+            if self.live is not None:
+                self.order(self._selected, engine=engine)
+
         g["give_orders"].on_click(give)
+        g["telegraph"].on_click(telegraph)
         g["autopilot"].on_click(autopilot)
 
     def _dt(self) -> float:
@@ -461,9 +519,12 @@ class ViewerHandle:
             if self.gui["follow"].value:
                 p = self.scene.ship_position(k, self._selected)
                 for client in self.server.get_clients().values():
-                    off = np.asarray(client.camera.position) - np.asarray(client.camera.look_at)
-                    client.camera.look_at = tuple(p)
-                    client.camera.position = tuple(p + off)
+                    cam = client.camera
+                    pos, look = follow_top_down(cam.position, cam.look_at, p)
+                    with client.atomic():  # one update: no tilted frame in between
+                        cam.up_direction = VIEWER_UP
+                        cam.position = pos
+                        cam.look_at = look
 
     def _advance(self, elapsed: float) -> None:
         """One tick of the playback: move the play clock and show its frame."""

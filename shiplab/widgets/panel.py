@@ -100,11 +100,13 @@ def ship_info(
     *,
     land: Any = None,
     action: np.ndarray | None = None,
+    pending: np.ndarray | None = None,
 ) -> ShipInfo:
     """The values of ship ``i`` in ``frame`` (``(F.COUNT, n_ships)``) at time ``t`` [s].
 
     ``land`` is ``static.land_geometry`` (or None: no distance to land); ``action`` the packed
-    orders given in this frame, if known.
+    orders given in this frame, if known; ``pending`` the manual orders given for the next step
+    and not yet stepped (shown ahead of the standing orders, so an order shows at once).
     """
     x, y = float(frame[F.X, i]), float(frame[F.Y, i])
     same = np.nonzero((static.scenario == static.scenario[i]) & (np.arange(static.n_ships) != i))[0]
@@ -142,8 +144,20 @@ def ship_info(
         dist_closest_ship_m=dist_ship,
         closest_ship=closest,
         dist_land_m=dist_land,
-        action=describe_orders(action, i) if action is not None else _standing_orders(frame, i),
+        action=_orders_text(frame, i, action, pending),
     )
+
+
+def _orders_text(
+    frame: np.ndarray, i: int, action: np.ndarray | None, pending: np.ndarray | None
+) -> str:
+    """The orders cell: the new order of ship ``i`` (if any) before what was steering it."""
+    text = describe_orders(action, i) if action is not None else _standing_orders(frame, i)
+    if pending is not None:
+        new = describe_orders(pending, i)
+        if new != "none":
+            return f"new order (next step): {new}; {text}"
+    return text
 
 
 def _signed(v: float) -> str:
@@ -160,7 +174,7 @@ def info_html(info: ShipInfo) -> str:
     rows = [
         ("ship", "ship", html.escape(info.ship)),
         ("t", "time", f"{info.t:.1f} s"),
-        ("status", "status", info.status),
+        ("status", "status", html.escape(info.status)),
         ("speed_kn", "speed", f"{info.speed_kn:.2f} kn"),
         ("heading_deg", "heading", f"{info.heading_deg:.1f} deg"),
         ("x", "position x (north)", f"{info.x:.1f} m"),
@@ -178,8 +192,22 @@ def info_html(info: ShipInfo) -> str:
         ("action", "orders", html.escape(info.action)),
     ]
     body = "".join(
-        f'<tr><th style="text-align:left;padding-right:8px">{label}</th>'
-        f'<td class="shiplab-{key}" data-key="{key}">{value}</td></tr>'
+        f'<tr><th style="{_TH}">{label}</th>'
+        f'<td class="shiplab-{key}" style="{_ORDERS if key == "action" else _TD}" '
+        f'data-key="{key}">{value}</td></tr>'
         for key, label, value in rows
     )
-    return f'<table class="shiplab-info" style="font-size:12px">{body}</table>'
+    return (
+        f'<table class="shiplab-info" style="{_TABLE}">'
+        f'<colgroup><col style="width:{LABEL_WIDTH_PX}px"><col></colgroup>{body}</table>'
+    )
+
+
+LABEL_WIDTH_PX = 135
+"""Width of the panel table's label column [px]; the value column takes the rest."""
+_TABLE = "font-size:12px;table-layout:fixed;width:350px;border-collapse:collapse"
+_NOWRAP = "white-space:nowrap;overflow:hidden;text-overflow:ellipsis"
+_TH = f"text-align:left;padding-right:8px;{_NOWRAP}"
+_TD = _NOWRAP
+# the orders cell wraps inside a fixed three-line box, so the table's height never changes
+_ORDERS = "height:4.2em;line-height:1.4em;overflow:hidden;vertical-align:top;white-space:normal"

@@ -28,12 +28,12 @@ from typing import Any
 
 import ipywidgets as widgets
 
-from shiplab.replay.timeline import Agent, Source, Timeline
+from shiplab.replay.timeline import ENGINE_ORDERS, RUDDER_ORDERS, Agent, Source, Timeline
 from shiplab.scenario.schema import Scenario
 from shiplab.widgets.panel import info_html, ship_info
 from shiplab.widgets.view import MapView
 
-__all__ = ["SPEEDS", "Player"]
+__all__ = ["ENGINE_ORDERS", "RUDDER_ORDERS", "SPEEDS", "Player"]
 
 SPEEDS: tuple[tuple[str, float], ...] = (
     ("1x", 1.0),
@@ -49,6 +49,7 @@ SPEEDS: tuple[tuple[str, float], ...] = (
     ("max", math.inf),
 )
 MIN_INTERVAL_MS = 40  # 25 frames per second at most
+CLOCK_WIDTH = "130px"
 
 
 class Player:
@@ -104,6 +105,8 @@ class Player:
         self.selected = 0
         self._land = self.timeline.static.land_geometry
         self._step_rate = 1000.0  # live steps per second, measured
+        self._syncing = False  # True while the code itself sets the jump box or the toggle
+        self._want_step = 1  # the steps per tick the speed asks for
         self.log = widgets.Output()
         self._build_time_controls(width_px)
         self._build_step_controls()
@@ -126,14 +129,15 @@ class Player:
             max=top,
             description="step",
             continuous_update=True,
-            layout=widgets.Layout(width=f"{max(width_px - 120, 200)}px"),
+            layout=widgets.Layout(width=f"{max(width_px - 300, 200)}px"),
         )
         self.slider.add_class("shiplab-time")
         self.play_widget = widgets.Play(
             value=0, min=0, max=top, step=1, interval=100, show_repeat=False
         )
         self._link = widgets.link((self.play_widget, "value"), (self.slider, "value"))
-        self.clock = widgets.Label()
+        # wide enough for "t = 99999.9 s" (13 characters): the label is never clipped
+        self.clock = widgets.Label(layout=widgets.Layout(width=CLOCK_WIDTH, min_width=CLOCK_WIDTH))
         self.clock.add_class("shiplab-clock")
 
     def _build_step_controls(self) -> None:
@@ -185,21 +189,37 @@ class Player:
         self.info.add_class("shiplab-info")
         b = self._button
         rudder = [
-            b(label, f"rudder {deg:+d} deg", self._rudder_order(deg), "52px")
-            for label, deg in (("P35", -35), ("P10", -10), ("mid", 0), ("S10", 10), ("S35", 35))
+            b(label, _rudder_tip(deg), self._rudder_order(deg), "96px")
+            for label, deg in RUDDER_ORDERS
         ]
         engine = [
-            b(label, f"telegraph {e:+.1f}", self._engine_order(e), "52px")
-            for label, e in (("FA", -1.0), ("HA", -0.5), ("stop", 0.0), ("HF", 0.5), ("FF", 1.0))
+            b(
+                label,
+                f"engine telegraph: {label.lower()} (order {e:+.1f})",
+                self._engine_order(e),
+                "96px",
+            )
+            for label, e in ENGINE_ORDERS
         ]
+        wrap = widgets.Layout(flex_flow="row wrap")
+        self.notice = widgets.HTML()
+        self.notice.add_class("shiplab-notice")
+        self.restore_button = b(
+            "restore dropped steps",
+            "undo the last branch: put back the recorded steps it dropped",
+            lambda: self.restore(),
+        )
+        self.restore_button.layout.display = "none"
         panel = widgets.VBox(
             [
                 self.ship_select,
                 self.info,
                 widgets.Label("rudder (port / starboard):"),
-                widgets.HBox(rudder),
-                widgets.Label("engine (astern / ahead):"),
-                widgets.HBox(engine),
+                widgets.HBox(rudder, layout=wrap),
+                widgets.Label("engine telegraph (astern / ahead):"),
+                widgets.HBox(engine, layout=wrap),
+                self.notice,
+                self.restore_button,
             ],
             layout=widgets.Layout(width="360px"),
         )
@@ -211,10 +231,8 @@ class Player:
         g = self._guard
         self.slider.observe(g(self._on_index), names="value")
         self.speed_widget.observe(g(lambda c: self._apply_speed()), names="value")
-        self.toggle_10_100.observe(
-            g(lambda c: self.set_speed(100.0 if c["new"] else 10.0)), names="value"
-        )
-        self.jump.observe(g(lambda c: self.seek(float(c["new"]))), names="value")
+        self.toggle_10_100.observe(g(self._on_toggle), names="value")
+        self.jump.observe(g(self._on_jump), names="value")
         self.ship_select.observe(g(lambda c: self.select(int(c["new"]))), names="value")
         self.follow_box.observe(g(lambda c: self.redraw()), names="value")
         self.sensors_box.observe(g(lambda c: self._show_sensors(bool(c["new"]))), names="value")
@@ -259,11 +277,27 @@ class Player:
 
         return run
 
-    def _rudder_order(self, deg: int) -> Callable[[], None]:
+    def _rudder_order(self, deg: float) -> Callable[[], None]:
         return lambda: self.order(rudder_deg=float(deg))
 
     def _engine_order(self, e: float) -> Callable[[], None]:
         return lambda: self.order(engine=e)
+
+    def _on_toggle(self, change: dict[str, Any]) -> None:
+        if not self._syncing:
+            self.set_speed(100.0 if change["new"] else 10.0)
+
+    def _on_jump(self, change: dict[str, Any]) -> None:
+        if not self._syncing:
+            self.seek(float(change["new"]))
+
+    def _set_quietly(self, w: widgets.ValueWidget, value: Any) -> None:
+        """Set a widget's value without running its callback (the code follows the clock)."""
+        self._syncing = True
+        try:
+            w.value = value
+        finally:
+            self._syncing = False
 
     def _top_index(self) -> int:
         tl = self.timeline
@@ -324,7 +358,22 @@ class Player:
             self.pause()
             self.slider.value = last  # draws the last frame
             return
+        self._fit_step()
         self.redraw()
+
+    def _fit_step(self) -> None:
+        """Keep the next Play tick inside the slider.
+
+        The browser's Play widget stops for good when ``value + step`` passes ``max``, so near
+        the end (or when "max" asks for more steps than are left) the step shrinks to what is
+        left; :meth:`_apply_speed` sets it back.
+        """
+        pw = self.play_widget
+        left = int(pw.max) - int(pw.value)
+        want = self._want_step
+        step = max(1, min(want, left))
+        if int(pw.step) != step:
+            pw.step = step
 
     def redraw(self) -> None:
         """Draw the current step into the map, the clock and the panel."""
@@ -338,10 +387,31 @@ class Player:
         history = tl.window(k - self.view.wake_steps, k + 1)
         self.image.value = self.view.render(frame, history, t, i)
         self.clock.value = f"t = {t:.1f} s"
-        info = ship_info(tl.static, frame, t, i, land=self._land, action=tl.action(k))
+        if float(self.jump.value) != round(t, 6):
+            self._set_quietly(self.jump, round(t, 6))
+        pending = tl.pending if tl.live and k == tl.n_frames - 1 else None
+        info = ship_info(
+            tl.static, frame, t, i, land=self._land, action=tl.action(k), pending=pending
+        )
         self.info.value = info_html(info)
         mode = "live" if tl.live else "replay"
         self.mode.value = f"{mode}, {tl.n_frames} steps recorded"
+        self._show_notice()
+
+    def _show_notice(self) -> None:
+        """The notice under the orders: what the last branch set aside, and a way back to it."""
+        tl = self.timeline
+        n = tl.n_set_aside
+        self.restore_button.layout.display = None if n else "none"
+        if not n:
+            self.notice.value = ""
+            return
+        k = tl.branched_at
+        assert k is not None
+        self.notice.value = (
+            f'<div style="color:#8a5a00"><b>branched at t = {tl.time(k):.1f} s</b>: '
+            f"{n} later recorded steps set aside (restore them below)</div>"
+        )
 
     # --- public controls -------------------------------------------------------------------------
     def seek_step(self, k: int) -> int:
@@ -377,7 +447,10 @@ class Player:
     def tick(self) -> int:
         """Do what one Play tick does (advance by :attr:`steps_per_tick`), without a browser."""
         pw = self.play_widget
-        new = min(int(pw.value) + int(pw.step), int(pw.max))
+        new = int(pw.value) + int(pw.step)
+        if new > int(pw.max):  # as the browser's Play does: it stops, it does not clamp
+            self.pause()
+            return self.index
         pw.value = new
         if self.index >= pw.max or self.index < new:
             self.pause()
@@ -419,11 +492,13 @@ class Player:
         else:
             interval = max(MIN_INTERVAL_MS, round(dt * 1000.0 / s))
             step = max(1, round(s * interval / 1000.0 / dt))
+        self._want_step = int(step)
         with self.play_widget.hold_sync():
             self.play_widget.interval = int(interval)
-            self.play_widget.step = int(step)
-        if s in (10.0, 100.0):
-            self.toggle_10_100.value = s == 100.0
+            self._fit_step()
+        on = s == 100.0  # pressed at 100x only (not at 10x, nor at "max")
+        if self.toggle_10_100.value != on:
+            self._set_quietly(self.toggle_10_100, on)
 
     def select(self, ship: int | str) -> None:
         """Select a ship by index or id (highlighted on the map, shown in the panel)."""
@@ -451,10 +526,25 @@ class Player:
         k = self.index
         self.pause()
         self.timeline.branch(k, agent, ship=self.selected)
+        self._sync_range()
+        self.redraw()
+
+    def restore(self) -> None:
+        """Undo the last branch: the recorded steps it dropped come back (see the notice).
+
+        The steps made since that branch are set aside in turn: ``restore`` again switches back.
+        """
+        self.pause()
+        k = self.index
+        self.timeline.restore()
+        self._sync_range()
+        self.seek_step(min(k, self.timeline.n_frames - 1))
+        self.redraw()
+
+    def _sync_range(self) -> None:
         top = self._top_index()
         self.play_widget.max = top
         self.slider.max = top
-        self.redraw()
 
     def order(
         self,
@@ -466,7 +556,9 @@ class Player:
         """Give the selected ship (or ``ship``) a rudder and/or engine order at the next step.
 
         The orders are as :class:`shiplab.Controls` takes them.  In a replay, or back in a live
-        run's history, this branches first.
+        run's history, the order is given at the step shown (what the map shows is where the
+        order is meant): it branches there first.  The later recorded steps are not lost: the
+        panel says how many were set aside and :meth:`restore` brings them back.
 
         Args:
             rudder_deg: rudder order [deg], positive to starboard; None: unchanged.
@@ -483,6 +575,13 @@ class Player:
             rudder=None if rudder_deg is None else math.radians(rudder_deg),
             engine=engine,
         )
+        self.redraw()  # the panel shows the new order at once
 
     def _repr_mimebundle_(self, **kwargs: Any) -> Any:
         return self.widget._repr_mimebundle_(**kwargs)
+
+
+def _rudder_tip(deg: float) -> str:
+    if deg == 0.0:
+        return "rudder midships (0 deg)"
+    return f"rudder {abs(deg):.0f} deg to {'starboard' if deg > 0 else 'port'}"

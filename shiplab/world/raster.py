@@ -515,36 +515,52 @@ def _flatnonzero(a: np.ndarray) -> np.ndarray:
     return np.concatenate([idx[flat[idx]], np.flatnonzero(flat[n8:]) + n8])
 
 
+#: Most pixels :func:`load_map_image` decodes (2^28, about 16 000 x 16 000: 800 MB as RGB); the
+#: scenario loader's own, lower limit (``shiplab.scenario.limits.IMAGE_PIXELS``) applies first.
+MAX_IMAGE_PIXELS = 2**28
+
+
 def load_map_image(
     path: str | os.PathLike[str],
     scale: float = 1.0,
     offset: Sequence[float] = (0.0, 0.0),
     palette: Palette = DEFAULT_PALETTE,
+    max_pixels: int = MAX_IMAGE_PIXELS,
 ) -> list[shapely.Polygon]:
     """Read a map image and return its exact land polygons (x north, y east [m]).
+
+    The pixel count is read from the image's header and checked against ``max_pixels`` before
+    anything is decoded (a small PNG may stand for 10^9 pixels).
 
     Args:
         path: image file (PNG or any format Pillow reads); row 0 is the north edge.
         scale: pixels per metre (metres = pixels / scale).
         offset: ``(x0, y0)`` [m] of the map's south-west corner.
         palette: the land and water colours.
+        max_pixels: most pixels (width x height) decoded; default :data:`MAX_IMAGE_PIXELS`.
 
     Returns:
         The land polygons of :func:`mask_to_polygons`.
 
     Raises:
         FileNotFoundError: when the file does not exist (the message names it).
-        ValueError: when the file cannot be read as an image, or has colours that match no
-            palette entry (the message names the file).
+        ValueError: when the file is not a regular file, cannot be read as an image, has more
+            than ``max_pixels`` pixels, or has colours that match no palette entry (the
+            message names the file).
     """
     from PIL import Image, UnidentifiedImageError
 
     if not os.path.isfile(path):
+        if os.path.exists(path):
+            raise ValueError(f"map image {os.fspath(path)!s}: not a regular file")
         raise FileNotFoundError(f"map image not found: {os.fspath(path)!s}")
     try:
-        with Image.open(path) as im:
+        with Image.open(path) as im:  # reads the header only
+            width, height = im.size
+            if width * height > max_pixels:
+                raise ValueError(f"{width} x {height} pixels, more than the limit of {max_pixels}")
             image = np.asarray(im.convert("RGB"))
-    except (UnidentifiedImageError, OSError, ValueError) as exc:
+    except (UnidentifiedImageError, OSError, ValueError, Image.DecompressionBombError) as exc:
         raise ValueError(f"cannot read map image {os.fspath(path)!s}: {exc}") from exc
     try:
         mask = land_mask(image, palette)

@@ -146,3 +146,112 @@ def test_trajectory_indexing_gives_states_and_jump_to_time():
     assert isinstance(traj[10], shiplab.SimState)
     assert traj[10].step_index == 10
     assert traj.at_time(12.4).t == 12.0
+
+
+# ------------------------------------------------------------------------------------------
+# Malformed records files (issue 17, finding 6): each is refused, naming file, column and row
+# ------------------------------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def good_records() -> pd.DataFrame:
+    return simulate(_two_ships(max_steps=20)).to_dataframe()
+
+
+def _refused(df: pd.DataFrame, tmp_path, suffix: str, *needles: str) -> str:
+    from shiplab.analysis.records import RecordsError, save_records
+
+    path = tmp_path / f"bad{suffix}"
+    if suffix == ".csv":
+        df.to_csv(path, index=False)
+    else:
+        save_records(df, path)
+    with pytest.raises(RecordsError) as info:
+        load_records(path)
+    text = str(info.value)
+    assert text.startswith(str(path)), text
+    for needle in needles:
+        assert needle in text, text
+    return text
+
+
+@pytest.mark.parametrize("suffix", [".csv", ".parquet"])
+def test_all_steps_zero_is_refused(good_records, tmp_path, suffix):
+    df = good_records.copy()
+    df["step"] = 0
+    _refused(df, tmp_path, suffix, "column 'step'", "row 3", "appears twice (first at row 1)")
+
+
+@pytest.mark.parametrize("suffix", [".csv", ".parquet"])
+def test_duplicated_rows_are_refused(good_records, tmp_path, suffix):
+    df = pd.concat([good_records, good_records.iloc[[5]]], ignore_index=True)
+    _refused(df, tmp_path, suffix, "column 'step'", f"row {len(df)}", "first at row 6")
+
+
+def test_two_ships_with_one_id_are_refused(good_records, tmp_path):
+    df = good_records.copy()
+    df["ship"] = "a"
+    _refused(df, tmp_path, ".csv", "step 0 of ship 'a'", "row 2 (line 3)")
+
+
+def test_autopilot_maybe_is_refused(good_records, tmp_path):
+    df = good_records.copy().astype({"autopilot": object})
+    df.loc[7, "autopilot"] = "maybe"
+    _refused(df, tmp_path, ".csv", "column 'autopilot', row 8 (line 9)", "'maybe'")
+
+
+@pytest.mark.parametrize("column", ["step", "ship", "x", "t"])
+def test_missing_columns_are_refused(good_records, tmp_path, column):
+    _refused(good_records.drop(columns=[column]), tmp_path, ".csv", f"missing column(s) '{column}'")
+
+
+@pytest.mark.parametrize(
+    ("column", "value", "expected"),
+    [
+        ("step", "three", "expected a whole number"),
+        ("step", "1.5", "expected a whole number"),
+        ("x", "north", "expected a number"),
+        ("x", "nan", "expected a finite number"),
+        ("y", "inf", "expected a finite number"),
+        ("status", "sunk", "expected one of sailing"),
+        ("waypoint", "", "expected a whole number"),
+    ],
+)
+def test_wrong_types_are_refused(good_records, tmp_path, column, value, expected):
+    df = good_records.copy().astype({column: object})
+    df.loc[4, column] = value
+    _refused(df, tmp_path, ".csv", f"column {column!r}, row 5", expected)
+
+
+def test_steps_going_back_are_refused(good_records, tmp_path):
+    df = good_records.copy()
+    df.loc[df.index[-1], "step"] = 0  # the last row of ship b goes back to step 0
+    text = _refused(df, tmp_path, ".csv", "column 'step'")
+    assert "appears twice" in text or "go back" in text
+
+
+def test_not_a_regular_file_and_garbage_are_refused(tmp_path):
+    import os
+
+    from shiplab.analysis.records import RecordsError
+
+    fifo = tmp_path / "pipe.csv"
+    os.mkfifo(fifo)
+    with pytest.raises(RecordsError, match="not a regular file"):
+        load_records(fifo)
+    junk = tmp_path / "junk.parquet"
+    junk.write_bytes(b"PAR1 not really")
+    with pytest.raises(RecordsError, match=r"junk\.parquet: cannot read records"):
+        load_records(junk)
+    with pytest.raises(RecordsError, match="no such records file"):
+        load_records(tmp_path / "none.csv")
+
+
+def test_replay_refuses_malformed_tables_with_a_located_error(good_records):
+    from shiplab.analysis.records import RecordsError
+    from shiplab.replay.records import frames_from_records
+
+    with pytest.raises(RecordsError, match="missing column"):
+        frames_from_records(good_records.drop(columns=["rpm"]), "run.parquet")
+    stack, _, steps, ships = frames_from_records(good_records)
+    assert stack.shape[0] == len(steps) == 21 and len(ships) == 2

@@ -114,6 +114,16 @@ def test_player_plays_scrubs_and_shows_the_panel(
         # after the notebook: branched live, at step 300 (t = 300 s), 'own' selected
         page.wait_for_function(KERNEL_IDLE, timeout=TIMEOUT_MS)
         assert clock.inner_text().strip() == "t = 300.0 s"
+        # the clock label is not clipped, the jump box follows it, the telegraph reads as on a
+        # bridge (issue 12)
+        assert clock.evaluate("e => e.scrollWidth <= e.clientWidth")
+        jump = player.locator(".widget-text input").first
+        assert float(jump.input_value()) == 300.0
+        for label in ("Full astern", "Half astern", "Stop", "Half ahead", "Full ahead",
+                      "Port 35", "Midships", "Stbd 35"):  # fmt: skip
+            button = player.locator("button", has_text=label).first
+            assert button.is_visible()
+            assert button.evaluate("e => e.scrollWidth <= e.clientWidth"), label
         page.screenshot(path=str(artefacts / "01_notebook_run.png"))
         before = img.screenshot(path=str(artefacts / "02_map_before_play.png"))
 

@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import math
 import os
-import threading
 import time
 from pathlib import Path
 
@@ -23,6 +22,7 @@ from playwright.sync_api import sync_playwright
 import shiplab
 from shiplab.viewer import serve, to_viewer_xyz
 from shiplab.viewer.scene import WATER_RGB
+from tests.helpers import in_own_thread
 
 MIN_CHANGED_FRACTION = 0.001  # of the canvas pixels that differ between the two screenshots
 MIN_SHIP_PIXELS = 100  # ship-coloured pixels in a screenshot (two 235 m tankers: ~ 2 x 500)
@@ -56,25 +56,6 @@ def _shipness(rgb: np.ndarray) -> np.ndarray:
     """Boolean mask of pixels that look like a sailing ship (salmon), not water (light blue)."""
     rgb = rgb[..., :3].astype(np.int64)
     return (rgb[..., 0] - rgb[..., 2]) > RED_OVER_BLUE
-
-
-def _in_own_thread(fn, timeout: float = 120.0) -> None:
-    """Run ``fn`` in a fresh thread (Playwright's sync API refuses a thread whose asyncio loop
-    another test left running) and re-raise what it raised."""
-    errors: list[BaseException] = []
-
-    def target() -> None:
-        try:
-            fn()
-        except BaseException as exc:
-            errors.append(exc)
-
-    th = threading.Thread(target=target, name="browser-test")
-    th.start()
-    th.join(timeout)
-    assert not th.is_alive(), "the browser test thread did not finish"
-    if errors:
-        raise errors[0]
 
 
 def _browse(viewer, traj, artefacts: Path, chromium: tuple[str, list[str]]) -> None:
@@ -159,6 +140,6 @@ def test_viewer_draws_ships_and_the_time_slider_moves_them(
     traj = shiplab.simulate(sc, steps=300)
     viewer = serve(traj, speed="1x")
     try:
-        _in_own_thread(lambda: _browse(viewer, traj, artefacts, chromium))
+        in_own_thread(lambda: _browse(viewer, traj, artefacts, chromium))
     finally:
         viewer.stop()

@@ -533,8 +533,8 @@ finite = st.floats(allow_nan=False, allow_infinity=False, width=64)
 
 @settings(max_examples=40, deadline=None)
 @given(
-    x=finite.filter(lambda v: abs(v) < 1e9),
-    y=finite.filter(lambda v: abs(v) < 1e9),
+    x=finite.filter(lambda v: abs(v) <= 1e7),
+    y=finite.filter(lambda v: abs(v) <= 1e7),
     heading=st.floats(-720, 720),
     speed=st.floats(-8.8, 18),
     mass=st.floats(1e-3, 1e7),

@@ -323,7 +323,7 @@ def test_large_fleet_parallel_kernel_is_bit_identical_to_the_serial_one():
     par = shiplab.step(shiplab.step(s, orders), None)
     d = s.data
     for _ in range(2):
-        d = engine.step_kernel(
+        d, bad = engine.step_kernel(
             d,
             orders.pack(s.n_ships, s.params.table[C.N_MAX], s.params.table[C.N_MIN])
             if d is s.data
@@ -332,4 +332,27 @@ def test_large_fleet_parallel_kernel_is_bit_identical_to_the_serial_one():
             s.params.route,
             1.0,
         )
+        assert bad == -1
     assert np.array_equal(par.data, d, equal_nan=True)
+
+
+def test_step_refuses_a_state_that_goes_non_finite_naming_the_ship():
+    from shiplab.scenario import parse_scenarios
+    from shiplab.scenario.limits import Limits
+    from shiplab.sim.engine import NonFiniteStateError
+
+    calm = {"id": "calm", "preset": "lifeboat", "position": [0, 0]}
+    wild = {"id": "wild", "preset": "lifeboat", "position": [0, 500], "mass_t": 1e-300}
+    data = {"scenarios": {"s": [calm, {**wild, "speed_kn": 5, "rudder_deg": 35}]}}
+    sc = parse_scenarios(data, limits=Limits(unchecked_ranges=True))["s"]
+    state = shiplab.make_state(sc)
+    with pytest.raises(NonFiniteStateError, match=r"step 1 .*ship 'wild' went non-finite") as info:
+        shiplab.step(state, None)
+    assert info.value.ship == "wild" and info.value.step_index == 1
+    assert isinstance(info.value, ValueError)
+
+
+def test_step_refuses_a_step_longer_than_an_hour():
+    sc = shiplab.ScenarioBuilder("b").ship("a", preset="lifeboat", position=(0, 0)).build()
+    with pytest.raises(ValueError, match="at most 3600 s"):
+        shiplab.step(shiplab.make_state(sc), None, dt=1e10)

@@ -189,16 +189,19 @@ def test_records_replay_gives_the_trajectorys_poses_and_readout(traj, tmp_path):
             info = v.info("boat")
             assert info["dist_destination_m"] == pytest.approx(row["dist_destination"], abs=1e-6)
             assert info["dist_closest_ship_m"] == pytest.approx(row["dist_closest_ship"], abs=1e-6)
+            assert info["gap_closest_ship_m"] == pytest.approx(row["gap_closest_ship"], abs=1e-6)
             assert info["closest_ship"] == row["closest_ship"]
             assert info["sog_kn"] == pytest.approx(row["sog_kn"], abs=1e-9)
             assert info["heading_deg"] == pytest.approx(row["heading_deg"], abs=1e-9)
             assert info["rpm"] == pytest.approx(row["rpm"], abs=1e-9)
-        # distance from the tanker to the land polygon by hand: shapely's is the reference
+        # gap from the tanker's hull (not its pivot point) to the land polygon by hand:
+        # shapely's distance between the hull outline and the land is the reference
         v.seek(0.0)
         land = shapely.Polygon([(1000, 1000), (1400, 1000), (1400, 1600), (1200, 1300)])
-        assert v.info("tanker")["dist_land_m"] == pytest.approx(
-            land.distance(shapely.Point(100, 200)), rel=1e-12
-        )
+        i = v.static.ids.index("tanker")
+        hull = shapely.Polygon(state_hull_corners(traj[0])[i])
+        assert v.info("tanker")["dist_land_m"] == pytest.approx(land.distance(hull), rel=1e-12)
+        assert v.info("tanker")["dist_land_m"] < land.distance(shapely.Point(100, 200)) - 10.0
     with serve(path) as v:  # no scenario: default hull sizes, no routes
         assert set(v.scene.nodes) == {"water", "ships", "wakes"}
 
@@ -287,6 +290,14 @@ def test_live_mode_orders_branching_and_reset():
         g["autopilot"].value = True
         g["step"].value = True
         assert v.info("boat")["autopilot"]
+        # the telegraph reads as on a bridge: "Full astern" turns the propeller backwards
+        assert "Full ahead" in g["telegraph"].options and "FA" not in g["telegraph"].options
+        g["telegraph"].value = "Full astern"
+        g["step"].value = True
+        assert v.info("boat")["rpm_order"] < 0.0
+        g["telegraph"].value = "Full ahead"
+        g["step"].value = True
+        assert v.info("boat")["rpm_order"] == pytest.approx(rpm_max)
         # an order given at an earlier frame branches there: the later frames are dropped
         v.seek(10.0)
         v.order("drifter", rudder_deg=-15)
@@ -392,3 +403,16 @@ def test_sensor_node_has_the_hand_computed_lidar_circle_and_camera_cone(traj, he
     # a scenario without lidar or camera: no sensor node, the toggle disabled
     with serve(traj) as v:
         assert "sensors" not in v.scene.nodes and v.gui["sensors"].disabled
+
+
+def test_follow_keeps_the_camera_top_down():
+    from shiplab.viewer.server import follow_top_down
+
+    # a camera the user tilted (30 m south of and 40 m above what it looks at): following a ship
+    # puts it right above the ship, at the same 50 m distance (the user's zoom)
+    pos, look = follow_top_down((0.0, -30.0, 40.0), (0.0, 0.0, 0.0), (120.0, 300.0, 0.0))
+    assert look == (120.0, 300.0, 0.0)
+    view = np.subtract(look, pos)
+    assert view[0] == 0.0 and view[1] == 0.0 and view[2] == pytest.approx(-50.0)
+    # following again from there keeps it so (no drift of the zoom)
+    assert follow_top_down(pos, look, (121.0, 301.0, 0.0))[0] == (121.0, 301.0, 50.0)

@@ -249,7 +249,7 @@ def test_manual_orders_go_through_controls(traj: shiplab.Trajectory) -> None:
     assert not s1.autopilot[1] and s1.autopilot[0]
     # the rudder buttons of the panel do the same for the selected ship
     p.seek_step(30)  # back in the live history: a button press branches there
-    next(b for b in _buttons(p) if b.description == "S35").click()
+    next(b for b in _buttons(p) if b.description == "Stbd 35").click()
     p.step_forward()
     assert p.timeline.n_frames == 32
     assert p.timeline.frame(31)[F.RUDDER_ORDER, 1] == pytest.approx(math.radians(35.0), rel=1e-15)

@@ -48,6 +48,7 @@ from shiplab.analysis.manoeuvres.spiral import (
     spiral,
 )
 from shiplab.analysis.manoeuvres.stopping import CrashStopResult, crash_stop
+from shiplab.analysis.manoeuvres.sweep import ManoeuvreSweep, sweep
 from shiplab.analysis.manoeuvres.turning import TurningCircleResult, turning_circle
 from shiplab.analysis.manoeuvres.zigzag import ZigzagResult, zigzag
 
@@ -62,6 +63,7 @@ __all__ = [
     "SPIRAL_ANGLES_DEG",
     "SPIRAL_LOOP_TOL_DEG",
     "CrashStopResult",
+    "ManoeuvreSweep",
     "PullOutResult",
     "SpiralResult",
     "TurningCircleResult",
@@ -73,6 +75,7 @@ __all__ = [
     "pull_out",
     "ship_with_model",
     "spiral",
+    "sweep",
     "turning_circle",
     "zigzag",
 ]

@@ -1,0 +1,80 @@
+"""The collision-avoidance benchmark's published table: built-in agents x suites x ship types.
+
+Runs :func:`shiplab.benchmark.run` for the rule-based baselines (``keep_course``, ``colreg``,
+``velocity_obstacle``) on the two-ship suites (head-on, crossing from starboard and from port,
+overtaking, overtaken) for the lifeboat, the thesis's oil tanker and the KVLCC2 (MMG model), and
+prints :func:`shiplab.benchmark.summary` as the markdown table of README.md's "Collision-avoidance
+benchmark" section, then the episodes that did not pass and the wall time.
+
+Usage: ``python benchmarks/bench_colav.py [--suites S ...] [--ships P ...] [--agents A ...]
+[--backend serial|local] [--csv FILE] [--full]``; ``--full`` adds the whole summary table.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import pandas as pd
+
+from shiplab import benchmark
+
+AGENTS = ("keep_course", "colreg", "velocity_obstacle")
+SHIPS = ("lifeboat", "oil_tanker", "kvlcc2")
+
+
+def published(table: pd.DataFrame) -> str:
+    """The README's table: a row per suite and agent, a column per ship type.
+
+    Each cell: share of passed episodes, the smallest gap in own lengths, COLREG violations.
+    """
+    ships = list(dict.fromkeys(table.index.get_level_values("ship_type")))
+    head = "| suite | agent | " + " | ".join(ships) + " |"
+    lines = [head, "| " + " | ".join("---" for _ in range(len(ships) + 2)) + " |"]
+    suites = list(dict.fromkeys(table.index.get_level_values("suite")))
+    agents = list(dict.fromkeys(table.index.get_level_values("agent")))
+    rows = dict(table.iterrows())
+    for suite in suites:
+        for agent in agents:
+            cells = []
+            for ship in ships:
+                r = rows[(agent, suite, ship)]
+                cells.append(
+                    f"{r['passed']:.0%} / {r['min_gap_lengths']:.2f} L / {r['violations']:.0f}"
+                )
+            lines.append(f"| {suite} | {agent} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def main() -> None:
+    """Run the benchmark and print its table."""
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--suites", nargs="+", default=list(benchmark.TWO_SHIP))
+    ap.add_argument("--ships", nargs="+", default=list(SHIPS))
+    ap.add_argument("--agents", nargs="+", default=list(AGENTS))
+    ap.add_argument("--backend", default="serial")
+    ap.add_argument("--csv", default=None, help="also write the episode rows here")
+    ap.add_argument("--full", action="store_true", help="print the whole summary table too")
+    args = ap.parse_args()
+    t0 = time.perf_counter()
+    df = benchmark.run(args.agents, args.suites, ships=args.ships, backend=args.backend)
+    wall = time.perf_counter() - t0
+    if args.csv:
+        df.to_csv(args.csv, index=False)
+    table = benchmark.summary(df)
+    print(published(table))
+    if args.full:
+        print()
+        print(benchmark.markdown(table))
+    failed = df[~df["passed"] & (df["agent"] != "keep_course")]
+    print(f"\n{len(failed)} episodes of the avoiding agents did not pass:")
+    for r in failed.itertuples():
+        print(
+            f"  {r.agent:18s} {r.scenario:34s} gap {r.min_gap_lengths:5.2f} L  "
+            f"collided {r.collided_own}"
+        )
+    print(f"\n{len(df)} episodes in {wall:.0f} s ({args.backend})")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,41 @@
+"""A collision-avoidance benchmark: seeded encounter suites for every ship, fixed metrics, a table.
+
+``suites()`` names the suites, ``make_suite(name, ships=..., seed=...)`` makes their scenarios,
+``run(agents, suite, ships=..., seed=..., backend=...)`` tabulates every episode and
+``summary(df)`` gives the published comparison per agent, suite and ship type.
+
+Examples:
+    >>> from shiplab import benchmark
+    >>> "four_ship" in benchmark.suites()
+    True
+"""
+
+from __future__ import annotations
+
+from shiplab.benchmark.runner import COLUMNS, PASS_LENGTHS, markdown, run, summary
+from shiplab.benchmark.suites import (
+    DEFAULT_SHIPS,
+    KINDS,
+    MIXED_PRESETS,
+    TWO_SHIP,
+    Suite,
+    make_suite,
+    suite_hash,
+    suites,
+)
+
+__all__ = [
+    "COLUMNS",
+    "DEFAULT_SHIPS",
+    "KINDS",
+    "MIXED_PRESETS",
+    "PASS_LENGTHS",
+    "TWO_SHIP",
+    "Suite",
+    "make_suite",
+    "markdown",
+    "run",
+    "suite_hash",
+    "suites",
+    "summary",
+]

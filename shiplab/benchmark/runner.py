@@ -1,0 +1,243 @@
+"""Run agents on benchmark suites: one row of fixed metrics per episode, one published table.
+
+:func:`run` evaluates every agent on every scenario of the suites for every own-ship preset
+through :func:`shiplab.evaluate` (serially, all scenarios of an agent in one batch) or, with
+another ``backend``, one episode per row of :func:`shiplab.sweep.run`; both give the same
+numbers. :func:`summary` condenses the rows into the comparison table per agent, suite and ship
+type, and :func:`markdown` writes it for a README.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from shiplab import sweep
+from shiplab.agents import agent_name
+from shiplab.analysis.trajectory import Trajectory
+from shiplab.benchmark.suites import Suite, make_suite, suites
+from shiplab.core.layout import C, F
+from shiplab.core.state import ShipStatus
+from shiplab.scenario.schema import Scenario
+from shiplab.training.evaluation import evaluate
+
+__all__ = ["COLUMNS", "PASS_LENGTHS", "markdown", "run", "summary"]
+
+#: The gap a passed episode keeps at least, in own-ship lengths (and no own-ship collision).
+PASS_LENGTHS = 2.0
+
+#: The benchmark's own columns, added to those of :func:`shiplab.analysis.episode_metrics`.
+COLUMNS: tuple[str, ...] = (
+    "suite",
+    "version",
+    "ship_type",
+    "agent",
+    "scenario",
+    "collided_own",
+    "collided_any",
+    "min_gap_m",
+    "min_gap_lengths",
+    "time_inside_safe_s",
+    "violations",
+    "arrived",
+    "passed",
+)
+
+
+def run(
+    agents: Any,
+    suite: str | Suite | Sequence[str | Suite],
+    ships: Sequence[str] | str | None = None,
+    seed: int | None = None,
+    backend: str = "serial",
+    progress: bool = False,
+) -> pd.DataFrame:
+    """Every agent on every scenario of the suites, for every own-ship preset.
+
+    Args:
+        agents: as :func:`shiplab.evaluate` takes them (names, agent objects, a list, or a
+            mapping ``{label: agent}``); another backend than ``"serial"`` needs picklable ones.
+        suite: a suite's name or :class:`Suite`, or a list of them.
+        ships: the own ship's presets (default the suites' :data:`DEFAULT_SHIPS`).
+        seed: another seed than the suites' own (the result is then not the published table).
+        backend: ``"serial"`` (one batch per agent and suite, in this process) or a backend of
+            :func:`shiplab.sweep.run` (one episode per row).
+        progress: show progress bars.
+
+    Returns:
+        One row per agent and episode: :data:`COLUMNS` first (``collided_own``: the own ship hit
+        another; ``collided_any``: any two ships of the scenario touched; ``min_gap_m``: the
+        smallest distance between the own ship and another, centre to centre; ``violations``:
+        COLREG Rules 13-17 violations; ``passed``: no own collision and a gap of at least
+        :data:`PASS_LENGTHS` own lengths), then the metrics of :func:`shiplab.evaluate`.
+
+    Examples:
+        >>> df = run("keep_course", "head_on", ships=["lifeboat"])
+        >>> len(df), int(df["collided_own"].sum())
+        (8, 7)
+    """
+    names = [suite] if isinstance(suite, str | Suite) else list(suite)
+    table = _agent_table(agents)
+    frames = []
+    for item in names:
+        s = item if isinstance(item, Suite) else suites()[item]
+        scenarios = make_suite(s, ships=ships, seed=seed)
+        if backend == "serial":
+            frames.append(_evaluate(table, scenarios, s, progress))
+        else:
+            frames.append(_sweep(table, s, ships, seed, len(scenarios), backend, progress))
+    return pd.concat(frames, ignore_index=True)
+
+
+def _agent_table(agents: Any) -> dict[str, Any]:
+    """``{label: agent}`` in the forms :func:`shiplab.evaluate` takes."""
+    if isinstance(agents, str) or hasattr(agents, "predict"):
+        agents = [agents]
+    if isinstance(agents, Mapping):
+        return dict(agents)
+    return {a if isinstance(a, str) else agent_name(a): a for a in agents}
+
+
+def _evaluate(
+    table: Mapping[str, Any], scenarios: Sequence[Scenario], suite: Suite, progress: bool
+) -> pd.DataFrame:
+    """The rows of ``scenarios`` (one batch per agent) with the benchmark's columns."""
+    runs: dict[tuple[str, str], Trajectory] = {}
+    df = evaluate(dict(table), list(scenarios), trajectories=runs, progress=progress)
+    by_name = {sc.name: sc for sc in scenarios}
+    cols = (df[c].astype(str) for c in ("agent", "variant", "scenario"))
+    keys = zip(*cols, strict=True)
+    extra = [_extra(runs[(a, v)], by_name[s], suite) for a, v, s in keys]
+    return _with_columns(df, pd.DataFrame(extra, index=df.index))
+
+
+def _sweep(
+    table: Mapping[str, Any],
+    suite: Suite,
+    ships: Sequence[str] | str | None,
+    seed: int | None,
+    n: int,
+    backend: str,
+    progress: bool,
+) -> pd.DataFrame:
+    """The rows, one episode per row of :func:`shiplab.sweep.run`."""
+    params = [{"agent_label": a, "index": k} for a in table for k in range(n)]
+    shared = {"agents": dict(table), "suite": suite, "ships": ships, "suite_seed": seed}
+    out = sweep.run(_one_episode, params, backend=backend, shared=shared, progress=progress)
+    return out.drop(columns=["agent_label", "index", "seed", "error", "elapsed_s"]).pipe(
+        lambda d: d[[c for c in COLUMNS if c in d] + [c for c in d if c not in COLUMNS]]
+    )
+
+
+def _one_episode(
+    row: Mapping[str, Any],
+    agents: Mapping[str, Any],
+    suite: Suite,
+    ships: Sequence[str] | str | None,
+    suite_seed: int | None,
+) -> dict[str, Any]:
+    """One sweep row: agent ``row["agent_label"]`` on scenario ``row["index"]`` of the suite."""
+    sc = make_suite(suite, ships=ships, seed=suite_seed)[int(row["index"])]
+    label = str(row["agent_label"])
+    df = _evaluate({label: agents[label]}, [sc], suite, False)
+    return {str(k): v for k, v in df.iloc[0].items()}
+
+
+def _extra(traj: Trajectory, sc: Scenario, suite: Suite) -> dict[str, Any]:
+    """The columns the evaluation table lacks, from the episode's own run."""
+    stack = traj.stack
+    p = traj.params
+    own = p.index_of("own", 0)  # the run holds this one scenario
+    others = np.array([k for k in range(p.n_ships) if k != own])
+    status = stack[:, F.STATUS]
+    collided_any = bool(np.any(status == ShipStatus.COLLIDED))
+    length = p.table[C.LENGTH]
+    sailing = status[:, own] == ShipStatus.SAILING
+    rel = stack[:, F.X : F.Y + 1, others] - stack[:, F.X : F.Y + 1, own][:, :, None]
+    dist = np.hypot(rel[:, 0], rel[:, 1])  # (T, n_t)
+    safe = 2.0 * np.maximum(length[own], length[others])
+    dt = float(traj.times[1] - traj.times[0]) if len(traj.times) > 1 else 0.0
+    inside = np.any(dist < safe, axis=1) & sailing
+    return {
+        "suite": suite.name,
+        "version": suite.version,
+        "ship_type": sc.ship("own").preset,
+        "own_length_m": float(length[own]),
+        "collided_any": collided_any,
+        "time_inside_safe_s": float(inside.sum() * dt),
+    }
+
+
+def _with_columns(df: pd.DataFrame, extra: pd.DataFrame) -> pd.DataFrame:
+    """The evaluation rows with the benchmark's columns, in :data:`COLUMNS` order."""
+    out = pd.concat([df, extra], axis=1)
+    out["collided_own"] = out["collision"].astype(bool)
+    out["min_gap_m"] = out["min_distance_m"]
+    out["min_gap_lengths"] = out["min_distance_m"] / out["own_length_m"]
+    out["violations"] = out["colreg_violations"].astype(int)
+    out["arrived"] = out["time_to_goal_s"].notna()
+    gap_ok = out["min_gap_lengths"] >= PASS_LENGTHS
+    out["passed"] = (~out["collided_own"]) & gap_ok.astype(bool)
+    return out[list(COLUMNS) + [c for c in out if c not in COLUMNS]]
+
+
+def summary(df: pd.DataFrame) -> pd.DataFrame:
+    """The published comparison: one row per agent, suite and ship type.
+
+    Columns: ``episodes``, ``passed`` (share of episodes with no own collision and a gap of
+    :data:`PASS_LENGTHS` own lengths), ``collided_own`` and ``collided_any`` (shares),
+    ``min_gap_lengths`` (the smallest over the episodes), ``median_gap_lengths``, ``arrived``
+    (share), ``extra_distance_m`` and ``time_to_goal_s`` (means over arrived episodes),
+    ``time_inside_safe_s`` (mean) and ``violations`` (sum).
+
+    Examples:
+        >>> df = run(["keep_course"], "head_on", ships=["lifeboat"])
+        >>> summary(df)[["episodes", "collided_own"]].values.tolist()
+        [[8.0, 0.875]]
+    """
+    g = df.groupby(["agent", "suite", "ship_type"], sort=False)
+    out = pd.DataFrame(
+        {
+            "episodes": g.size(),
+            "passed": g["passed"].mean(),
+            "collided_own": g["collided_own"].mean(),
+            "collided_any": g["collided_any"].mean(),
+            "min_gap_lengths": g["min_gap_lengths"].min(),
+            "median_gap_lengths": g["min_gap_lengths"].median(),
+            "arrived": g["arrived"].mean(),
+            "extra_distance_m": g["extra_distance_m"].mean(),
+            "time_to_goal_s": g["time_to_goal_s"].mean(),
+            "time_inside_safe_s": g["time_inside_safe_s"].mean(),
+            "violations": g["violations"].sum(),
+        }
+    )
+    return out.astype(float)
+
+
+def markdown(table: pd.DataFrame, digits: int = 2) -> str:
+    """A markdown table of :func:`summary` (its index as the first columns).
+
+    Examples:
+        >>> t = pd.DataFrame({"a": [1.0]}, index=pd.Index(["x"], name="agent"))
+        >>> print(markdown(t))
+        | agent | a |
+        | --- | --- |
+        | x | 1.00 |
+    """
+    flat = table.reset_index()
+    head = "| " + " | ".join(str(c) for c in flat.columns) + " |"
+    rule = "| " + " | ".join("---" for _ in flat.columns) + " |"
+    lines = [head, rule]
+    for row in flat.itertuples(index=False):
+        cells = [_cell(v, digits) for v in row]
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def _cell(value: Any, digits: int) -> str:
+    if isinstance(value, float | np.floating):
+        return "-" if np.isnan(value) else f"{value:.{digits}f}"
+    return str(value)

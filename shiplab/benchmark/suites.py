@@ -1,0 +1,408 @@
+"""Seeded, versioned encounter suites: every ship type against targets placed by their CPA.
+
+A suite (:class:`Suite`) is a recipe: which encounter each target makes with the own ship, how
+many scenarios, and the seed. :func:`make_suite` turns it into scenarios for any list of presets
+(every preset carries its dynamics model, so every model is covered too); a suite's ``version``
+and ``seed`` pin its scenarios forever (``tests/benchmark`` asserts a hash of them), and a change
+of the generator that changes them must raise the version.
+
+The generator (:func:`make_encounter`), in the marine frame (x north, y east, headings clockwise
+from north):
+
+1. The own ship sails north from the origin at a drawn fraction of its preset's top speed
+   towards a destination at twice the distance it covers until the meeting time ``t_cpa``.
+2. Each target gets a course relative to the own course and a speed from the band of its
+   encounter type (:data:`KINDS`): reciprocal for head-on, from the starboard or port side for
+   crossing, nearly the same course and slower (overtaking) or faster (being overtaken).
+3. **CPA-targeted placement**: the target is put where its straight track passes the own
+   ship's straight track at the drawn CPA distance (below ``cpa_lengths`` own lengths, on a
+   drawn side) exactly at ``t_cpa``: with ``v_rel = v_t - v_o`` and ``n`` a unit normal of
+   ``v_rel``, the start relative to the own ship is ``r0 = d n - v_rel t_cpa``.
+4. The start is classified with the COLREG sectors of :mod:`shiplab.rules.colreg` (Rules 13-15:
+   the 5 deg head-on cone and the 112.5 deg limit 22.5 deg abaft the beam); a draw whose start
+   is not of the intended type, starts closer than ``min_range_lengths``, or (several targets)
+   whose targets would pass each other closer than ``target_gap_lengths`` is drawn again.
+
+Multi-ship suites draw one meeting time and give every target a time within ``spread_lengths``
+``L / u`` of it (a few minutes for a tanker), so every ship would meet the own ship at about the
+same moment near the same point. Positions are rounded to 0.1 m, headings to 0.01 deg and speeds
+to 0.001 kn, so the scenarios (and their hash) do not depend on the last bits of the floats.
+
+Examples:
+    >>> scs = make_suite("head_on", ships=["lifeboat"])
+    >>> len(scs), scs[0].name, [s.id for s in scs[0].ships]
+    (8, 'head_on-v1/lifeboat/000', ['own', 't1'])
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from shiplab.core.units import KNOT
+from shiplab.presets import load as load_preset
+from shiplab.rules.colreg import Encounter, classify, relative_bearing
+from shiplab.rules.cpa import cpa_tcpa
+from shiplab.scenario.builder import ScenarioBuilder
+from shiplab.scenario.schema import Scenario
+
+__all__ = [
+    "KINDS",
+    "MIXED_PRESETS",
+    "Suite",
+    "make_encounter",
+    "make_suite",
+    "suite_hash",
+    "suites",
+]
+
+
+@dataclass(frozen=True)
+class Kind:
+    """The band of one encounter type, from the own ship's side.
+
+    Attributes:
+        encounter: the COLREG type the start must classify as.
+        course_deg: ``(lo, hi)`` the target's course relative to the own course [deg].
+        speed_ratio: ``(lo, hi)`` the target's speed over the own speed (None: a fraction of
+            the target's own top speed, :data:`SPEED_FRACTION`).
+        meet_lengths: ``(lo, hi)`` the meeting time of a two-ship suite, in own ``L / u``.
+    """
+
+    encounter: Encounter
+    course_deg: tuple[float, float]
+    speed_ratio: tuple[float, float] | None
+    meet_lengths: tuple[float, float]
+
+
+#: The encounter types a suite draws from, by name.
+KINDS: dict[str, Kind] = {
+    "head_on": Kind(Encounter.HEAD_ON, (176.0, 184.0), None, (15.0, 20.0)),
+    "crossing_starboard": Kind(Encounter.CROSSING_GIVE_WAY, (210.0, 330.0), None, (15.0, 20.0)),
+    "crossing_port": Kind(Encounter.CROSSING_STAND_ON, (30.0, 150.0), None, (15.0, 20.0)),
+    "overtaking": Kind(Encounter.OVERTAKING, (-15.0, 15.0), (0.4, 0.7), (30.0, 40.0)),
+    "overtaken": Kind(Encounter.OVERTAKEN, (-15.0, 15.0), (1.4, 1.8), (30.0, 40.0)),
+}
+
+#: Speeds drawn as fractions of a preset's top speed.
+SPEED_FRACTION: tuple[float, float] = (0.55, 0.8)
+#: The own speed of a suite with a ship that overtakes it (it must be able to come up).
+SLOW_FRACTION: tuple[float, float] = (0.4, 0.55)
+#: The presets of the mixed-sizes suites' targets, smallest to largest.
+MIXED_PRESETS: tuple[str, ...] = ("lifeboat", "mariner_nomoto", "oil_tanker", "kvlcc2")
+#: The presets of a suite made without ``ships=``.
+DEFAULT_SHIPS: tuple[str, ...] = ("lifeboat", "oil_tanker", "kvlcc2")
+
+_MAX_TRIES = 1000
+
+
+@dataclass(frozen=True)
+class Suite:
+    """A named, versioned, seeded recipe of scenarios.
+
+    Attributes:
+        name: the suite's name.
+        version: raised whenever the generator's output for it changes.
+        seed: the seed that pins it.
+        n: scenarios per ship type.
+        kinds: the encounter types to draw the targets from.
+        n_targets: targets per scenario (each of a different type from ``kinds``).
+        mixed: the targets' presets drawn from :data:`MIXED_PRESETS` (else the own preset).
+        description: one line on it.
+        cpa_lengths: largest CPA of the undisturbed tracks, in own lengths.
+        spread_lengths: largest difference of a target's meeting time from the common one,
+            in own ``L / u``.
+        min_range_lengths: smallest start range, in own lengths.
+        target_gap_lengths: smallest CPA between two targets' tracks, in the longer's lengths.
+    """
+
+    name: str
+    version: int
+    seed: int
+    n: int
+    kinds: tuple[str, ...]
+    n_targets: int = 1
+    mixed: bool = False
+    description: str = ""
+    cpa_lengths: float = 0.5
+    spread_lengths: float = 4.0
+    min_range_lengths: float = 4.0
+    target_gap_lengths: float = 1.5
+
+    @property
+    def label(self) -> str:
+        """``<name>-v<version>``, the prefix of its scenario names."""
+        return f"{self.name}-v{self.version}"
+
+
+_TWO = tuple(KINDS)
+_SUITES: tuple[Suite, ...] = (
+    Suite("head_on", 1, 1401, 8, ("head_on",), description="Rule 14: reciprocal courses"),
+    Suite(
+        "crossing_starboard",
+        1,
+        1502,
+        8,
+        ("crossing_starboard",),
+        description="Rule 15: a ship crossing from starboard, the own ship gives way",
+    ),
+    Suite(
+        "crossing_port",
+        1,
+        1503,
+        8,
+        ("crossing_port",),
+        description="Rules 15, 17: a ship crossing from port, the own ship stands on",
+    ),
+    Suite(
+        "overtaking",
+        1,
+        1301,
+        8,
+        ("overtaking",),
+        description="Rule 13: the own ship comes up on a slower ship ahead",
+    ),
+    Suite(
+        "overtaken",
+        1,
+        1302,
+        8,
+        ("overtaken",),
+        description="Rules 13, 17: a faster ship comes up from astern, the own ship stands on",
+    ),
+    Suite(
+        "three_ship",
+        1,
+        3001,
+        8,
+        _TWO,
+        n_targets=2,
+        description="two targets of different types meeting the own ship at about one time",
+    ),
+    Suite(
+        "four_ship",
+        1,
+        4001,
+        8,
+        _TWO,
+        n_targets=3,
+        description="three targets of different types meeting the own ship at about one time",
+    ),
+    Suite(
+        "mixed_sizes",
+        1,
+        5001,
+        8,
+        _TWO,
+        n_targets=2,
+        mixed=True,
+        description="two targets of any size, lifeboat to KVLCC2, meeting the own ship",
+    ),
+)
+
+#: The two-ship suites, one per encounter type.
+TWO_SHIP: tuple[str, ...] = tuple(s.name for s in _SUITES if s.n_targets == 1)
+
+
+def suites() -> dict[str, Suite]:
+    """The built-in suites by name.
+
+    Examples:
+        >>> list(suites())[:3]
+        ['head_on', 'crossing_starboard', 'crossing_port']
+    """
+    return {s.name: s for s in _SUITES}
+
+
+def make_suite(
+    name: str | Suite, ships: Sequence[str] | str | None = None, seed: int | None = None
+) -> list[Scenario]:
+    """The scenarios of a suite for each own-ship preset, ``n`` per preset.
+
+    Args:
+        name: a built-in suite's name, or a :class:`Suite`.
+        ships: the own ship's presets (default :data:`DEFAULT_SHIPS`); each preset brings its
+            model.
+        seed: another seed than the suite's own (the result is then not the published suite).
+
+    Returns:
+        The scenarios, named ``<name>-v<version>/<preset>/<k>``, ship ``own`` and ``t1``...
+
+    Raises:
+        KeyError: an unknown suite name.
+    """
+    suite = name if isinstance(name, Suite) else _suite(name)
+    presets = [ships] if isinstance(ships, str) else list(ships or DEFAULT_SHIPS)
+    base = suite.seed if seed is None else seed
+    out: list[Scenario] = []
+    for preset in presets:
+        rng = np.random.default_rng([base, _stable(preset)])
+        for k in range(suite.n):
+            out.append(make_encounter(suite, preset, rng, f"{suite.label}/{preset}/{k:03d}"))
+    return out
+
+
+def _suite(name: str) -> Suite:
+    table = suites()
+    if name not in table:
+        raise KeyError(f"unknown suite {name!r} (available: {', '.join(table)})")
+    return table[name]
+
+
+def _stable(text: str) -> int:
+    """A stable 32-bit number of a text (Python's ``hash`` of a str changes per process)."""
+    return int.from_bytes(hashlib.sha256(text.encode()).digest()[:4], "little")
+
+
+@dataclass(frozen=True)
+class _Target:
+    """One drawn target: preset, course [rad], speed [kn], start and destination [m]."""
+
+    preset: str
+    course: float
+    speed_kn: float
+    start: np.ndarray
+    dest: np.ndarray
+
+
+def make_encounter(suite: Suite, preset: str, rng: np.random.Generator, name: str) -> Scenario:
+    """One scenario of ``suite`` for an own ship of ``preset`` (see the module's steps).
+
+    Args:
+        suite: the recipe.
+        preset: the own ship's preset.
+        rng: the generator; a rejected draw draws again from it.
+        name: the scenario's name.
+
+    Raises:
+        RuntimeError: no acceptable draw in many tries (the recipe cannot be met).
+    """
+    own = load_preset(preset).ship
+    length = float(own["length_m"])
+    v_max = float(own["speed_max_kn"])
+    for _ in range(_MAX_TRIES):
+        kinds = [str(k) for k in rng.permutation(suite.kinds)[: suite.n_targets]]
+        band = SLOW_FRACTION if "overtaken" in kinds else SPEED_FRACTION
+        u_o = float(rng.uniform(*band) * v_max)
+        meet = KINDS[kinds[0]].meet_lengths if suite.n_targets == 1 else (15.0, 20.0)
+        t0 = float(rng.uniform(*meet)) * length / (u_o * KNOT)
+        targets = []
+        for kind in kinds:
+            t_p = str(rng.choice(MIXED_PRESETS)) if suite.mixed else preset
+            spread = 0.0 if suite.n_targets == 1 else suite.spread_lengths
+            t_cpa = t0 + float(rng.uniform(-spread, spread)) * length / (u_o * KNOT)
+            tgt = _draw_target(rng, suite, KINDS[kind], t_p, u_o, t_cpa, length)
+            if tgt is None:
+                break
+            targets.append(tgt)
+        if len(targets) == len(kinds) and _apart(targets, suite):
+            return _scenario(name, preset, u_o, t0, targets, suite.seed)
+    raise RuntimeError(f"suite {suite.name!r}: no acceptable draw for {preset!r}")
+
+
+def _draw_target(
+    rng: np.random.Generator,
+    suite: Suite,
+    kind: Kind,
+    preset: str,
+    u_o: float,
+    t_cpa: float,
+    length: float,
+) -> _Target | None:
+    """A target of type ``kind`` meeting the own ship at ``t_cpa``, or None if the draw fails."""
+    t_max = float(load_preset(preset).ship["speed_max_kn"])
+    course = math.radians(float(rng.uniform(*kind.course_deg)))
+    if kind.speed_ratio is None:
+        u_t = float(rng.uniform(*SPEED_FRACTION)) * t_max
+    else:
+        u_t = float(rng.uniform(*kind.speed_ratio)) * u_o
+    d = float(rng.uniform(0.0, suite.cpa_lengths)) * length
+    side = 1.0 if rng.uniform() < 0.5 else -1.0
+    if not 0.2 * t_max <= u_t <= 0.95 * t_max:
+        return None
+    v_o = np.array([u_o * KNOT, 0.0])
+    v_t = u_t * KNOT * np.array([math.cos(course), math.sin(course)])
+    v_rel = v_t - v_o
+    speed = float(np.hypot(*v_rel))
+    if speed < 0.2 * u_o * KNOT:
+        return None  # too slow a closing: no encounter within the run
+    normal = side * np.array([-v_rel[1], v_rel[0]]) / speed
+    r0 = np.round(d * normal - v_rel * t_cpa, 1)
+    if float(np.hypot(*r0)) < suite.min_range_lengths * length:
+        return None
+    beta = relative_bearing(r0, 0.0)
+    alpha = relative_bearing(-r0, course)
+    if int(classify(beta, alpha)) != kind.encounter:
+        return None
+    return _Target(preset, course, u_t, r0, np.round(r0 + 2.0 * v_t * t_cpa, 1))
+
+
+def _apart(targets: Sequence[_Target], suite: Suite) -> bool:
+    """Whether no two targets' straight tracks pass closer than ``target_gap_lengths``."""
+    for a in range(len(targets)):
+        for b in range(a + 1, len(targets)):
+            ta, tb = targets[a], targets[b]
+            rel = tb.start - ta.start
+            vel = KNOT * (
+                tb.speed_kn * np.array([math.cos(tb.course), math.sin(tb.course)])
+                - ta.speed_kn * np.array([math.cos(ta.course), math.sin(ta.course)])
+            )
+            dcpa, tcpa = cpa_tcpa(rel, vel)
+            longer = max(_length(ta.preset), _length(tb.preset))
+            if float(tcpa) > 0.0 and float(dcpa) < suite.target_gap_lengths * longer:
+                return False
+    return True
+
+
+def _length(preset: str) -> float:
+    return float(load_preset(preset).ship["length_m"])
+
+
+def _scenario(
+    name: str, preset: str, u_o: float, t0: float, targets: Sequence[_Target], seed: int
+) -> Scenario:
+    """The scenario: the own ship to twice its meeting distance, the targets on by autopilot."""
+    t_end = max([t0, *(_t_of(t) for t in targets)])
+    b = ScenarioBuilder(name).ship(
+        "own",
+        preset=preset,
+        position=(0.0, 0.0),
+        heading_deg=0.0,
+        speed_kn=round(u_o, 3),
+        destination=(round(2.0 * u_o * KNOT * t0, 1), 0.0),
+        autopilot=True,
+    )
+    for k, t in enumerate(targets, start=1):
+        b = b.ship(
+            f"t{k}",
+            preset=t.preset,
+            position=(float(t.start[0]), float(t.start[1])),
+            heading_deg=round(math.degrees(t.course) % 360.0, 2),
+            speed_kn=round(t.speed_kn, 3),
+            target_speed_kn=round(t.speed_kn, 3),
+            destination=(float(t.dest[0]), float(t.dest[1])),
+            autopilot=True,
+        )
+    return b.simulation(dt_s=1.0, max_steps=math.ceil(4.0 * t_end), seed=seed).build()
+
+
+def _t_of(target: _Target) -> float:
+    """The target's own meeting time [s] (half its run from start to destination)."""
+    return float(np.hypot(*(target.dest - target.start))) / (2.0 * target.speed_kn * KNOT)
+
+
+def suite_hash(scenarios: Sequence[Scenario]) -> str:
+    """A SHA-256 of the scenarios as written (their JSON dump without defaults), a suite's pin.
+
+    Examples:
+        >>> len(suite_hash(make_suite("head_on", ships=["lifeboat"])))
+        64
+    """
+    data = [s.model_dump(mode="json", exclude_defaults=True) for s in scenarios]
+    text = json.dumps(data, sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(text.encode()).hexdigest()

@@ -1,0 +1,100 @@
+"""The benchmark's table: hand-built passes with known gaps, the backends agree, the baselines."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import pandas as pd
+import pytest
+
+from shiplab import ScenarioBuilder, benchmark
+from shiplab.benchmark.runner import _evaluate
+from shiplab.scenario.schema import Scenario
+
+#: Lifeboat length [m] (the preset's).
+L_BOAT = 16.0
+#: How far a straight autopilot track strays from its line in these runs [m].
+TRACK_TOL_M = 1.0
+
+
+def _passing(offset_m: float) -> Scenario:
+    """Two lifeboats on reciprocal tracks ``offset_m`` apart, the target to starboard."""
+    return (
+        ScenarioBuilder(f"pass_{offset_m:g}")
+        .ship(
+            "own",
+            preset="lifeboat",
+            position=(0.0, 0.0),
+            heading_deg=0.0,
+            speed_kn=10.0,
+            destination=(1500.0, 0.0),
+            autopilot=True,
+        )
+        .ship(
+            "t1",
+            preset="lifeboat",
+            position=(1500.0, offset_m),
+            heading_deg=180.0,
+            speed_kn=10.0,
+            target_speed_kn=10.0,
+            destination=(0.0, offset_m),
+            autopilot=True,
+        )
+        .simulation(dt_s=1.0, max_steps=600)
+        .build()
+    )
+
+
+def _table(*offsets: float) -> pd.DataFrame:
+    suite = benchmark.suites()["head_on"]
+    return _evaluate({"keep_course": "keep_course"}, [_passing(o) for o in offsets], suite, False)
+
+
+def test_head_on_pass_with_a_known_gap() -> None:
+    df = _table(100.0, 20.0)
+    wide, close = df.iloc[0], df.iloc[1]
+    assert list(df.columns[: len(benchmark.COLUMNS)]) == list(benchmark.COLUMNS)
+    assert wide["min_gap_m"] == pytest.approx(100.0, abs=TRACK_TOL_M)
+    assert wide["min_gap_lengths"] == pytest.approx(100.0 / L_BOAT, abs=TRACK_TOL_M / L_BOAT)
+    assert not wide["collided_own"] and not wide["collided_any"] and wide["arrived"]
+    assert wide["passed"] and wide["time_inside_safe_s"] == 0.0
+    assert close["min_gap_m"] == pytest.approx(20.0, abs=TRACK_TOL_M)
+    assert not close["collided_own"] and not close["passed"]  # 1.25 lengths: too close
+    # inside two lengths (32 m) while the ships are within sqrt(32^2 - 20^2) = 25 m along the
+    # track of each other: 50 m of relative track at 2 x 10 kn (10.3 m/s), 4.9 s in 1 s steps
+    assert 4.0 <= close["time_inside_safe_s"] <= 6.0
+    assert close["ship_type"] == "lifeboat" and close["suite"] == "head_on"
+
+
+def test_a_collision_counts_for_own_and_any() -> None:
+    row = _table(0.0).iloc[0]
+    assert row["collided_own"] and row["collided_any"] and not row["passed"]
+    assert not row["arrived"]
+
+
+def test_sweep_backend_gives_the_same_table() -> None:
+    small = dataclasses.replace(benchmark.suites()["crossing_starboard"], n=2)
+    serial = benchmark.run(["colreg"], small, ships=["lifeboat"])
+    local = benchmark.run(["colreg"], small, ships=["lifeboat"], backend="local")
+    pd.testing.assert_frame_equal(serial, local)
+
+
+def test_summary_rows_per_agent_suite_and_ship() -> None:
+    small = dataclasses.replace(benchmark.suites()["head_on"], n=2)
+    df = benchmark.run(["keep_course", "colreg"], [small], ships=["lifeboat", "oil_tanker"])
+    table = benchmark.summary(df)
+    assert table.index.names == ["agent", "suite", "ship_type"]
+    assert len(table) == 4 and (table["episodes"] == 2).all()
+    assert table.loc[("colreg", "head_on", "oil_tanker"), "passed"] == 1.0
+    assert "| agent | suite | ship_type |" in benchmark.markdown(table)
+
+
+@pytest.mark.parametrize("agent", ["colreg", "velocity_obstacle"])
+def test_rule_based_baselines_pass_a_quick_suite(agent: str) -> None:
+    """Two episodes each of head-on and crossing from port, two ship sizes: all passed."""
+    quick = [dataclasses.replace(benchmark.suites()[n], n=2) for n in ("head_on", "crossing_port")]
+    df = benchmark.run([agent], quick, ships=["lifeboat", "oil_tanker"])
+    assert len(df) == 8
+    assert not df["collided_own"].any()
+    assert (df["min_gap_lengths"] >= benchmark.PASS_LENGTHS).all(), df[["scenario", "min_gap_m"]]
+    assert df["passed"].all() and df["arrived"].all()
