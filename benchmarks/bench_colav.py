@@ -10,12 +10,14 @@ the avoiding agents, no own-ship collision), then the episodes that did not pass
 time.
 
 Usage: ``python benchmarks/bench_colav.py [--suites S ...] [--ships P ...] [--agents A ...]
-[--backend serial|local] [--csv FILE] [--full]``; ``--full`` adds the whole summary table.
+[--backend serial|local] [--csv FILE] [--full] [--n N]``; ``--full`` adds the whole summary
+table, ``--n`` runs the first ``N`` scenarios of each suite (the same ones as the full suite's).
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import time
 
 import pandas as pd
@@ -58,9 +60,15 @@ def main() -> None:
     ap.add_argument("--backend", default="serial")
     ap.add_argument("--csv", default=None, help="also write the episode rows here")
     ap.add_argument("--full", action="store_true", help="print the whole summary table too")
+    ap.add_argument("--n", type=int, default=None, help="the first N scenarios of each suite")
     args = ap.parse_args()
     t0 = time.perf_counter()
-    df = benchmark.run(args.agents, args.suites, ships=args.ships, backend=args.backend)
+    table = benchmark.suites()
+    chosen = [
+        table[s] if args.n is None else dataclasses.replace(table[s], n=min(args.n, table[s].n))
+        for s in args.suites
+    ]
+    df = benchmark.run(args.agents, chosen, ships=args.ships, backend=args.backend)
     wall = time.perf_counter() - t0
     if args.csv:
         df.to_csv(args.csv, index=False)

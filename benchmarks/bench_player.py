@@ -73,6 +73,14 @@ def _measure(page, url: str, name: str, seconds: float) -> dict[str, float]:
         timeout=120_000,
     )
     page.wait_for_timeout(500)
+    # the gaps between drawn frames, timed in the page: a MutationObserver sees every change of
+    # the canvas's data-draws (set once per draw, inside the draw's animation frame)
+    page.evaluate(
+        "(c) => { window.__drawTimes = []; new MutationObserver(() =>"
+        " window.__drawTimes.push(performance.now())).observe(c,"
+        " { attributes: true, attributeFilter: ['data-draws'] }); }",
+        canvas.element_handle(),
+    )
     page.locator(".shiplab-play").click()
     page.wait_for_function(
         "(c) => Number(c.dataset.index) > 0", arg=canvas.element_handle(), timeout=60_000
@@ -88,6 +96,12 @@ def _measure(page, url: str, name: str, seconds: float) -> dict[str, float]:
         int(canvas.get_attribute("data-index")),
         time.monotonic(),
     )
+    gaps = page.evaluate(
+        "() => { const t = window.__drawTimes; const g = [];"
+        " for (let i = 1; i < t.length; i++) g.push(t[i] - t[i - 1]);"
+        " g.sort((a, b) => a - b); const q = (f) => g.length ? g[Math.floor(f * (g.length - 1))] : NaN;"
+        " return { median: q(0.5), p95: q(0.95), max: g.length ? g[g.length - 1] : NaN }; }"
+    )
     page.locator(".shiplab-play").click()
     wall = t1 - t0
     # the ceiling: animation frames this browser gives any page now, over the same time
@@ -97,7 +111,14 @@ def _measure(page, url: str, name: str, seconds: float) -> dict[str, float]:
         " requestAnimationFrame(f); })",
         seconds * 1000,
     )
-    return {"fps": (d1 - d0) / wall, "keeping_up": (k1 - k0) / (100.0 * wall), "raf": float(raf)}
+    return {
+        "fps": (d1 - d0) / wall,
+        "keeping_up": (k1 - k0) / (100.0 * wall),
+        "raf": float(raf),
+        "gap_median_ms": float(gaps["median"]),
+        "gap_p95_ms": float(gaps["p95"]),
+        "gap_max_ms": float(gaps["max"]),
+    }
 
 
 def main() -> None:
@@ -142,12 +163,15 @@ def main() -> None:
             b = p.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
             page = b.new_page(viewport={"width": 1400, "height": 1000})
             print(
-                f"{'ships':>6} {'frames drawn/s':>15} {'rAF ceiling/s':>14} {'sim time kept':>14} {'bytes/frame':>12}"
+                f"{'ships':>6} {'frames drawn/s':>15} {'rAF ceiling/s':>14} {'sim time kept':>14}"
+                f" {'bytes/frame':>12} {'frame gap ms: median':>21} {'p95':>6} {'max':>6}"
             )
             for n in args.ships:
                 r = _measure(page, url, f"fleet_{n}.ipynb", args.seconds)
                 print(
-                    f"{n:>6} {r['fps']:>15.1f} {r['raf']:>14.1f} {r['keeping_up']:>14.2f} {24 * n:>12d}"
+                    f"{n:>6} {r['fps']:>15.1f} {r['raf']:>14.1f} {r['keeping_up']:>14.2f}"
+                    f" {24 * n:>12d} {r['gap_median_ms']:>21.1f} {r['gap_p95_ms']:>6.1f}"
+                    f" {r['gap_max_ms']:>6.1f}"
                 )
             b.close()
         print(

@@ -13,7 +13,13 @@ On a 2-core machine the learner and the env runners share the cores; RLlib pays 
 generality (episodes as Python objects, connector pipelines), so its per-core throughput is
 lower than SB3 over shiplab's batched env: it is for many machines, not for one.
 
-Usage: ``python benchmarks/bench_train.py [ITERS] [BATCH]`` (default 3 iterations of 2048 steps).
+The warm start (issue 18, :mod:`shiplab.training.pretrain`) is timed too: DAgger environment
+steps per second with the ``colreg`` expert labelling every learner each step, on the
+four-ship suite's training draw, against the plain batched environment with the same actions
+(their ratio is the expert's cost per labelled step).
+
+Usage: ``python benchmarks/bench_train.py [ITERS] [BATCH] [--no-rllib]`` (default 3 iterations
+of 2048 steps).
 """
 
 from __future__ import annotations
@@ -26,8 +32,9 @@ from shiplab.envs import as_scenarios
 from shiplab.training import TRAIN_CONFIG, train
 from shiplab.training import rllib as R
 
-ITERS = int(sys.argv[1]) if len(sys.argv) > 1 else 3
-BATCH = int(sys.argv[2]) if len(sys.argv) > 2 else 2048
+ARGS = [a for a in sys.argv[1:] if not a.startswith("--")]
+ITERS = int(ARGS[0]) if len(ARGS) > 0 else 3
+BATCH = int(ARGS[1]) if len(ARGS) > 1 else 2048
 SCENARIOS = "family:Encounters"
 
 
@@ -75,8 +82,38 @@ def rllib_rates(env_runners: int) -> tuple[float, float, float]:
     return start, per_iter, BATCH / per_iter
 
 
+def dagger_rates(steps: int = 1024, n_envs: int = 16) -> tuple[float, float]:
+    """Environment steps per second: plain, and labelled by the colreg expert (DAgger)."""
+    import numpy as np
+
+    from shiplab.commands.train import training_scenarios
+    from shiplab.envs.vector import ShipVecEnv
+    from shiplab.training.pretrain import collect
+
+    scs = training_scenarios(["four_ship"], ["oil_tanker", "kvlcc2"], 8)
+    cfg = TRAIN_CONFIG.with_(action="discrete", range_lengths=50.0)
+    env = ShipVecEnv(scs, n_envs=n_envs, config=cfg)
+    env.seed(0)
+    env.reset()
+    still = np.full(n_envs, cfg.heading_changes_deg.index(0.0))
+    t0 = time.perf_counter()
+    for _ in range(steps // n_envs):
+        env.step(still)
+    plain = steps / (time.perf_counter() - t0)
+    t0 = time.perf_counter()
+    collect(None, scs, cfg, steps=steps, n_envs=n_envs)
+    return plain, steps / (time.perf_counter() - t0)
+
+
 def main() -> None:
     print(f"{os.cpu_count()} cores; load average {os.getloadavg()[0]:.1f}")
+    plain, labelled = dagger_rates()
+    print(
+        f"four-ship env, 16 envs: plain {plain:8.0f} steps/s, colreg-labelled (DAgger) "
+        f"{labelled:8.0f} steps/s ({plain / labelled:.1f}x the cost per step)"
+    )
+    if "--no-rllib" in sys.argv:
+        return
     print(f"PPO, {BATCH} environment steps per update, {ITERS} timed updates")
     base = sb3_rate()
     print(f"sb3    in-process           {base:8.0f} steps/s   1.00x")

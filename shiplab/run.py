@@ -145,7 +145,7 @@ def simulate(
     if progress:
         from tqdm.auto import tqdm
 
-        bar = tqdm(total=limit, unit="step", leave=False)
+        bar = tqdm(total=limit, unit="step")  # stays after the run (leave=True)
     for _ in range(limit):
         if state.done:
             break
@@ -154,5 +154,8 @@ def simulate(
         if bar is not None:
             bar.update(1)
     if bar is not None:
+        bar.total = bar.n  # a run that ended early (all arrived) reads 100 %, not 46 %
+        if hasattr(bar, "container"):  # tqdm.notebook: its bar widget keeps its own maximum
+            bar.container.children[1].max = max(bar.n, 1)
         bar.close()
     return Trajectory(states=tuple(states), scenarios=tuple(items))

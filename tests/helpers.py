@@ -119,3 +119,23 @@ def in_own_thread(fn: Callable[[], None], timeout: float = 120.0) -> None:
     assert not th.is_alive(), "the browser test thread did not finish"
     if errors:
         raise errors[0]
+
+
+def on_the_earth(
+    sc: Scenario,
+    lat: float = 40.7,
+    lon: float = -74.0,
+    replay_at: tuple[float, float] | None = None,
+) -> Scenario:
+    """``sc`` with its ``[0, 0]`` at ``(lat, lon)`` (default 40°42'N 074°00'W, New York).
+
+    With ``replay_at`` (x, y) [m], a copy of its first ship there, id ``366999001`` (an MMSI),
+    driven by the ``ais_replay`` agent: a replay ship beside the own ship.
+    """
+    data = sc.model_dump()
+    data["map"]["origin"] = {"lat": lat, "lon": lon}
+    if replay_at is not None:
+        own = data["ships"][0]
+        target = {**own, "id": "366999001", "position": replay_at, "agent": "ais_replay"}
+        data["ships"] = [own, target]
+    return Scenario.model_validate(data)

@@ -8,7 +8,8 @@ to :func:`shiplab.load_scenario` (``allowed_agents=``) together with the factori
 (:mod:`shiplab.agents.loop`) makes one agent per name and weights file.
 
 Built-in agents: ``keep_course``, ``autopilot``, ``random`` (seeded), ``colreg`` (rule based,
-:class:`ColregAgent`), ``velocity_obstacle`` (:class:`VelocityObstacleAgent`).
+:class:`ColregAgent`), ``velocity_obstacle`` (:class:`VelocityObstacleAgent`); the shipped
+trained agents ``ppo_encounters`` and ``ppo_multiship`` (:data:`.sb3.SHIPPED_AGENTS`).
 
 Examples:
     >>> from shiplab import agents
@@ -30,7 +31,7 @@ from shiplab.agents.basic import Autopilot, KeepCourse, RandomAgent
 from shiplab.agents.colreg import ColregAgent, ColregMemory
 from shiplab.agents.protocol import Action, Agent, AgentObservation, agent_name, as_action
 from shiplab.agents.rllib import RLlibAgent
-from shiplab.agents.sb3 import SB3Agent
+from shiplab.agents.sb3 import SHIPPED_AGENTS, SB3Agent, shipped_factory
 from shiplab.agents.velocity_obstacle import VelocityObstacleAgent
 from shiplab.core.registry import AGENTS
 
@@ -131,3 +132,5 @@ register("velocity_obstacle", VelocityObstacleAgent)
 register("sb3", SB3Agent)
 register("ais_replay", AisReplay)
 register("rllib", RLlibAgent)
+for _shipped in SHIPPED_AGENTS:  # the shipped trained agents, by name (loaded when made)
+    register(_shipped, shipped_factory(_shipped))

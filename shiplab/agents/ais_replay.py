@@ -5,6 +5,11 @@ the scenario's start [s] and the position [m] (x north, y east) of each recorded
 :func:`shiplab.ais.to_scenario` writes it.  Between fixes the track is interpolated linearly in
 time (within one track segment; fixes of a ship further apart than ``gap_s`` are not bridged).
 
+:func:`shiplab.ais.to_scenario` uses it with ``replay="agent"``: for ships that should react
+(made into agents of another kind later, or compared with their record).  Its default replays
+ships exactly instead, as ``model: track`` ships (:mod:`shiplab.physics.models.track`: the fixes
+interpolated inside the compiled step, no agent loop in Python).
+
 Each step the agent steers for the track's point ``lookahead_s`` ahead: the heading set-point is
 the bearing to that point and the speed set-point the speed that reaches it in ``lookahead_s``
 (pure pursuit in time), so the ship's own dynamics and autopilot close the distance to its

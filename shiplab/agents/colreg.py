@@ -12,12 +12,23 @@ not change the situation) from the relative bearings (:func:`shiplab.analysis.cl
   once, by the smallest alteration to starboard (5 deg steps) whose predicted passing distance
   clears the margin; in a crossing the alteration must not take the ship across the other's bow;
 - crossing stand-on and overtaken (Rule 17): keep course and speed, until the time to the closest
-  point falls below the stand-on limit while the other has not kept clear; then alter to starboard
+  point falls below the stand-on limit, or the other comes within ``stand_on_range`` planned
+  passing distances (a ship coming up slowly from astern), while the other has not kept clear;
+  then alter to starboard
   (never to port for a ship on the port side, Rule 17(c));
 - when the only threats are an overtaking or an overtaken ship, alterations to port are
   considered too (Rule 13 allows either side), at an extra cost of ``port_penalty_deg``;
 - no rule situation (a risk of collision nonetheless): alter to starboard if the other is forward of
   the beam, else stand on.
+
+With land (the scenario's world), an alteration must also keep the hull ``land_lengths`` own
+lengths off land along its predicted track for ``land_horizon_lengths`` ``L / u`` (the agent
+decides again long before that); alterations to port are then candidates too, at an extra cost
+of ``land_port_penalty_deg`` (a ship between land and another ship, Rule 9 aside, must not run
+aground to keep to starboard), and a route that would run within that distance of land is left
+the same way even when no ship is a threat.  In a current the route's bearing is a course over
+ground: the agent steers the heading that makes it good
+(:func:`shiplab.agents.scene.course_heading`).
 
 Among the alterations that clear, the cheapest is taken: its size plus ``clear_weight_deg`` per
 ``L / u`` until the route would be clear again (so that a stand-on ship does not run alongside
@@ -38,7 +49,14 @@ from typing import Any
 import numpy as np
 
 from shiplab.agents.protocol import Action, AgentObservation, StateAgent
-from shiplab.agents.scene import Scene, predict_tracks, route_heading, track_distances
+from shiplab.agents.scene import (
+    Scene,
+    course_heading,
+    predict_motion,
+    predict_tracks,
+    route_heading,
+    track_distances,
+)
 from shiplab.core.angles import wrap_2pi_float, wrap_pi
 from shiplab.core.layout import C, F
 from shiplab.core.state import ShipStatus
@@ -84,17 +102,26 @@ class ColregAgent(StateAgent[ColregMemory]):
         safe_distance_m: passing distance to keep [m] (between reference points); None:
             ``safe_lengths`` times the longer ship's length.
         safe_lengths: the default safe distance in ship lengths.
+        hull_lengths: added to the safe distance per metre of the two ships' lengths (the
+            distance between reference points at which their hulls keep the safe distance
+            apart is larger by up to half of each ship's length).
         margin: plan alterations for ``margin * safe distance`` (covers prediction errors).
         resume_margin: resume the route when it clears ``resume_margin * safe distance``.
         horizon_lengths: look-ahead horizon in units of ``L / u`` [s].
         stand_on_lengths: a stand-on ship acts when the TCPA falls below this many ``L / u``.
+        stand_on_range: ... or when the other comes within this many times the planned
+            passing distance (``margin`` times the safe distance): a ship coming up slowly from
+            astern is close before its TCPA is short.
         max_alteration_deg: largest alteration to starboard considered [deg].
         step_deg: alteration step [deg].
         decide_lengths: time between decisions in units of ``L / u`` (at least one step).
         clear_weight_deg: cost of each ``L / u`` until the route is clear again, in degrees of
             alteration.
         port_penalty_deg: extra cost of an alteration to port [deg] (only overtaking and
-            overtaken ships consider one).
+            overtaken ships, and ships near land, consider one).
+        land_lengths: hull-to-land gap to keep along a predicted track, in own lengths.
+        land_horizon_lengths: how far ahead the land is checked, in ``L / u``.
+        land_port_penalty_deg: extra cost of an alteration to port near land [deg].
         sectors: COLREG sector limits of the classification.
     """
 
@@ -102,15 +129,20 @@ class ColregAgent(StateAgent[ColregMemory]):
     observes: str = "state"
     safe_distance_m: float | None = None
     safe_lengths: float = 2.0
+    hull_lengths: float = 0.0
     margin: float = 1.5
     resume_margin: float = 1.7
     horizon_lengths: float = 25.0
     stand_on_lengths: float = 12.0
+    stand_on_range: float = 3.0
     max_alteration_deg: float = 150.0
     step_deg: float = 5.0
     decide_lengths: float = 0.1
     clear_weight_deg: float = 3.0
     port_penalty_deg: float = 15.0
+    land_lengths: float = 0.5
+    land_horizon_lengths: float = 8.0
+    land_port_penalty_deg: float = 90.0
     sectors: ColregSectors = field(default_factory=ColregSectors)
 
     # --- thesis 4.6.2: weights from a file, a readable name -----------------------------------
@@ -135,9 +167,10 @@ class ColregAgent(StateAgent[ColregMemory]):
     # --- the decision ---------------------------------------------------------------------------
     def safe_distance(self, sc: Scene) -> np.ndarray:
         """``(n_t,)`` the distance to keep from each other ship [m]."""
+        hulls = self.hull_lengths * (sc.length + sc.t_length)
         if self.safe_distance_m is not None:
-            return np.full(sc.others.size, float(self.safe_distance_m))
-        return self.safe_lengths * np.maximum(sc.length, sc.t_length)
+            return float(self.safe_distance_m) + hulls
+        return self.safe_lengths * np.maximum(sc.length, sc.t_length) + hulls
 
     def decide(
         self, observation: AgentObservation, memory: ColregMemory | None
@@ -156,11 +189,13 @@ class ColregAgent(StateAgent[ColregMemory]):
         if not start and s.step_index % every:
             return None, mem  # between decisions the standing orders hold
         goal = route_heading(s, i)
+        sc = Scene(s, i)
         if goal is None:
             course = mem.course if mem.course is not None else float(d[F.PSI, i])
             mem = replace(mem, course=course)
             goal = course
-        sc = Scene(s, i)
+        else:
+            goal = course_heading(sc, goal)
         if sc.others.size == 0:
             mem = replace(mem, roles=(), heading=None)
             return self._resume(s, i, mem), mem
@@ -185,8 +220,16 @@ class ColregAgent(StateAgent[ColregMemory]):
             if j in roles and not threat[k] and tcpa[k] <= 0.0:
                 del roles[j]
         if not threat.any():
-            mem = replace(mem, roles=tuple(sorted(roles.items())), heading=None)
-            return self._resume(s, i, mem), mem
+            mem = replace(mem, roles=tuple(sorted(roles.items())))
+            if self._land_clear(sc, np.array([goal]), times)[0]:
+                mem = replace(mem, heading=None)
+                return self._resume(s, i, mem), mem
+            none = np.zeros(sc.others.size, dtype=bool)
+            heading = self._alteration(
+                sc, goal, mem.heading, times, safe, none, _role_none(sc), none
+            )
+            mem = replace(mem, heading=heading)
+            return self._steer(s, i, heading), mem
         new = [k for k, j in enumerate(sc.others.tolist()) if threat[k] and j not in roles]
         if new:
             beta = relative_bearing(rel_p, sc.psi)
@@ -202,7 +245,8 @@ class ColregAgent(StateAgent[ColregMemory]):
         give_way = threat & ((role == _HEAD_ON) | (role == _CROSS_GIVE) | (role == _OVERTAKING))
         stand_on = threat & ~give_way
         t_stand = self.stand_on_lengths * l_over_u
-        must_act = bool(give_way.any()) or bool(np.any(stand_on & (tcpa < t_stand)))
+        late = (tcpa < t_stand) | (dist < self.stand_on_range * self.margin * safe)
+        must_act = bool(give_way.any()) or bool(np.any(stand_on & late))
         if not must_act and not held:
             return self._resume(s, i, mem), mem  # Rule 17(a)(i): keep course and speed
         heading = self._alteration(sc, goal, mem.heading, times, safe, give_way, role, threat)
@@ -235,13 +279,23 @@ class ColregAgent(StateAgent[ColregMemory]):
             # Rule 13 lets an overtaking ship pass either side, and Rule 17(c) binds crossings
             # only: an overtaken ship may also turn away to port from one on its starboard quarter
             delta = np.concatenate([delta, -self.step_deg * np.arange(1, n_alt // 2 + 1)])
+        near_land = sc.world is not None and not sc.world.empty
+        extra = np.zeros(delta.size)
+        if near_land:  # port alterations too, dearer, and the route heading itself
+            port = -self.step_deg * np.arange(0, n_alt // 2 + 1)
+            port = port[~np.isin(port, delta)]
+            extra = np.concatenate([extra, np.full(port.size, self.land_port_penalty_deg)])
+            delta = np.concatenate([delta, port])
         cand = goal + np.radians(delta)
         if held is not None:
             cand = np.concatenate([[held], cand])
             delta = np.concatenate([[0.0], delta])
-        tracks = predict_tracks(sc, cand, times)
+            extra = np.concatenate([[0.0], extra])
+        tracks, psi = predict_motion(sc, cand, times)
         dist = track_distances(sc, tracks, times)  # (m, n_t, n_times)
         ok = np.all(dist.min(axis=2) >= self.margin * safe, axis=1)
+        land = self._land_gap(sc, tracks, psi, times)  # (m,) in units of the gap to keep
+        ok &= land >= 1.0
         crossing = give_way & (role == _CROSS_GIVE)
         if crossing.any():
             ok &= ~_crosses_ahead(sc, tracks, times, crossing)
@@ -250,11 +304,32 @@ class ColregAgent(StateAgent[ColregMemory]):
         if ok.any():
             clear = _clear_time(sc, tracks, times, goal, self.margin * safe)
             cost = np.abs(delta) + self.clear_weight_deg * clear * sc.u / sc.length
-            cost = cost + self.port_penalty_deg * (delta < 0.0)
+            cost = cost + self.port_penalty_deg * (delta < 0.0) + extra
             cost = np.where(ok, cost, np.inf)
             return float(wrap_2pi_float(cand[int(np.argmin(cost))]))
-        score = (dist.min(axis=2) / safe).min(axis=1)
+        score = np.minimum((dist.min(axis=2) / safe).min(axis=1, initial=np.inf), land)
         return float(wrap_2pi_float(cand[int(np.argmax(score))]))
+
+    def _land_gap(
+        self, sc: Scene, tracks: np.ndarray, psi: np.ndarray, times: np.ndarray
+    ) -> np.ndarray:
+        """``(n_cand,)`` the smallest predicted hull-to-land gap, in units of the gap to keep.
+
+        Over the land horizon; ``inf`` in open water.
+        """
+        if sc.world is None or sc.world.empty:
+            return np.full(tracks.shape[0], np.inf)
+        need = self.land_lengths * sc.length
+        n = max(2, int(np.searchsorted(times, self.land_horizon_lengths * sc.length / sc.u)))
+        gap = sc.land_distances(tracks[:, :n], psi[:, :n], cap=4.0 * need)
+        return np.asarray(gap.min(axis=1) / need)
+
+    def _land_clear(self, sc: Scene, headings: np.ndarray, times: np.ndarray) -> np.ndarray:
+        """``(n,)`` whether the predicted tracks after ordering ``headings`` keep off land."""
+        if sc.world is None or sc.world.empty:
+            return np.ones(headings.size, dtype=bool)
+        tracks, psi = predict_motion(sc, headings, times)
+        return np.asarray(self._land_gap(sc, tracks, psi, times) >= 1.0)
 
     @staticmethod
     def _resume(s: Any, i: int, mem: ColregMemory) -> Action | None:
@@ -273,6 +348,11 @@ class ColregAgent(StateAgent[ColregMemory]):
             if abs(float(wrap_pi(order - heading))) < 1e-9:
                 return None
         return Action(heading=heading)
+
+
+def _role_none(sc: Scene) -> np.ndarray:
+    """``(n_t,)`` no role for any other ship (a land-only alteration)."""
+    return np.full(sc.others.size, _NONE)
 
 
 def _crosses_ahead(

@@ -26,7 +26,7 @@ from typing import Any
 
 import numpy as np
 
-from shiplab.agents.sb3 import MAX_WEIGHTS_BYTES, WeightsError
+from shiplab.agents.sb3 import WeightsError, check_weights_file, observe_as_trained
 from shiplab.core.state import SimState
 from shiplab.observation.config import EnvConfig
 
@@ -144,10 +144,7 @@ def _tensors(p: Path) -> dict[str, Any]:
     """The state dict in ``p``, read with ``torch.load(weights_only=True)`` (no code runs)."""
     import torch
 
-    if not p.is_file():
-        raise WeightsError(f"{p}: the weights file is not a regular file")
-    if p.stat().st_size > MAX_WEIGHTS_BYTES:
-        raise WeightsError(f"{p}: the weights file is larger than {MAX_WEIGHTS_BYTES} bytes")
+    check_weights_file(p)
     try:
         tensors = torch.load(io.BytesIO(p.read_bytes()), map_location="cpu", weights_only=True)
     except Exception as exc:  # any unreadable or code-carrying file
@@ -260,9 +257,7 @@ class RLlibAgent:
 
     def observe(self, state: SimState, index: int) -> np.ndarray:
         """The observation of ship ``index`` as the policy saw them in training."""
-        from shiplab.observation.vector import observe
-
-        return observe(state, index, self.config)
+        return observe_as_trained(state, index, self.config)
 
     def to_controls(self, action: Any, state: SimState, index: int) -> np.ndarray:
         """The packed orders ``(K.COUNT,)`` of ``action`` for ship ``index``."""

@@ -30,17 +30,32 @@ from shiplab.observation.config import EnvConfig
 __all__ = [
     "ALGOS",
     "SHIPPED_AGENT",
+    "SHIPPED_AGENTS",
     "SB3Agent",
     "WeightsError",
     "algo_class",
+    "check_weights_file",
+    "observe_as_trained",
     "shipped_agent",
     "shipped_agent_path",
+    "shipped_factory",
     "sidecar_path",
 ]
 
 #: File name of the PPO agent shipped in ``shiplab/data/agents/`` (trained with ``shiplab train``
 #: on the thesis's four encounters, 27 minutes on one CPU thread).
 SHIPPED_AGENT = "ppo_encounters.zip"
+
+#: The agents shipped in ``shiplab/data/agents/`` by name (each ``<name>.zip`` with its
+#: ``<name>.shiplab.json`` and ``<name>.evaluations.csv``); each name is also a registered agent
+#: and a ``weights:`` value of ``agent: sb3``.
+SHIPPED_AGENTS: dict[str, str] = {
+    "ppo_encounters": "PPO on the thesis's four two-ship encounters (the tanker)",
+    "ppo_multiship": (
+        "PPO on the three- and four-ship benchmark suites (training seeds) for the tanker and "
+        "KVLCC2, warm-started by cloning the colreg agent (DAgger)"
+    ),
+}
 
 #: Supported stable-baselines3 algorithms and their action kind.
 ALGOS: dict[str, str] = {
@@ -94,15 +109,38 @@ _POLICY_KWARGS = frozenset(
 )
 
 
-def _read_zip(p: Path) -> tuple[dict[str, Any], bytes]:
-    """The ``data`` JSON (as plain data) and the ``policy.pth`` bytes of the weights zip ``p``.
+def observe_as_trained(state: SimState, index: int, config: EnvConfig) -> np.ndarray:
+    """Ship ``index``'s observation under a trained agent's ``config``.
 
-    Nothing of the file is unpickled: the ``:serialized:`` entries (cloudpickle) stay strings.
+    With ``config.range_lengths`` the scales are the ship's own (:meth:`EnvConfig.for_ship`),
+    as the environments compute them.
+    """
+    from shiplab.core.layout import C
+    from shiplab.observation.vector import observe
+
+    tb = state.params.table
+    cfg = config.for_ship(float(tb[C.LENGTH, index]), float(tb[C.U_MAX, index]))
+    return observe(state, index, cfg)
+
+
+def check_weights_file(p: Path) -> None:
+    """Refuse a weights path that is not a regular file or is larger than the limit.
+
+    Raises:
+        WeightsError: naming the file and what is wrong with it.
     """
     if not p.is_file():
         raise WeightsError(f"{p}: the weights file is not a regular file")
     if p.stat().st_size > MAX_WEIGHTS_BYTES:
         raise WeightsError(f"{p}: the weights file is larger than {MAX_WEIGHTS_BYTES} bytes")
+
+
+def _read_zip(p: Path) -> tuple[dict[str, Any], bytes]:
+    """The ``data`` JSON (as plain data) and the ``policy.pth`` bytes of the weights zip ``p``.
+
+    Nothing of the file is unpickled: the ``:serialized:`` entries (cloudpickle) stay strings.
+    """
+    check_weights_file(p)
     try:
         with zipfile.ZipFile(p) as z:
             sizes = {i.filename: i.file_size for i in z.infolist()}
@@ -219,9 +257,16 @@ class SB3Agent:
     """A trained stable-baselines3 model as a shiplab agent (the SB3 ``predict`` shape).
 
     Args:
-        weights: weights file to load at once (else call :meth:`load`).
+        weights: weights file to load at once (else call :meth:`load`), or the name of a
+            shipped agent (:data:`SHIPPED_AGENTS`).
         algo: the algorithm (default: from the sidecar file, else tried in turn).
         deterministic: act greedily unless ``predict`` is told otherwise.
+
+    Attributes:
+        hold_s: the decision interval [s] the model was trained at (the sidecar's ``hold_s``,
+            written by :func:`shiplab.training.train` since issue 18); a new order only every
+            ``hold_s`` seconds (see :meth:`to_controls`).  ``None`` (older sidecars, such as
+            ``ppo_encounters``'s): an order every step of the run.
     """
 
     name = "sb3"
@@ -237,6 +282,8 @@ class SB3Agent:
         self.model: Any = None
         self.config = EnvConfig()
         self.weights: Path | None = None
+        self.hold_s: float | None = None
+        self._decided: dict[tuple[int, int], float] = {}
         if weights is not None:
             self.load(weights)
 
@@ -256,6 +303,8 @@ class SB3Agent:
                 field, never the file's content).
         """
         p = Path(path)
+        if not p.exists() and str(path) in SHIPPED_AGENTS:
+            p = shipped_agent_path(str(path))
         if not p.exists() and p.with_suffix(".zip").exists():
             p = p.with_suffix(".zip")
         if not p.exists():
@@ -264,13 +313,17 @@ class SB3Agent:
         side = sidecar_path(p)
         algo = self.algo
         config = self.config
+        hold = None
         if side.is_file():
             try:
                 meta = json.loads(side.read_text())
                 algo = algo or meta.get("algo")
                 config = EnvConfig.from_dict(meta["config"])
+                hold = None if meta.get("hold_s") is None else float(meta["hold_s"])
             except (ValueError, KeyError, TypeError, AttributeError, RecursionError):
                 raise WeightsError(f"{side}: not a shiplab settings file") from None
+            if hold is not None and not 0.0 < hold < 1e6:
+                raise WeightsError(f"{side}: field 'hold_s' must be a positive time [s]")
         names = [algo] if algo else list(ALGOS)
         err = ""
         for name in names:
@@ -282,6 +335,7 @@ class SB3Agent:
                 err = type(exc).__name__
                 continue
             self.model, self.algo, self.config, self.weights = model, name, config, p
+            self.hold_s = hold
             return self
         raise WeightsError(f"{p}: field 'policy.pth' fits no policy of {names} ({err})")
 
@@ -300,27 +354,61 @@ class SB3Agent:
 
     def observe(self, state: SimState, index: int) -> np.ndarray:
         """The observation of ship ``index`` as the model saw them in training."""
-        from shiplab.observation.vector import observe
-
-        return observe(state, index, self.config)
+        return observe_as_trained(state, index, self.config)
 
     def to_controls(self, action: Any, state: SimState, index: int) -> np.ndarray:
-        """The packed orders ``(K.COUNT,)`` of ``action`` for ship ``index``."""
+        """The packed orders ``(K.COUNT,)`` of ``action`` for ship ``index``.
+
+        With :attr:`hold_s` (the decision interval the model was trained at, from its sidecar's
+        ``hold_s``) a new order is given only every ``hold_s`` seconds of the run; in between
+        the orders are NaN (the standing orders hold), as in the training environment.
+        """
         from shiplab.observation.spaces import to_controls
 
-        return to_controls(action, state, index, self.config)
+        ctl = to_controls(action, state, index, self.config)
+        if self.hold_s is None:
+            return ctl
+        key, t = (id(state.params), int(index)), float(state.t)
+        last = self._decided.get(key)
+        if last is not None and last <= t < last + self.hold_s - 1e-9:
+            return np.full_like(ctl, np.nan)
+        self._decided[key] = t
+        return ctl
 
     def __str__(self) -> str:
         return f"sb3:{self.algo or '?'}"
 
 
-def shipped_agent_path() -> Path:
-    """Path of the shipped agent's weights (``shiplab/data/agents/ppo_encounters.zip``)."""
+def shipped_agent_path(name: str = "ppo_encounters") -> Path:
+    """Path of a shipped agent's weights (``shiplab/data/agents/<name>.zip``).
+
+    Raises:
+        KeyError: a name not in :data:`SHIPPED_AGENTS`.
+    """
     from importlib import resources
 
-    return Path(str(resources.files("shiplab") / "data" / "agents" / SHIPPED_AGENT))
+    if name not in SHIPPED_AGENTS:
+        raise KeyError(f"no shipped agent {name!r} (shipped: {', '.join(SHIPPED_AGENTS)})")
+    return Path(str(resources.files("shiplab") / "data" / "agents" / f"{name}.zip"))
 
 
-def shipped_agent() -> SB3Agent:
-    """The shipped PPO agent, loaded."""
-    return SB3Agent(shipped_agent_path())
+def shipped_agent(name: str = "ppo_encounters") -> SB3Agent:
+    """A shipped PPO agent, loaded (default the two-ship one; see :data:`SHIPPED_AGENTS`).
+
+    Examples:
+        >>> str(shipped_agent("ppo_multiship"))
+        'sb3:ppo'
+    """
+    agent = SB3Agent(shipped_agent_path(name))
+    agent.name = name
+    return agent
+
+
+def shipped_factory(name: str) -> Any:
+    """A factory of the shipped agent ``name`` for the agent registry (no parameters)."""
+
+    def make() -> SB3Agent:
+        return shipped_agent(name)
+
+    make.__name__ = name
+    return make

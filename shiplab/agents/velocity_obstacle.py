@@ -25,7 +25,15 @@ per radian away from the velocity held last step; candidates inside an obstacle 
 ``resume_margin R`` once the ship has left its route) the ship follows its route autopilot.
 Between two such agents the starboard preference is the reciprocal rule: each takes the
 starboard side of its cone, so the two turn away from each other (Rules 14, 15) instead of into
-the same gap.
+the same gap.  Reciprocal velocity obstacles (van den Berg, Lin and Manocha 2008): for the ships
+named in ``reciprocal`` (ids; ``"*"``: every other ship), known to avoid by the same rule, the
+agent takes half the avoidance: the other is expected to deviate as much, so the own deviation
+from its present motion counts twice against that ship.
+
+Land (the scenario's world) blocks a candidate like a ship, when its predicted hull comes within
+``land_lengths`` own lengths of land within ``land_horizon_lengths`` ``L / u``.  In a current the
+desired velocity is over ground: the route heading is the one that makes good the route's bearing
+(:func:`shiplab.agents.scene.course_heading`), and the predicted tracks drift with it.
 """
 
 from __future__ import annotations
@@ -33,11 +41,18 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, replace
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from shiplab.agents.protocol import Action, AgentObservation, StateAgent
-from shiplab.agents.scene import Scene, predict_tracks, route_heading, track_distances
+from shiplab.agents.scene import (
+    Scene,
+    course_heading,
+    predict_motion,
+    route_heading,
+    track_distances,
+)
 from shiplab.core.angles import wrap_2pi_float, wrap_pi
 from shiplab.core.layout import C, F
 from shiplab.core.state import ShipStatus
@@ -64,6 +79,10 @@ class VelocityObstacleAgent(StateAgent[_Memory]):
         step_deg, port_deg, starboard_deg: the heading candidates [deg].
         speed_fractions: the speed candidates, fractions of the cruise speed.
         port_penalty, hold_penalty, collision_cost: cost weights.
+        reciprocal: ids of the other ships that avoid by the same rule (RVO: half the
+            avoidance for them); ``("*",)``: every other ship.
+        land_lengths: hull-to-land gap to keep, in own lengths.
+        land_horizon_lengths: how far ahead the land is checked, in ``L / u``.
     """
 
     name: str = "velocity_obstacle"
@@ -81,14 +100,18 @@ class VelocityObstacleAgent(StateAgent[_Memory]):
     port_penalty: float = 1.0
     hold_penalty: float = 0.5
     collision_cost: float = 100.0
+    reciprocal: tuple[str, ...] = ()
+    land_lengths: float = 0.5
+    land_horizon_lengths: float = 8.0
 
     def load(self, path: str | Path) -> VelocityObstacleAgent:
         """A copy with the parameters of a JSON file."""
         import json
 
         data = json.loads(Path(path).read_text())
-        if "speed_fractions" in data:
-            data["speed_fractions"] = tuple(data["speed_fractions"])
+        for key in ("speed_fractions", "reciprocal"):
+            if key in data:
+                data[key] = tuple(data[key])
         return replace(self, **data)
 
     def __str__(self) -> str:
@@ -114,8 +137,8 @@ class VelocityObstacleAgent(StateAgent[_Memory]):
         if memory is not None and s.step_index % every:
             return None, (cruise, held)  # between decisions the standing orders hold
         sc = Scene(s, i)
-        goal = route_heading(s, i)
-        goal = sc.psi if goal is None else goal
+        route = route_heading(s, i)
+        goal = sc.psi if route is None else course_heading(sc, route)
         cruise = max(cruise, 0.1)
         radius = (
             np.full(sc.others.size, float(self.safe_distance_m))
@@ -131,18 +154,20 @@ class VelocityObstacleAgent(StateAgent[_Memory]):
         heading = (goal + rel)[:, None] * np.ones_like(fr)[None, :]
         speed = cruise * fr[None, :] * np.ones_like(rel)[:, None]
         v = np.stack([speed * np.cos(heading), speed * np.sin(heading)], axis=-1)  # (h, f, 2)
-        ahead = predict_tracks(sc, goal + rel, times, 1.0) - sc.pos  # (h, n_times, 2) per m/s
+        motion = [predict_motion(sc, goal + rel, times, u) for u in cruise * fr]
+        twice = self._reciprocal(s, sc)
+        base = predict_motion(sc, np.array([sc.psi]), times)[0] if twice.any() else None
         d = np.stack(
-            [track_distances(sc, sc.pos + u * ahead, times).min(axis=2) for u in cruise * fr],
-            axis=1,
+            [self._closest(sc, pos, base, twice, times) for pos, _ in motion], axis=1
         )  # (h, f, n_t) the closest approach to each ship on each candidate manoeuvre
         depth = np.clip((radius - d) / radius, 0.0, None).max(axis=-1)  # (h, f)
+        depth = np.maximum(depth, self._land_depth(sc, motion, times))
         blocked = depth > 0.0
         k0 = int(np.argmin(np.abs(rel)))
         need = self.resume_margin * radius if held is not None else radius
-        if bool(np.all(d[k0, 0] >= need)):  # the desired velocity is free
+        if bool(np.all(d[k0, 0] >= need)) and not blocked[k0, 0]:  # the desired velocity is free
             if held is not None:  # back to the route and the cruise speed
-                if route_heading(s, i) is not None:
+                if route is not None:
                     return Action(autopilot=True, speed=cruise), (cruise, None)
                 return Action(heading=goal, speed=cruise), (cruise, None)
             return None, (cruise, None)
@@ -155,3 +180,42 @@ class VelocityObstacleAgent(StateAgent[_Memory]):
         h, f = np.unravel_index(int(np.argmin(cost)), cost.shape)
         new_heading = float(wrap_2pi_float(heading[h, f]))
         return Action(heading=new_heading, speed=float(speed[h, f])), (cruise, new_heading)
+
+    def _reciprocal(self, s: Any, sc: Scene) -> np.ndarray:
+        """``(n_t,)`` whether each other ship is one of :attr:`reciprocal`."""
+        if not self.reciprocal:
+            return np.zeros(sc.others.size, dtype=bool)
+        if "*" in self.reciprocal:
+            return np.ones(sc.others.size, dtype=bool)
+        ids = s.params.ids
+        return np.array([ids[j] in self.reciprocal for j in sc.others.tolist()], dtype=bool)
+
+    @staticmethod
+    def _closest(
+        sc: Scene, pos: np.ndarray, base: np.ndarray | None, twice: np.ndarray, times: np.ndarray
+    ) -> np.ndarray:
+        """``(h, n_t)`` the closest predicted approach to each other ship on each track ``pos``.
+
+        Against a reciprocal ship (``twice``) the deviation from the present motion ``base``
+        counts twice (RVO: the other takes the other half).
+        """
+        d = track_distances(sc, pos, times).min(axis=2)
+        if base is not None and twice.any():
+            doubled = 2.0 * pos - base
+            d2 = track_distances(sc, doubled, times).min(axis=2)
+            d = np.where(twice[None, :], d2, d)
+        return np.asarray(d)
+
+    def _land_depth(
+        self, sc: Scene, motion: list[tuple[np.ndarray, np.ndarray]], times: np.ndarray
+    ) -> np.ndarray:
+        """``(h, f)`` how deep each candidate's predicted hull comes inside the land margin."""
+        h, f = motion[0][0].shape[0], len(motion)
+        if sc.world is None or sc.world.empty:
+            return np.zeros((h, f))
+        need = self.land_lengths * sc.length
+        n = max(2, int(np.searchsorted(times, self.land_horizon_lengths * sc.length / sc.u)))
+        gaps = [
+            sc.land_distances(p[:, :n], q[:, :n], cap=2.0 * need).min(axis=1) for p, q in motion
+        ]
+        return np.clip((need - np.stack(gaps, axis=1)) / need, 0.0, None)

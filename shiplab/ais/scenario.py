@@ -1,9 +1,10 @@
 """Scenarios from recorded traffic: the ships of an AIS table at a time, replaying their tracks.
 
 :func:`to_scenario` turns every ship of :func:`shiplab.ais.read`'s table that is inside a box
-at ``t0`` into a scenario ship at its interpolated position, course and speed, sized from its
-static data (or :data:`DEFAULT_SIZE` by AIS type) and driven by the ``ais_replay`` agent
-(:mod:`shiplab.agents.ais_replay`) along its recorded track; ``own=`` makes one of them (or a
+at ``t0`` into a scenario ship sized from its static data (or :data:`DEFAULT_SIZE` by AIS type)
+that sails its recorded track: exactly, as a ``model: track`` ship
+(:mod:`shiplab.physics.models.track`, the default), or steered along it by the ``ais_replay``
+agent (:mod:`shiplab.agents.ais_replay`, ``replay="agent"``); ``own=`` makes one of them (or a
 new ship) a simulated own ship with any agent.  :func:`find_encounters` replays a table and
 lists its close encounters, classified by :mod:`shiplab.analysis.encounters`, and
 :func:`encounter_scenarios` makes each one an evaluation scenario (:func:`shiplab.evaluate`).
@@ -180,6 +181,7 @@ def to_scenario(
     dt_s: float = 1.0,
     moving_kn: float | None = 1.0,
     tracks_dir: str | Path | None = None,
+    replay: str = "track",
 ) -> Scenario:
     """The scenario of the ships of ``df`` inside ``bbox`` at ``t0``, replaying their tracks.
 
@@ -204,7 +206,14 @@ def to_scenario(
             [kn] are left out (moored and anchored ships, which AIS places on piers and
             alongside each other); None keeps every ship.
         tracks_dir: where the track file of the replay ships is written (default the user cache,
-            see :func:`shiplab.geo.coastline.cache_dir`); it is their ``weights:`` file.
+            see :func:`shiplab.geo.coastline.cache_dir`): their ``track:`` file, or the
+            ``weights:`` file of their agent.
+        replay: how the other ships replay their tracks: ``"track"`` (default) sails them
+            exactly, as ``model: track`` ships (:mod:`shiplab.physics.models.track`: in the
+            compiled step, the recorded fixes interpolated in time, heading along the track);
+            ``"agent"`` steers simulated ships along them with the ``ais_replay`` agent (ships
+            that can be made to react: pure pursuit through their own dynamics, a few metres
+            off the record).
 
     Returns:
         The scenario (ship ids: MMSIs as text).
@@ -214,6 +223,8 @@ def to_scenario(
             not there.
     """
     start = _utc(t0)
+    if replay not in ("track", "agent"):
+        raise ValueError(f"replay must be 'track' or 'agent', got {replay!r}")
     if region is not None and region not in regions():
         raise ValueError(f"unknown coast region {region!r}; shipped: {', '.join(regions())}")
     box = tuple(bbox) if bbox is not None else (regions()[region].bbox if region else None)
@@ -256,7 +267,6 @@ def to_scenario(
                 "position": (at["x"], at["y"]),
                 "heading_deg": at["heading_deg"],
                 "speed_kn": at["speed_kn"],
-                "agent": "ais_replay",
                 **replay_physics(length, width, max(1.3 * fast + 3.0, 6.0)),
             }
         )
@@ -264,10 +274,12 @@ def to_scenario(
     if not ships:
         raise ValueError(f"no ship of the table is at {start} inside the box {box}")
     path = _write_tracks(pd.concat(tracks, ignore_index=True), tracks_dir)
-    for s in ships:
-        s["weights"] = str(path)
+    replayed = {s["id"] for s in ships}
     if own is not None:
         ships = _with_own(ships, own, window, frame, duration_s, gap_s)
+        fields = own if isinstance(own, Mapping) else {"mmsi": own}
+        replayed.discard(str(fields["mmsi"]) if "mmsi" in fields else str(fields.get("id")))
+    ships = [_replayed(s, path, replay) if s["id"] in replayed else s for s in ships]
     coasts: tuple[CoastSpec, ...] = ()
     if region is not None:
         coasts = (CoastSpec(bbox=box) if bbox is not None else CoastSpec(region=region),)
@@ -278,6 +290,19 @@ def to_scenario(
         coasts=coasts,
         simulation=SimulationSpec(dt_s=dt_s, max_steps=max(1, round(duration_s / dt_s))),
     )
+
+
+def _replayed(ship: dict[str, Any], path: Path, replay: str) -> dict[str, Any]:
+    """A replay ship's fields: on its recorded track, or driven along it by ``ais_replay``."""
+    if replay == "agent":
+        return {**ship, "agent": "ais_replay", "weights": str(path)}
+    return {
+        "id": ship["id"],
+        "model": "track",
+        "track": {"file": str(path), "ship": ship["id"]},
+        "length_m": ship["length_m"],
+        "width_m": ship["width_m"],
+    }
 
 
 def _write_tracks(tracks: pd.DataFrame, folder: str | Path | None) -> Path:
@@ -316,8 +341,6 @@ def _with_own(
     end = _state_at(g, duration_s, gap_s)
     if end is None:  # the record ends earlier: its last fix
         end = {"x": float(g["_x"].iloc[-1]), "y": float(g["_y"].iloc[-1])}
-    for key in ("agent", "weights"):
-        ship.pop(key, None)
     ship.update(
         {
             "agent": "colreg",

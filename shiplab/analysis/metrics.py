@@ -23,13 +23,15 @@ from typing import Any
 
 import numpy as np
 
+from shiplab.analysis.records import hull_gaps
 from shiplab.core.angles import wrap_pi
+from shiplab.core.hull import hull_corners
 from shiplab.core.layout import C, F
 from shiplab.core.state import ShipParams, ShipStatus
 from shiplab.rules.colreg import ColregSectors, Encounter, classify, relative_bearing
 from shiplab.rules.cpa import cpa_tcpa, velocity_over_ground
 
-__all__ = ["RULES", "episode_metrics"]
+__all__ = ["RULES", "encounter_conduct", "episode_metrics", "min_hull_gap"]
 
 #: The rules whose violations are counted.
 RULES: tuple[str, ...] = ("colreg_13", "colreg_14", "colreg_15", "colreg_17")
@@ -86,8 +88,7 @@ def episode_metrics(
     seg = stack[:end]
     arrived = bool(np.any(st[:end] == ShipStatus.ARRIVED))
     collided = bool(np.any(st[:end] == ShipStatus.COLLIDED))
-    scen = params.scenario
-    others = np.nonzero((scen == scen[i]) & (np.arange(params.n_ships) != i))[0]
+    others = _others(params, i)
     out: dict[str, Any] = {
         "success": arrived and not collided,
         "collision": False,
@@ -103,21 +104,96 @@ def episode_metrics(
         out |= _what_was_hit(stack, st, others)
     if others.size == 0:
         return out
-    g = _Geometry.of(seg, i, others)
+    w = _Watch.of(seg, params, i, others, safe_distance_m, safe_lengths, horizon_lengths)
+    g = w.geometry
     length = params.table[C.LENGTH]
-    u = max(float(np.abs(seg[0, F.U, i])), 0.1)
-    soon = (g.tcpa >= 0.0) & (g.tcpa <= imminent_lengths * length[i] / u)
+    soon = (g.tcpa >= 0.0) & (g.tcpa <= imminent_lengths * length[i] / w.u)
     out["min_distance_m"] = float(g.dist.min())
     out["min_cpa_m"] = float(np.where(soon, g.dcpa, g.dist).min())
-    safe = (
-        np.full(others.size, float(safe_distance_m))
-        if safe_distance_m is not None
-        else safe_lengths * np.maximum(length[i], length[others])
-    )
-    horizon = horizon_lengths * length[i] / u
-    out |= _colreg_conduct(g, seg, i, others, length, safe, horizon, out["collision"], sectors)
+    out |= _colreg_conduct(w, _meetings(w, sectors), out["collision"])
     out["colreg_violations"] = int(sum(out[r] for r in RULES))
     return out
+
+
+def encounter_conduct(
+    stack: np.ndarray,
+    params: ShipParams,
+    index: int,
+    *,
+    safe_distance_m: float | None = None,
+    safe_lengths: float = 2.0,
+    horizon_lengths: float = 25.0,
+    sectors: ColregSectors | None = None,
+) -> dict[str, Any]:
+    """Encounter types at first detection and Rule 16 violations of ship ``index`` in one run.
+
+    The encounters are those of :func:`episode_metrics` (same detection, same arguments).
+    Rule 16 ("take early and substantial action to keep well clear"): a crossing from
+    starboard (the ship gives way, Rule 15) in which its first alteration of over 5 deg was to
+    port (towards the other ship) or in which it came closer than the safe distance. An
+    overtaking ship that does not keep clear is Rule 13's violation and is not counted again.
+
+    Args:
+        stack: ``(n_steps, F.COUNT, n_ships)`` stacked states of the run.
+        params: the static parameters.
+        index: the ship judged.
+        safe_distance_m: as :func:`episode_metrics`.
+        safe_lengths: as :func:`episode_metrics`.
+        horizon_lengths: as :func:`episode_metrics`.
+        sectors: COLREG sector limits.
+
+    Returns:
+        ``kinds``: the encounter types (:class:`~shiplab.rules.colreg.Encounter`) in order of
+        first detection; ``colreg_16``: the Rule 16 violations.
+    """
+    i = index
+    seg = stack[: _episode_end(stack[:, F.STATUS, i])]
+    others = _others(params, i)
+    if others.size == 0 or seg.shape[0] < 2:
+        return {"kinds": [], "colreg_16": 0}
+    w = _Watch.of(seg, params, i, others, safe_distance_m, safe_lengths, horizon_lengths)
+    meetings = _meetings(w, sectors)
+    n16 = 0
+    for m in meetings:
+        if m.kind == Encounter.CROSSING_GIVE_WAY:
+            close = w.geometry.dist[m.k0 : m.k_cpa + 1, m.k].min() < w.safe[m.k]
+            n16 += int(m.first_port or close)
+    kinds = [m.kind for m in sorted(meetings, key=lambda m: (m.k0, int(m.kind)))]
+    return {"kinds": kinds, "colreg_16": n16}
+
+
+def min_hull_gap(stack: np.ndarray, params: ShipParams, index: int) -> float:
+    """The smallest hull-to-hull gap [m] from ship ``index`` to another ship of its scenario.
+
+    Over the ship's episode (while it sails, and the step it arrived or collided), by
+    :func:`shiplab.analysis.records.hull_gaps` (the one definition of a ship-to-ship distance,
+    as the records' ``gap_closest_ship`` and the summaries' ``min_gap_ship_m``): 0 when the
+    hulls touched, NaN for a ship alone.
+
+    Examples:
+        >>> import shiplab
+        >>> sc = (shiplab.ScenarioBuilder("two")
+        ...       .ship("a", preset="lifeboat", position=(0, 0), heading_deg=0)
+        ...       .ship("b", preset="lifeboat", position=(0, 100), heading_deg=0).build())
+        >>> traj = shiplab.simulate(sc, steps=1)
+        >>> round(min_hull_gap(traj.stack, traj.params, 0), 2)  # 100 m less the 5.34 m beam
+        94.66
+    """
+    seg = stack[: _episode_end(stack[:, F.STATUS, index])]
+    others = _others(params, index)
+    if others.size == 0 or seg.shape[0] == 0:
+        return math.nan
+    tb = params.table
+    corners = hull_corners(
+        seg[:, F.X], seg[:, F.Y], seg[:, F.PSI], tb[C.LENGTH], tb[C.WIDTH], tb[C.BOW]
+    )  # (T, n, 4, 2)
+    return float(hull_gaps(corners[:, index : index + 1], corners[:, others]).min())
+
+
+def _others(params: ShipParams, i: int) -> np.ndarray:
+    """The indices of the other ships of ship ``i``'s scenario."""
+    scen = params.scenario
+    return np.nonzero((scen == scen[i]) & (np.arange(params.n_ships) != i))[0]
 
 
 def _episode_end(status: np.ndarray) -> int:
@@ -184,49 +260,112 @@ class _Geometry:
         return cls(rel, dist, dcpa, tcpa)
 
 
-def _colreg_conduct(
-    g: _Geometry,
-    seg: np.ndarray,
-    i: int,
-    others: np.ndarray,
-    length: np.ndarray,
-    safe: np.ndarray,
-    horizon: float,
-    collided: bool,
-    sectors: ColregSectors | None,
-) -> dict[str, int]:
-    """Violations of each rule of :data:`RULES` and ``n_encounters``, encounter by encounter."""
-    out = {**{r: 0 for r in RULES}, "n_encounters": 0}
-    rel, dist, dcpa, tcpa = g.rel, g.dist, g.dcpa, g.tcpa
-    beta = relative_bearing(rel, seg[:, F.PSI, i][:, None])
-    alpha = relative_bearing(-rel, seg[:, F.PSI][:, others])
+@dataclass(frozen=True, eq=False)
+class _Watch:
+    """What encounter detection needs of one ship's episode.
+
+    Attributes:
+        seg: ``(T, F.COUNT, n_ships)`` the states of the episode.
+        i: the ship; ``others``: ``(n_t,)`` the other ships of its scenario.
+        geometry: the ship against the others.
+        length: ``(n_ships,)`` lengths [m]; ``u``: the ship's initial surge [m/s] (>= 0.1).
+        safe: ``(n_t,)`` the safe distance per other [m]; ``horizon``: detection horizon [s].
+    """
+
+    seg: np.ndarray
+    i: int
+    others: np.ndarray
+    geometry: _Geometry
+    length: np.ndarray
+    u: float
+    safe: np.ndarray
+    horizon: float
+
+    @classmethod
+    def of(
+        cls,
+        seg: np.ndarray,
+        params: ShipParams,
+        i: int,
+        others: np.ndarray,
+        safe_distance_m: float | None,
+        safe_lengths: float,
+        horizon_lengths: float,
+    ) -> _Watch:
+        length = params.table[C.LENGTH]
+        u = max(float(np.abs(seg[0, F.U, i])), 0.1)
+        safe = (
+            np.full(others.size, float(safe_distance_m))
+            if safe_distance_m is not None
+            else safe_lengths * np.maximum(length[i], length[others])
+        )
+        horizon = horizon_lengths * float(length[i]) / u
+        return cls(seg, i, others, _Geometry.of(seg, i, others), length, u, safe, horizon)
+
+
+@dataclass(frozen=True)
+class _Meeting:
+    """One encounter: other ``k`` (position in ``others``), its type fixed at step ``k0``.
+
+    ``k_cpa``: the step of the smallest distance from ``k0`` on; ``first_port``: the ship's
+    first alteration (over 5 deg) in between was to port; ``beta0``, ``beta_cpa``: the other's
+    relative bearing [rad] at ``k0`` and at ``k_cpa``.
+    """
+
+    k: int
+    k0: int
+    kind: Encounter
+    k_cpa: int
+    first_port: bool
+    beta0: float
+    beta_cpa: float
+
+
+def _meetings(w: _Watch, sectors: ColregSectors | None) -> list[_Meeting]:
+    """The encounters of the episode, one per other ship whose CPA fell below the safe distance.
+
+    An encounter starts at the first step whose CPA is below the safe distance within the
+    horizon; its type is fixed then (Rule 13(d)).
+    """
+    g, seg, i, others = w.geometry, w.seg, w.i, w.others
+    beta = relative_bearing(g.rel, seg[:, F.PSI, i][:, None])
+    alpha = relative_bearing(-g.rel, seg[:, F.PSI][:, others])
     kinds = classify(beta, alpha, sectors)
     psi = np.unwrap(seg[:, F.PSI, i])
+    out = []
     for k in range(others.size):
-        risk = (dcpa[:, k] < safe[k]) & (tcpa[:, k] > 0.0) & (tcpa[:, k] < horizon)
+        risk = (g.dcpa[:, k] < w.safe[k]) & (g.tcpa[:, k] > 0.0) & (g.tcpa[:, k] < w.horizon)
         if not risk.any():
             continue
         k0 = int(np.argmax(risk))
-        kind = Encounter(int(kinds[k0, k]))
-        out["n_encounters"] += 1
-        k_cpa = k0 + int(np.argmin(dist[k0:, k]))
-        window = slice(k0, k_cpa + 1)
-        change = np.degrees(psi[window] - psi[k0])
+        k_cpa = k0 + int(np.argmin(g.dist[k0:, k]))
+        change = np.degrees(psi[k0 : k_cpa + 1] - psi[k0])
         big = np.nonzero(np.abs(change) > _ALTER_DEG)[0]
-        first_port = big.size > 0 and change[big[0]] < 0.0
-        if kind == Encounter.HEAD_ON:
-            stbd_pass = beta[k_cpa, k] > 0.0
-            out["colreg_14"] += int(first_port or stbd_pass)
-        elif kind == Encounter.OVERTAKING:
-            out["colreg_13"] += int(dist[window, k].min() < safe[k])
-        elif kind == Encounter.CROSSING_GIVE_WAY:
+        first_port = bool(big.size > 0 and change[big[0]] < 0.0)
+        kind = Encounter(int(kinds[k0, k]))
+        out.append(_Meeting(k, k0, kind, k_cpa, first_port, beta[k0, k], beta[k_cpa, k]))
+    return out
+
+
+def _colreg_conduct(w: _Watch, meetings: list[_Meeting], collided: bool) -> dict[str, int]:
+    """Violations of each rule of :data:`RULES` and ``n_encounters``, encounter by encounter."""
+    out = {**{r: 0 for r in RULES}, "n_encounters": len(meetings)}
+    g, seg, others, length, i = w.geometry, w.seg, w.others, w.length, w.i
+    for m in meetings:
+        k = m.k
+        window = slice(m.k0, m.k_cpa + 1)
+        if m.kind == Encounter.HEAD_ON:
+            out["colreg_14"] += int(m.first_port or m.beta_cpa > 0.0)  # starboard to starboard
+        elif m.kind == Encounter.OVERTAKING:
+            out["colreg_13"] += int(g.dist[window, k].min() < w.safe[k])
+        elif m.kind == Encounter.CROSSING_GIVE_WAY:
             psi_t = seg[window, F.PSI, others[k]]
-            out["colreg_15"] += int(_crossed_ahead(-rel[window, k], psi_t))
-        elif kind in (Encounter.CROSSING_STAND_ON, Encounter.OVERTAKEN):
-            on_port = wrap_pi(beta[k0, k]) < 0.0
+            out["colreg_15"] += int(_crossed_ahead(-g.rel[window, k], psi_t))
+        elif m.kind in (Encounter.CROSSING_STAND_ON, Encounter.OVERTAKEN):
+            on_port = wrap_pi(m.beta0) < 0.0
             touch = 0.5 * (length[i] + length[others[k]])
-            struck = collided and bool(np.any(dist[window, k] < touch))
-            out["colreg_17"] += int((first_port and on_port) or struck)
+            struck = collided and bool(np.any(g.dist[window, k] < touch))
+            out["colreg_17"] += int((m.first_port and on_port) or struck)
     return out
 
 

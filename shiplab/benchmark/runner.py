@@ -17,6 +17,7 @@ import pandas as pd
 
 from shiplab import sweep
 from shiplab.agents import agent_name
+from shiplab.analysis.metrics import min_hull_gap
 from shiplab.analysis.trajectory import Trajectory
 from shiplab.benchmark.conduct import conduct
 from shiplab.benchmark.suites import Suite, make_suite, suites
@@ -75,8 +76,12 @@ def run(
 
     Returns:
         One row per agent and episode: :data:`COLUMNS` first (``collided_own``: the own ship hit
-        another; ``collided_any``: any two ships of the scenario touched; ``min_gap_m``: the
-        smallest distance between the own ship and another, centre to centre;
+        another or land (``collision``, ``grounding`` tell which); ``collided_any``: any ship of
+        the scenario collided; ``min_gap_m``: the smallest hull-to-hull gap between the own ship
+        and another (:func:`shiplab.analysis.metrics.min_hull_gap`, the records' definition: 0
+        when the hulls touched), ``min_gap_lengths`` in own lengths;
+        ``time_inside_safe_s``: the time the own ship's reference point was within two lengths
+        of the longer ship of another's (the safe distance of the agents);
         ``encounter``: the type of the first encounter at its detection
         (:mod:`shiplab.benchmark.conduct`; ``encounters`` lists all); ``violations``: COLREG
         Rules 13-17 violations, ``colreg_13`` ... ``colreg_17`` by rule; ``passed``: no own
@@ -191,7 +196,7 @@ def _extra(traj: Trajectory, sc: Scenario, suite: Suite) -> dict[str, Any]:
     stack = traj.stack
     p = traj.params
     own = p.index_of("own", 0)  # the run holds this one scenario
-    others = np.array([k for k in range(p.n_ships) if k != own])
+    others = np.array([k for k in range(p.n_ships) if k != own], dtype=np.int64)
     status = stack[:, F.STATUS]
     collided_any = bool(np.any(status == ShipStatus.COLLIDED))
     length = p.table[C.LENGTH]
@@ -202,6 +207,8 @@ def _extra(traj: Trajectory, sc: Scenario, suite: Suite) -> dict[str, Any]:
     dt = float(traj.times[1] - traj.times[0]) if len(traj.times) > 1 else 0.0
     inside = np.any(dist < safe, axis=1) & sailing
     return {
+        "collided_own": bool(np.any(status[:, own] == ShipStatus.COLLIDED)),
+        "min_gap_m": min_hull_gap(stack, p, own),
         "suite": suite.name,
         "version": suite.version,
         "ship_type": sc.ship("own").preset,
@@ -215,9 +222,8 @@ def _extra(traj: Trajectory, sc: Scenario, suite: Suite) -> dict[str, Any]:
 def _with_columns(df: pd.DataFrame, extra: pd.DataFrame) -> pd.DataFrame:
     """The evaluation rows with the benchmark's columns, in :data:`COLUMNS` order."""
     out = pd.concat([df, extra], axis=1)
-    out["collided_own"] = out["collision"].astype(bool)
-    out["min_gap_m"] = out["min_distance_m"]
-    out["min_gap_lengths"] = out["min_distance_m"] / out["own_length_m"]
+    out["collided_own"] = out["collided_own"].astype(bool)
+    out["min_gap_lengths"] = out["min_gap_m"] / out["own_length_m"]
     out["violations"] = (out["colreg_violations"] + out["colreg_16"]).astype(int)
     out["arrived"] = out["time_to_goal_s"].notna()
     gap_ok = out["min_gap_lengths"] >= PASS_LENGTHS

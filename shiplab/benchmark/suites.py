@@ -23,6 +23,14 @@ from north):
    is not of the intended type, starts closer than ``min_range_lengths``, or (several targets)
    whose targets would pass each other closer than ``target_gap_lengths`` is drawn again.
 
+Land and sea: a suite with ``land`` adds a channel (two straight banks along the own track,
+:data:`CHANNEL_LENGTHS` own lengths apart, centred on the meeting point) or an archipelago (up to
+:data:`ISLANDS` octagonal islands near the meeting point) drawn after the ships (:func:`make_land`),
+keeping every ship's straight route clear of the land (a channel draw whose routes would not be
+is drawn again); a suite with ``sea`` adds a uniform current and a steady wind (:func:`draw_sea`)
+to the scenario's ``environment:``; the placement of the ships is that of still water (a uniform
+current moves every ship alike and leaves their relative motion as placed).
+
 Multi-ship suites draw one meeting time and give every target a time within ``spread_lengths``
 ``L / u`` of it (a few minutes for a tanker), so every ship would meet the own ship at about the
 same moment near the same point. Positions are rounded to 0.1 m, headings to 0.01 deg and speeds
@@ -55,7 +63,9 @@ __all__ = [
     "KINDS",
     "MIXED_PRESETS",
     "Suite",
+    "draw_sea",
     "make_encounter",
+    "make_land",
     "make_suite",
     "suite_hash",
     "suites",
@@ -119,6 +129,10 @@ class Suite:
             in own ``L / u``.
         min_range_lengths: smallest start range, in own lengths.
         target_gap_lengths: smallest CPA between two targets' tracks, in the longer's lengths.
+        min_targets: None: every scenario has ``n_targets``; else a drawn number from
+            ``min_targets`` to ``n_targets``.
+        land: ``""`` open water, ``"channel"`` or ``"archipelago"`` (:func:`make_land`).
+        sea: a drawn uniform current and steady wind (:func:`draw_sea`).
     """
 
     name: str
@@ -133,6 +147,9 @@ class Suite:
     spread_lengths: float = 4.0
     min_range_lengths: float = 4.0
     target_gap_lengths: float = 1.5
+    min_targets: int | None = None
+    land: str = ""
+    sea: bool = False
 
     @property
     def label(self) -> str:
@@ -203,10 +220,42 @@ _SUITES: tuple[Suite, ...] = (
         mixed=True,
         description="two targets of any size, lifeboat to KVLCC2, meeting the own ship",
     ),
+    Suite(
+        "channel",
+        1,
+        6001,
+        8,
+        ("head_on", "overtaking", "overtaken"),
+        land="channel",
+        description="a head-on, overtaking or overtaken ship in a straight channel",
+    ),
+    Suite(
+        "archipelago",
+        1,
+        6002,
+        8,
+        _TWO,
+        n_targets=2,
+        land="archipelago",
+        description="two targets of different types meeting the own ship among islands",
+    ),
+    Suite(
+        "current_wind",
+        1,
+        7001,
+        8,
+        _TWO,
+        n_targets=2,
+        min_targets=1,
+        sea=True,
+        description="one or two targets in a uniform current (to 2 kn) and wind (to 30 kn)",
+    ),
 )
 
-#: The two-ship suites, one per encounter type.
-TWO_SHIP: tuple[str, ...] = tuple(s.name for s in _SUITES if s.n_targets == 1)
+#: The two-ship suites in open water, one per encounter type.
+TWO_SHIP: tuple[str, ...] = tuple(
+    s.name for s in _SUITES if s.n_targets == 1 and not s.land and not s.sea
+)
 
 
 def suites() -> dict[str, Suite]:
@@ -286,23 +335,140 @@ def make_encounter(suite: Suite, preset: str, rng: np.random.Generator, name: st
     length = float(own["length_m"])
     v_max = float(own["speed_max_kn"])
     for _ in range(_MAX_TRIES):
-        kinds = [str(k) for k in rng.permutation(suite.kinds)[: suite.n_targets]]
+        n_t = suite.n_targets
+        if suite.min_targets is not None:
+            n_t = int(rng.integers(suite.min_targets, suite.n_targets + 1))
+        kinds = [str(k) for k in rng.permutation(suite.kinds)[:n_t]]
         band = SLOW_FRACTION if "overtaken" in kinds else SPEED_FRACTION
         u_o = float(rng.uniform(*band) * v_max)
-        meet = KINDS[kinds[0]].meet_lengths if suite.n_targets == 1 else (15.0, 20.0)
+        meet = KINDS[kinds[0]].meet_lengths if n_t == 1 else (15.0, 20.0)
         t0 = float(rng.uniform(*meet)) * length / (u_o * KNOT)
         targets = []
         for kind in kinds:
             t_p = str(rng.choice(MIXED_PRESETS)) if suite.mixed else preset
-            spread = 0.0 if suite.n_targets == 1 else suite.spread_lengths
+            spread = 0.0 if n_t == 1 else suite.spread_lengths
             t_cpa = t0 + float(rng.uniform(-spread, spread)) * length / (u_o * KNOT)
             tgt = _draw_target(rng, suite, KINDS[kind], t_p, u_o, t_cpa, length)
             if tgt is None:
                 break
             targets.append(tgt)
         if len(targets) == len(kinds) and _apart(targets, suite):
-            return _scenario(name, preset, u_o, t0, targets, suite.seed)
+            land: list[np.ndarray] = []
+            if suite.land:
+                dest = np.array([round(2.0 * u_o * KNOT * t0, 1), 0.0])
+                tracks = [(np.zeros(2), dest, length)] + [
+                    (t.start, t.dest, _length(t.preset)) for t in targets
+                ]
+                found = make_land(suite.land, rng, preset, u_o * KNOT * t0, tracks)
+                if found is None:
+                    continue
+                land = found
+            sea = draw_sea(rng, v_max) if suite.sea else None
+            return _scenario(name, preset, u_o, t0, targets, suite.seed, land, sea)
     raise RuntimeError(f"suite {suite.name!r}: no acceptable draw for {preset!r}")
+
+
+#: Channel width in own lengths: room for a pass with a gap of two own lengths at the agents'
+#: margin (1.5: three lengths between the reference points) beside a target up to half a length
+#: off the centre line, with half a length of water between the own hull and the bank.
+CHANNEL_LENGTHS = 10.0
+#: Length of the channel's banks along the own track, in own lengths, centred on the meeting.
+CHANNEL_SPAN_LENGTHS = 30.0
+#: Islands of an archipelago: how many at most, their radius [own lengths] and the clearance of
+#: every ship's straight track from them [own lengths of that ship].
+ISLANDS = 6
+ISLAND_RADIUS_LENGTHS = (1.0, 2.5)
+ISLAND_CLEAR_LENGTHS = 3.0
+#: A channel's banks clear every straight track by this many of the ship's lengths.
+BANK_CLEAR_LENGTHS = 1.0
+#: The largest current [kn] and wind [kn] of a suite with ``sea`` (Froude-scaled by
+#: ``speed_max_kn / SEA_SCALE_KN`` for a ship slower than that: a model ship gets a model sea).
+CURRENT_MAX_KN = 2.0
+WIND_MAX_KN = 30.0
+SEA_SCALE_KN = 15.0
+
+
+def make_land(
+    kind: str,
+    rng: np.random.Generator,
+    preset: str,
+    meet_m: float,
+    tracks: Sequence[tuple[np.ndarray, np.ndarray, float]],
+) -> list[np.ndarray] | None:
+    """The land of a scenario: a channel's two banks or an island group; None: tracks blocked.
+
+    Args:
+        kind: ``"channel"``: two straight banks along the own track (x axis),
+            :data:`CHANNEL_LENGTHS` own lengths apart and :data:`CHANNEL_SPAN_LENGTHS` long,
+            centred on the meeting point ``(meet_m, 0)``; ``"archipelago"``: up to
+            :data:`ISLANDS` octagonal islands (radius :data:`ISLAND_RADIUS_LENGTHS` own lengths)
+            within 15 own lengths of the meeting point.
+        rng: the scenario's generator.
+        preset: the own ship's preset.
+        meet_m: the own ship's distance run to the meeting [m].
+        tracks: every ship's straight track ``(start, destination, length)`` [m].
+
+    Returns:
+        The polygons ``(k, 2)`` [m], rounded to 0.1 m; every straight track clears the banks by
+        :data:`BANK_CLEAR_LENGTHS` and the islands by :data:`ISLAND_CLEAR_LENGTHS` of its ship's
+        lengths (a channel whose tracks do not is None: the draw is made again).
+    """
+    import shapely
+
+    length = _length(preset)
+    lines = [shapely.LineString([a, b]) for a, b, _ in tracks]
+    if kind == "channel":
+        half = 0.5 * CHANNEL_LENGTHS * length
+        x0 = meet_m - 0.5 * CHANNEL_SPAN_LENGTHS * length
+        x1 = meet_m + 0.5 * CHANNEL_SPAN_LENGTHS * length
+        banks = [
+            np.array([[x0, y0], [x1, y0], [x1, y1], [x0, y1]])
+            for y0, y1 in ((half, half + 2.0 * length), (-half - 2.0 * length, -half))
+        ]
+        polys = [shapely.Polygon(b) for b in banks]
+        for line, (_, _, l_ship) in zip(lines, tracks, strict=True):
+            if min(line.distance(q) for q in polys) < BANK_CLEAR_LENGTHS * l_ship:
+                return None
+        return [np.round(b, 1) for b in banks]
+    if kind != "archipelago":
+        raise ValueError(f"unknown land {kind!r} (channel, archipelago)")
+    islands: list[np.ndarray] = []
+    angles = np.linspace(0.0, 2.0 * math.pi, 8, endpoint=False)
+    for _ in range(8 * ISLANDS):
+        if len(islands) == ISLANDS:
+            break
+        centre = np.array([meet_m, 0.0]) + rng.uniform(-15.0, 15.0, 2) * length
+        radius = float(rng.uniform(*ISLAND_RADIUS_LENGTHS)) * length
+        spin = float(rng.uniform(0.0, math.pi / 4.0))
+        ring = np.round(
+            centre + radius * np.column_stack([np.cos(angles + spin), np.sin(angles + spin)]), 1
+        )
+        poly = shapely.Polygon(ring)
+        clear = all(
+            line.distance(poly) >= ISLAND_CLEAR_LENGTHS * l_ship
+            for line, (_, _, l_ship) in zip(lines, tracks, strict=True)
+        )
+        if clear and all(poly.distance(shapely.Polygon(o)) > length for o in islands):
+            islands.append(ring)
+    return islands
+
+
+def draw_sea(rng: np.random.Generator, v_max_kn: float) -> dict[str, dict[str, float]]:
+    """A uniform current and a steady wind (the ``environment:`` root), drawn uniformly.
+
+    Current speed in ``[0, CURRENT_MAX_KN]``, wind speed in ``[0, WIND_MAX_KN]`` (both times
+    ``min(1, v_max_kn / SEA_SCALE_KN)``), directions in ``[0, 360)`` deg; rounded to 0.001 kn
+    and 0.01 deg.
+    """
+    scale = min(1.0, v_max_kn / SEA_SCALE_KN)
+    c_kn = float(rng.uniform(0.0, CURRENT_MAX_KN)) * scale
+    c_dir = float(rng.uniform(0.0, 360.0))
+    w_kn = float(rng.uniform(0.0, WIND_MAX_KN)) * scale
+    w_dir = float(rng.uniform(0.0, 360.0))
+    return {
+        "current": {"speed_kn": round(c_kn, 3), "direction_deg": round(c_dir, 2)},
+        "wind": {"speed_kn": round(w_kn, 3), "direction_deg": round(w_dir, 2)},
+    }
 
 
 def _draw_target(
@@ -364,7 +530,14 @@ def _length(preset: str) -> float:
 
 
 def _scenario(
-    name: str, preset: str, u_o: float, t0: float, targets: Sequence[_Target], seed: int
+    name: str,
+    preset: str,
+    u_o: float,
+    t0: float,
+    targets: Sequence[_Target],
+    seed: int,
+    land: Sequence[np.ndarray] = (),
+    sea: dict[str, dict[str, float]] | None = None,
 ) -> Scenario:
     """The scenario: the own ship to twice its meeting distance, the targets on by autopilot."""
     t_end = max([t0, *(_t_of(t) for t in targets)])
@@ -388,6 +561,10 @@ def _scenario(
             destination=(float(t.dest[0]), float(t.dest[1])),
             autopilot=True,
         )
+    for ring in land:
+        b = b.land([(float(x), float(y)) for x, y in ring])
+    if sea is not None:
+        b = b.environment(**sea)
     return b.simulation(dt_s=1.0, max_steps=math.ceil(4.0 * t_end), seed=seed).build()
 
 

@@ -81,7 +81,9 @@ def run(args: argparse.Namespace) -> int:
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
     df.to_parquet(out)
-    with pd.option_context("display.width", 140, "display.float_format", "{:.3g}".format):
-        print(summarize(df).to_string())
+    from shiplab.commands.manoeuvre import number
+
+    with pd.option_context("display.width", 140):
+        print(summarize(df).to_string(float_format=number))
     print(f"episodes: {out} ({len(df)} rows, backend {args.backend})")
     return 0

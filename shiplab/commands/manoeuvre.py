@@ -11,7 +11,7 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-__all__ = ["DPI", "TRIALS", "add_parser", "printed", "run", "run_trial", "trial_figure"]
+__all__ = ["DPI", "TRIALS", "add_parser", "number", "printed", "run", "run_trial", "trial_figure"]
 
 TRIALS = ("turning", "zigzag", "stop", "spiral", "pullout", "imo")
 
@@ -77,17 +77,19 @@ def trial_figure(result: Any, table: Any, ship: str) -> Any:
     return draw_imo(table, ship=ship).figure
 
 
+def number(x: Any) -> str:
+    """A table number as the commands print it: 1 decimal from 100 up, 2 below, no exponent."""
+    if isinstance(x, bool | str) or not isinstance(x, int | float):
+        return str(x)
+    return f"{x:,.1f}" if abs(x) >= 100 else f"{x:,.2f}"
+
+
 def printed(table: Any) -> str:
     """The table as the command prints it: 1 decimal for distances and times, 2 otherwise."""
     import pandas as pd
 
-    def fmt(x: Any) -> str:
-        if isinstance(x, bool | str) or not isinstance(x, int | float):
-            return str(x)
-        return f"{x:,.1f}" if abs(x) >= 100 else f"{x:,.2f}"
-
     with pd.option_context("display.width", 120, "display.max_columns", 20):
-        return table.to_string(float_format=fmt)
+        return table.to_string(float_format=number)
 
 
 def run(args: argparse.Namespace) -> int:

@@ -147,7 +147,9 @@ def run(args: argparse.Namespace) -> int:
     out = Path(args.out) if args.out is not None else Path("shiplab-out") / f"sweep_{stem}.parquet"
     out.parent.mkdir(parents=True, exist_ok=True)
     table.to_parquet(out)
+    from shiplab.commands.manoeuvre import number
+
     with pd.option_context("display.width", 140, "display.max_columns", 12):
-        print(table.to_string(max_rows=40))
+        print(table.to_string(max_rows=40, float_format=number))
     print(f"table: {out} ({len(table)} rows, backend {args.backend})")
     return 0

@@ -40,6 +40,8 @@ _NO_ENV = np.zeros((0, 0))
 _NO_ENV.setflags(write=False)
 _NO_GRID = np.zeros(0)
 _NO_GRID.setflags(write=False)
+_NO_TRACK = np.zeros((4, 0))
+_NO_TRACK.setflags(write=False)
 
 
 @dataclass(frozen=True, eq=False, kw_only=True)
@@ -63,6 +65,10 @@ class ShipParams:
             :class:`shiplab.physics.environment.E`), or ``(0, 0)`` when every ship is in calm
             water (``C.ENV`` 0).
         env_grid: ``(n,)`` float64 grids and gust harmonics that ``env`` points into.
+        track: ``(4, n_fixes)`` float64 recorded fixes of the ships of model ``track``, one
+            column per fix (rows time [s], x north [m], y east [m], heading [rad]); each such
+            ship's coefficient rows say where its fixes start and how many there are
+            (:mod:`shiplab.physics.models.track`); ``(4, 0)`` without track ships.
     """
 
     ids: tuple[str, ...]
@@ -74,9 +80,11 @@ class ShipParams:
     dt: float = 1.0
     env: np.ndarray = field(default_factory=lambda: _NO_ENV)
     env_grid: np.ndarray = field(default_factory=lambda: _NO_GRID)
+    track: np.ndarray = field(default_factory=lambda: _NO_TRACK)
 
     def __post_init__(self) -> None:
         n = len(self.ids)
+        object.__setattr__(self, "track", _frozen(self.track, np.float64).reshape(4, -1))
         object.__setattr__(self, "env", _frozen(self.env, np.float64))
         object.__setattr__(self, "env_grid", _frozen(self.env_grid, np.float64))
         object.__setattr__(self, "table", _frozen(self.table, np.float64))
@@ -156,6 +164,7 @@ class ShipParams:
             "dt": self.dt,
             "env": self.env,
             "env_grid": self.env_grid,
+            "track": self.track,
         }
         return (_rebuild, (ShipParams, fields))
 

@@ -673,8 +673,37 @@ class BatchSim:
             goal = np.ascontiguousarray(rows.goal[idx])
         out = np.empty((len(idx), self.out.obs.shape[1]), dtype=np.float32)
         KR.observe_rows(self.state.data, self.params_table, col, span, goal, self.task.packed, out)
+        self._scale_by_ship(out, col, span, goal)
         self._sense(out, idx)
         return out
+
+    def _scale_by_ship(
+        self, out: np.ndarray, col: np.ndarray, span: np.ndarray, goal: np.ndarray
+    ) -> None:
+        """With ``EnvConfig.range_lengths``: rewrite the rows of ``out`` at each ship's scales.
+
+        The learners are grouped by length and top speed (one group per preset) and each group
+        is observed again with :meth:`EnvConfig.for_ship` (nothing happens without it).
+        """
+        if self.config.range_lengths is None:
+            return
+        assert self.state is not None
+        tb = self.params_table
+        keys = np.stack([tb[C.LENGTH, col], tb[C.U_MAX, col]], axis=1)
+        for key in np.unique(keys, axis=0):
+            sel = np.flatnonzero(np.all(keys == key, axis=1))
+            part = np.empty((sel.size, out.shape[1]), dtype=np.float32)
+            packed = self.config.for_ship(float(key[0]), float(key[1])).packed()
+            KR.observe_rows(
+                self.state.data,
+                tb,
+                np.ascontiguousarray(col[sel]),
+                np.ascontiguousarray(span[sel]),
+                np.ascontiguousarray(goal[sel]),
+                packed,
+                part,
+            )
+            out[sel] = part
 
     def _sense(self, out: np.ndarray, rows: np.ndarray) -> None:
         """Overwrite the sensor (and sea) slots of the observations ``out`` of learners ``rows``."""
@@ -759,6 +788,7 @@ class BatchSim:
             out.reward,
             out.flags,
         )
+        self._scale_by_ship(out.obs, rows.col, rows.span, rows.goal)
         self._sense(out.obs, rows.every)
         truncated = steps >= self.slots.max_steps
         if self.n_per_slot != 1:

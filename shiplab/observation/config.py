@@ -168,6 +168,12 @@ class EnvConfig:
             default (the observation is then as without an environment).
         randomize_environment: the current and wind drawn for each episode
             (:class:`RandomizeEnvironment`, or a dict of its fields); none by default.
+        range_lengths: opt-in scale of the observation by the own ship's size: when set, each
+            ship's AIS range (the scale of its targets' positions, distances and CPA) is this
+            many of its own lengths and its TCPA scale this many ``L / u_max`` (its length over
+            its top speed), in place of ``ais_range_m`` and ``tcpa_scale_s``
+            (:meth:`for_ship`), so that ships of every size see an encounter alike; ``None``
+            (the default) keeps the fixed scales.  The reward terms keep their fixed distances.
     """
 
     action: Literal["discrete", "continuous"] = "discrete"
@@ -187,6 +193,7 @@ class EnvConfig:
     randomize: RandomizeSpec = field(default_factory=RandomizeSpec)
     observe_environment: bool = False
     randomize_environment: RandomizeEnvironment = field(default_factory=RandomizeEnvironment)
+    range_lengths: float | None = None
 
     def __post_init__(self) -> None:
         if isinstance(self.randomize_environment, dict):
@@ -198,6 +205,8 @@ class EnvConfig:
             raise ValueError("heading_changes_deg and speed_changes_kn need at least one value")
         if self.n_targets < 0 or self.lidar_beams < 0:
             raise ValueError("n_targets and lidar_beams must be >= 0")
+        if self.range_lengths is not None and not float(self.range_lengths) > 0.0:
+            raise ValueError(f"range_lengths must be positive or None, got {self.range_lengths!r}")
         object.__setattr__(self, "heading_changes_deg", tuple(map(float, self.heading_changes_deg)))
         object.__setattr__(self, "speed_changes_kn", tuple(map(float, self.speed_changes_kn)))
 
@@ -220,6 +229,35 @@ class EnvConfig:
                 self.lidar_beams,
             ],
             dtype=np.float64,
+        )
+
+    def for_ship(self, length_m: float, speed_max: float) -> EnvConfig:
+        """The config whose fixed scales are those of a ship (with :attr:`range_lengths` set).
+
+        Args:
+            length_m: the own ship's length [m].
+            speed_max: its top speed [m/s].
+
+        Returns:
+            ``self`` without :attr:`range_lengths`; else a copy with ``ais_range_m =
+            range_lengths * L`` and ``tcpa_scale_s = range_lengths * L / u_max`` (and
+            ``range_lengths`` None).
+
+        Examples:
+            >>> cfg = EnvConfig(range_lengths=25.0).for_ship(200.0, 8.0)
+            >>> cfg.ais_range_m, cfg.tcpa_scale_s, cfg.range_lengths
+            (5000.0, 625.0, None)
+            >>> EnvConfig().for_ship(200.0, 8.0) == EnvConfig()
+            True
+        """
+        if self.range_lengths is None:
+            return self
+        k = float(self.range_lengths)
+        return replace(
+            self,
+            ais_range_m=k * float(length_m),
+            tcpa_scale_s=k * float(length_m) / max(float(speed_max), 1e-9),
+            range_lengths=None,
         )
 
     def heading_changes(self) -> np.ndarray:

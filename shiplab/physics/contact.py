@@ -27,6 +27,7 @@ from numba import njit
 
 from shiplab.core.angles import wrap_2pi, wrap_pi
 from shiplab.core.layout import C, F, ShipStatus
+from shiplab.physics.models import track
 
 __all__ = ["end_step", "first_contact", "freeze_ship"]
 
@@ -330,6 +331,8 @@ def _test_pair(
     """
     if d[F.STATUS, i] == ShipStatus.ARRIVED or d[F.STATUS, j] == ShipStatus.ARRIVED:
         return
+    if tb[C.MODEL_KIND, i] == track.KIND and tb[C.MODEL_KIND, j] == track.KIND:
+        return  # two recorded tracks: what passed between them is the record (tugs alongside)
     if prev[F.STATUS, i] != ShipStatus.SAILING and prev[F.STATUS, j] != ShipStatus.SAILING:
         return  # both had stopped before this step
     gap = tb[C.COLLISION_DISTANCE, i]  # the scenario's (i and j share it)

@@ -17,7 +17,7 @@ from numba import njit, prange
 from shiplab.core.layout import C, F, ShipStatus
 from shiplab.physics.bridge import begin_step
 from shiplab.physics.contact import end_step
-from shiplab.physics.models import mmg, nomoto, thesis
+from shiplab.physics.models import mmg, nomoto, thesis, track
 from shiplab.physics.shallow import ground
 
 __all__ = ["advance_compiled", "advance_compiled_parallel", "first_non_finite", "step_kernel"]
@@ -25,19 +25,28 @@ __all__ = ["advance_compiled", "advance_compiled_parallel", "first_non_finite", 
 
 @njit(cache=True)
 def advance_compiled(
-    d: np.ndarray, tb: np.ndarray, et: np.ndarray, g: np.ndarray, t: float, dt: float
+    d: np.ndarray,
+    tb: np.ndarray,
+    et: np.ndarray,
+    g: np.ndarray,
+    trk: np.ndarray,
+    t: float,
+    dt: float,
 ) -> None:
     """Advance every sailing ship of a built-in model (in place on the fresh array ``d``).
 
     ``et`` and ``g`` are ``ShipParams.env`` and ``env_grid`` (read only for ships with
     ``C.ENV`` set: current, wind, waves; :mod:`shiplab.physics.environment`); ``t`` [s] is the
-    time at the step's start (for gusts).
+    time at the step's start (for gusts, and tracks); ``trk`` is ``ShipParams.track`` (the
+    fixes of ``track`` ships, :mod:`shiplab.physics.models.track`).
     """
     for i in range(d.shape[1]):
         if d[F.STATUS, i] != ShipStatus.SAILING:
             continue
         kind = tb[C.MODEL_KIND, i]
-        if tb[C.ENV, i] > 0.0:
+        if kind == track.KIND:  # a prescribed track: no dynamics, no environment
+            track.advance_ship(d, tb, trk, i, t, dt)
+        elif tb[C.ENV, i] > 0.0:
             if kind == thesis.KIND:
                 thesis.advance_ship_env(d, tb, et, g, t, i, dt)
             elif kind == mmg.KIND:
@@ -54,7 +63,13 @@ def advance_compiled(
 
 @njit(cache=True, parallel=True)
 def advance_compiled_parallel(
-    d: np.ndarray, tb: np.ndarray, et: np.ndarray, g: np.ndarray, t: float, dt: float
+    d: np.ndarray,
+    tb: np.ndarray,
+    et: np.ndarray,
+    g: np.ndarray,
+    trk: np.ndarray,
+    t: float,
+    dt: float,
 ) -> None:
     """:func:`advance_compiled` with the ships spread over the CPU cores (for large fleets).
 
@@ -65,7 +80,9 @@ def advance_compiled_parallel(
         if d[F.STATUS, i] != ShipStatus.SAILING:
             continue
         kind = tb[C.MODEL_KIND, i]
-        if tb[C.ENV, i] > 0.0:
+        if kind == track.KIND:  # a prescribed track: no dynamics, no environment
+            track.advance_ship(d, tb, trk, i, t, dt)
+        elif tb[C.ENV, i] > 0.0:
             if kind == thesis.KIND:
                 thesis.advance_ship_env(d, tb, et, g, t, i, dt)
             elif kind == mmg.KIND:
@@ -88,12 +105,14 @@ def step_kernel(
     route: np.ndarray,
     et: np.ndarray,
     g: np.ndarray,
+    trk: np.ndarray,
     t: float,
     dt: float,
 ) -> tuple[np.ndarray, int]:
     """The new state array one step of ``dt`` seconds after ``data`` (inputs are not written).
 
-    ``et``, ``g``: the environment (:func:`advance_compiled`); ``t``: the time of ``data`` [s].
+    ``et``, ``g``: the environment, ``trk``: the tracks (:func:`advance_compiled`); ``t``: the
+    time of ``data`` [s].
 
     Returns:
         The new array and :func:`first_non_finite` of it (checked here, in the same call, so
@@ -101,7 +120,7 @@ def step_kernel(
     """
     d = data.copy()
     begin_step(d, controls, tb, route)
-    advance_compiled(d, tb, et, g, t, dt)
+    advance_compiled(d, tb, et, g, trk, t, dt)
     ground(d, tb, data)  # keels on the bottom (shallow water only)
     end_step(d, tb, route, data)
     return d, first_non_finite(d)

@@ -57,8 +57,9 @@ def plot_trajectory(
     )
     dest = p.destination
     kinds = {"hull": False, "destination": False, "collision": False}
+    replay = _replay_ships(traj)
     for i, ship in enumerate(p.ids):
-        colour = CYCLE[i % len(CYCLE)]
+        colour = REPLAY_COLOUR if replay[i] else CYCLE[i % len(CYCLE)]
         label = ship if p.n_scenarios == 1 else f"{p.scenario_names[p.scenario[i]]}/{ship}"
         ax.plot(
             stack[:, F.Y, i], stack[:, F.X, i], "-", color=colour, lw=1.2, label=label, zorder=3
@@ -70,7 +71,7 @@ def plot_trajectory(
             ax.fill(
                 c[:, 1],
                 c[:, 0],
-                facecolor=SHIP_COLOUR,
+                facecolor="none" if replay[i] else SHIP_COLOUR,
                 edgecolor=colour,
                 lw=0.8,
                 alpha=0.8,
@@ -84,6 +85,7 @@ def plot_trajectory(
         ax.plot(e["y"], e["x"], "*", color=COLLIDED_COLOUR, ms=14, zorder=6)
         kinds["collision"] = True
     ax.set_aspect("equal", adjustable="datalim")
+    _draw_graticule(ax, traj)
     readable_ticks(ax)
     ax.set_xlabel("y, east [m]")
     ax.set_ylabel("x, north [m]")
@@ -102,6 +104,60 @@ def plot_trajectory(
         )
     legend_outside(ax, handles)
     return fig
+
+
+REPLAY_COLOUR = "#6b7b8c"
+"""Replay (AIS) ships: grey tracks and hollow hulls (the notebook player's ``REPLAY_EDGE``)."""
+
+
+def _replay_ships(traj: Trajectory) -> list[bool]:
+    """Whether each ship of the run replays recorded traffic (``is_replay_ship``)."""
+    from shiplab.replay.static import StaticInfo
+
+    return [bool(r) for r in StaticInfo.from_params(traj.params, traj.scenarios).replay]
+
+
+GRATICULE_COLOUR = "#5a7189"
+"""Colour of the lat/lon graticule (the notebook player's and the viewer's)."""
+AXES_PX = 600.0
+"""About the axes' width on screen [px] at the saved size: picks the graticule step."""
+
+
+def _draw_graticule(ax: Axes, traj: Trajectory) -> None:
+    """With a map origin: the lat/lon graticule, labelled on the top (meridians) and right.
+
+    The step is the finest that keeps lines :data:`~shiplab.replay.graticule.MIN_SPACING_PX`
+    apart on :data:`AXES_PX`, so its labels never touch.
+    """
+    from shiplab.replay.graticule import graticule, pick_level
+    from shiplab.replay.static import map_origin
+
+    origin = map_origin(traj.scenarios)
+    if origin is None:
+        return
+    stack = traj.stack
+    xs, ys = stack[:, F.X].ravel(), stack[:, F.Y].ravel()
+    pad = max(float(np.ptp(xs)), float(np.ptp(ys)), 500.0)
+    extent = (xs.min() - pad, xs.max() + pad, ys.min() - pad, ys.max() + pad)
+    level = pick_level(graticule(origin, extent), 2.0 * pad / AXES_PX)
+    if level is None:
+        return
+    x_mid, y_mid = 0.5 * (xs.min() + xs.max()), 0.5 * (ys.min() + ys.max())
+    lat_at, lon_at = [], []
+    # the lines reach past the tracks: they take no part in the axes' limits
+    style: dict[str, Any] = {"color": GRATICULE_COLOUR, "lw": 0.6, "alpha": 0.6, "zorder": 0.5}
+    for line in level["lat"]:
+        pts = np.asarray(line["points"])
+        ax.plot(pts[:, 1], pts[:, 0], "-", scalex=False, scaley=False, **style)
+        lat_at.append((float(np.interp(y_mid, pts[:, 1], pts[:, 0])), line["label"]))
+    for line in level["lon"]:
+        pts = np.asarray(line["points"])
+        ax.plot(pts[:, 1], pts[:, 0], "-", scalex=False, scaley=False, **style)
+        lon_at.append((float(np.interp(x_mid, pts[:, 0], pts[:, 1])), line["label"]))
+    top = ax.secondary_xaxis("top")
+    top.set_xticks([v for v, _ in lon_at], [t for _, t in lon_at], fontsize=8)
+    right = ax.secondary_yaxis("right")
+    right.set_yticks([v for v, _ in lat_at], [t for _, t in lat_at], fontsize=8)
 
 
 def _land_outlines(traj: Trajectory) -> list[np.ndarray]:

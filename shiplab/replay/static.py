@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, field, fields
 from functools import cached_property
 from typing import Any
 
@@ -24,16 +24,62 @@ from shiplab.analysis.records import hull_gaps
 from shiplab.core.hull import hull_corners
 from shiplab.core.layout import C, F
 from shiplab.core.state import ShipParams
-from shiplab.scenario.schema import Scenario
+from shiplab.scenario.schema import Scenario, ShipSpec, coast_origin
 
 __all__ = [
     "DEFAULT_LENGTH_M",
     "DEFAULT_RUDDER_MAX",
     "DEFAULT_WIDTH_M",
+    "REPLAY_AGENTS",
+    "REPLAY_MODELS",
     "StaticInfo",
+    "is_replay_ship",
     "land_polygons",
+    "map_origin",
+    "scene_extent",
     "sensor_shapes",
 ]
+
+REPLAY_AGENTS = frozenset({"ais_replay"})
+"""Agents that replay recorded traffic (AIS): their ships are drawn as replay ships."""
+REPLAY_MODELS = frozenset({"track"})
+"""Dynamics models that replay a recorded track: their ships are drawn as replay ships."""
+
+
+def is_replay_ship(spec: ShipSpec) -> bool:
+    """Whether a scenario ship replays recorded traffic (the one place that decides it).
+
+    A replay ship is driven by the ``ais_replay`` agent or sails the ``track`` model; the views
+    draw it as an AIS target (hollow, grey-edged), apart from the simulated own ships.
+
+    Examples:
+        >>> from shiplab.scenario.schema import ShipSpec
+        >>> is_replay_ship(ShipSpec(id="a", preset="lifeboat", position=(0, 0)))
+        False
+    """
+    return spec.agent in REPLAY_AGENTS or spec.model in REPLAY_MODELS
+
+
+def map_origin(scenarios: Sequence[Scenario]) -> tuple[float, float] | None:
+    """``(lat, lon)`` [deg] of the first scenario's ``[0, 0]`` on the Earth, or None.
+
+    The map's ``origin``, else the centre of its first coast's box (the plane its coast land
+    lies in, :func:`shiplab.scenario.schema.coast_origin`).
+    """
+    for sc in scenarios[:1]:
+        o = coast_origin(sc.map, getattr(sc, "coasts", ()))
+        if o is not None:
+            return (float(o.lat), float(o.lon))
+    return None
+
+
+def _replay_flags(keys: Sequence[tuple[str, str]], scenarios: Sequence[Scenario]) -> np.ndarray:
+    """``(n,)`` bool: whether the ship ``(scenario name, ship id)`` of each key is a replay ship."""
+    specs = {(sc.name, ship.id): ship for sc in scenarios for ship in sc.ships}
+    return np.array([(k in specs and is_replay_ship(specs[k])) for k in keys], dtype=bool).reshape(
+        len(keys)
+    )
+
 
 DEFAULT_LENGTH_M = 100.0
 """Hull length of a records ship with no size columns and no scenario ship [m]."""
@@ -64,6 +110,9 @@ class StaticInfo:
         camera: ``(n_ships, 2)`` camera half-angle [rad] and range [m] where the scenario
             enables the camera, NaN elsewhere.
         exact_sizes: False when some hull size is nominal (records without it).
+        replay: ``(n_ships,)`` bool, True for the ships that replay recorded traffic
+            (:func:`is_replay_ship`; all False when unknown).
+        origin: ``(lat, lon)`` [deg] of ``[0, 0]`` (:func:`map_origin`), or None: no geography.
 
     Examples:
         >>> import shiplab
@@ -91,8 +140,12 @@ class StaticInfo:
     lidar_range: np.ndarray
     camera: np.ndarray
     exact_sizes: bool = True
+    replay: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=bool))
+    origin: tuple[float, float] | None = None
 
     def __post_init__(self) -> None:
+        if len(self.replay) != len(self.ids):  # not given: no replay ships
+            object.__setattr__(self, "replay", np.zeros(len(self.ids), dtype=bool))
         for f in fields(self):
             value = getattr(self, f.name)
             if isinstance(value, np.ndarray):
@@ -186,6 +239,14 @@ class StaticInfo:
             dt=params.dt,
             lidar_range=lidar,
             camera=camera,
+            replay=_replay_flags(
+                [
+                    (params.scenario_names[k], i)
+                    for k, i in zip(params.scenario, params.ids, strict=True)
+                ],
+                scenarios,
+            ),
+            origin=map_origin(scenarios),
         )
 
     @classmethod
@@ -237,6 +298,8 @@ class StaticInfo:
             lidar_range=lidar,
             camera=camera,
             exact_sizes=sized or bool(np.all(found)),
+            replay=_replay_flags(keys, scenarios),
+            origin=map_origin(scenarios),
         )
 
 
@@ -317,3 +380,23 @@ def sensor_shapes(world: Any, n_ships: int) -> tuple[np.ndarray, np.ndarray]:
         if cam is not None and getattr(cam, "enabled", False):
             camera[i] = (math.radians(float(cam.half_angle_deg)), float(cam.range_m))
     return lidar, camera
+
+
+def scene_extent(
+    static: StaticInfo, timeline: Any, margin: float = 0.15
+) -> tuple[float, float, float, float]:
+    """``(x_min, x_max, y_min, y_max)`` [m] (x north, y east) around everything recorded.
+
+    The bounds hold every recorded position of ``timeline`` (a
+    :class:`~shiplab.replay.timeline.Timeline`), route point and land corner, widened by
+    ``margin`` of the span (at least 300 m each way). The viewer's scene and the views'
+    graticule cover it.
+    """
+    st = timeline.window(0, len(timeline))
+    pts = [np.stack([st[:, F.X].ravel(), st[:, F.Y].ravel()], axis=1)]
+    pts += [r for r in static.routes if len(r)]
+    pts += [np.asarray(p.exterior.coords) for p in static.land]
+    allp = np.vstack(pts)
+    lo, hi = allp.min(axis=0), allp.max(axis=0)
+    pad = np.maximum(margin * (hi - lo), 300.0)
+    return (lo[0] - pad[0], hi[0] + pad[0], lo[1] - pad[1], hi[1] + pad[1])

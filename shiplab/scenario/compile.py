@@ -34,7 +34,7 @@ from shiplab.physics.environment import (
     sway_coefficients,
     wave_reflection,
 )
-from shiplab.physics.models import DynamicsModel, get_model
+from shiplab.physics.models import DynamicsModel, get_model, track
 from shiplab.scenario.grids import read_grid
 from shiplab.scenario.schema import DepthFile, Scenario, SensorsSpec, ShipSpec
 from shiplab.sensors.params import AisParams, CameraParams, ImpactParams, LidarParams, SensorParams
@@ -44,6 +44,7 @@ from shiplab.world.world import World
 
 __all__ = [
     "compile_environment",
+    "compile_tracks",
     "make_environment",
     "make_params",
     "make_state",
@@ -127,6 +128,7 @@ def make_params(
         data[:, i] = _state_column(spec, f, model, coef, base)
         model_names.append(model.name)
     et, grid = compile_environment(scenarios, table)
+    pool = compile_tracks([sp for _, _, sp in ships], table, data)
     env = make_environment(scenarios, table[C.SCENARIO].astype(np.int64), world)
     params = ShipParams(
         ids=tuple(sp.id for _, _, sp in ships),
@@ -138,8 +140,29 @@ def make_params(
         dt=dt,
         env=et,
         env_grid=grid,
+        track=pool,
     )
     return params, data
+
+
+def compile_tracks(ships: Sequence[ShipSpec], table: np.ndarray, data: np.ndarray) -> np.ndarray:
+    """The track pool (``ShipParams.track``) of the ``model: track`` ships among ``ships``.
+
+    Writes each track ship's place in the pool and heading mode into its coefficient rows of
+    ``table``, and its start (the track at ``t = 0``) into its column of ``data``.
+    """
+    idx = [i for i, sp in enumerate(ships) if table[C.MODEL_KIND, i] == track.KIND]
+    fixes = [ships[i].track.fixes_of(ships[i].id) for i in idx]  # type: ignore[union-attr]
+    pool, offsets = track.pack_tracks([(f.t, f.x, f.y, f.heading_rad) for f in fixes])
+    for i, f, off in zip(idx, fixes, offsets, strict=True):
+        heading = f.heading_rad is not None
+        table[track.OFFSET, i] = off
+        table[track.N_FIXES, i] = f.t.size
+        table[track.HEADING, i] = 1.0 if heading else 0.0
+        pose = track.start_pose(pool, int(off), f.t.size, heading)
+        data[[F.X, F.Y, F.PSI, F.U, F.V, F.R], i] = pose
+        data[[F.DELTA, F.RUDDER_ORDER, F.N, F.N_ORDER], i] = 0.0
+    return pool
 
 
 def _batch_dt(scenarios: Sequence[Scenario]) -> float:

@@ -5,7 +5,7 @@ from __future__ import annotations
 from typing import Any
 
 from shiplab.scenario.errors import ScenarioError, locate
-from shiplab.scenario.schema import MANDATORY_PHYSICS, ShipSpec
+from shiplab.scenario.schema import MANDATORY_PHYSICS, TRACK_EXCLUDES, ShipSpec
 
 __all__ = ["DEFAULTS", "resolve_ship"]
 
@@ -61,6 +61,8 @@ def resolve_ship(
         merged = dict(preset_params)
         merged.update(ship.model_params)
         fields["model_params"] = merged
+    if fields["model"] == "track" or ship.track is not None:
+        _track_fields(ship, fields, fail)
     missing = [f for f in MANDATORY_PHYSICS if fields.get(f) is None]
     if missing:
         raise fail(
@@ -90,3 +92,37 @@ def resolve_ship(
             "rudder_deg", f"start rudder {fields['rudder_deg']} deg is beyond the limit {limit} deg"
         )
     return fields
+
+
+def _track_fields(ship: ShipSpec, fields: dict[str, Any], fail: Any) -> None:
+    """Check a ``model: track`` ship and fill the fields its motion does not use.
+
+    A track ship needs a ``track`` and gives no orders; the table fields of
+    :data:`~shiplab.physics.models.track.TRACK_DEFAULTS` default to placeholders and
+    ``speed_max_kn`` to just above its fastest segment's speed (at least 1 kn).
+    """
+    import numpy as np
+
+    from shiplab.core.units import KNOT
+    from shiplab.physics.models.track import TRACK_DEFAULTS
+
+    if fields["model"] != "track":
+        raise fail("track", f"a track is sailed by model: track ships, not {fields['model']!r}")
+    if ship.track is None:
+        raise fail(
+            "track", "a model: track ship needs its track: {file: fixes.csv} or {fixes: ...}"
+        )
+    for key in TRACK_EXCLUDES:
+        if key in ship.model_fields_set and getattr(ship, key) not in (None, False, (), 0.0):
+            raise fail(key, f"a model: track ship follows its track; it takes no {key}")
+    try:
+        fixes = ship.track.fixes_of(ship.id)
+    except ValueError as exc:
+        raise fail("track", str(exc)) from None
+    for key, value in TRACK_DEFAULTS.items():
+        if fields.get(key) is None:
+            fields[key] = value
+    if fields.get("speed_max_kn") is None:
+        dist = np.hypot(np.diff(fixes.x), np.diff(fixes.y))
+        fast = float(np.max(dist / np.diff(fixes.t))) if dist.size else 0.0
+        fields["speed_max_kn"] = max(1.0, 1.01 * fast / KNOT)  # room for rounding

@@ -41,6 +41,7 @@ __all__ = [
     "ID_MAX",
     "MANDATORY_PHYSICS",
     "ROOT_KEYS",
+    "TRACK_EXCLUDES",
     "AisSpec",
     "CameraSpec",
     "CoastSpec",
@@ -61,6 +62,7 @@ __all__ = [
     "SensorsSpec",
     "ShipSpec",
     "SimulationSpec",
+    "TrackSpec",
     "WavesSpec",
     "WindSpec",
     "clean_id",
@@ -354,6 +356,87 @@ class SensorsSpec(_Strict):
         return _flag(value)
 
 
+class TrackSpec(_Strict):
+    """The recorded track of a ``model: track`` ship (:mod:`shiplab.scenario.tracks`).
+
+    Attributes:
+        file: a CSV track file (``t, x, y[, heading_deg][, ship]``), relative to the scenario
+            file; read and checked now.
+        ship: the rows of a file with a ``ship`` column that are this ship's; default its id.
+        fixes: the fixes inline instead, ``[[t, x, y], ...]`` or ``[[t, x, y, heading_deg], ...]``
+            (t [s] from the start, x north and y east [m], heading [deg]).
+    """
+
+    file: str | None = None
+    ship: str | None = None
+    fixes: tuple[tuple[Float, ...], ...] | None = None
+
+    @field_validator("file")
+    @classmethod
+    def _read_file(cls, path: str | None, info: ValidationInfo) -> str | None:
+        if path is None:
+            return None
+        if not isinstance(path, str) or not path:
+            raise problem(f"expected a track file path (.csv), got {short(path)}")
+        from shiplab.scenario.tracks import read_track_file
+
+        full = _absolute(path, info)
+        try:
+            read_track_file(full, _limits(info).file_bytes)
+        except FileNotFoundError:
+            raise problem(f"track file {full!r} not found") from None
+        except (ValueError, OSError) as exc:
+            raise problem(f"cannot read track file {full!r}: {exc}") from None
+        return full
+
+    @field_validator("fixes")
+    @classmethod
+    def _check_fixes(cls, rows: tuple[tuple[float, ...], ...] | None) -> Any:
+        if rows is None:
+            return None
+        from shiplab.scenario.tracks import fixes_from_rows
+
+        try:
+            fixes_from_rows(rows)
+        except ValueError as exc:
+            raise problem(str(exc)) from None
+        return rows
+
+    @model_validator(mode="after")
+    def _one_source(self) -> Self:
+        if (self.file is None) == (self.fixes is None):
+            raise problem("a track is a file ({file: fixes.csv}) or inline fixes, exactly one")
+        if self.fixes is not None and self.ship is not None:
+            raise problem("ship picks the rows of a track file; inline fixes are the ship's own")
+        return self
+
+    def fixes_of(self, ship_id: str) -> Any:
+        """The :class:`~shiplab.scenario.tracks.Fixes` of ship ``ship_id`` on this track.
+
+        Raises:
+            ValueError: the file has no rows of that ship.
+        """
+        from shiplab.scenario.tracks import fixes_from_rows, read_track_file
+
+        if self.fixes is not None:
+            return fixes_from_rows(self.fixes)
+        assert self.file is not None
+        found = read_track_file(self.file)
+        if None in found:
+            return found[None]
+        key = self.ship if self.ship is not None else ship_id
+        if key not in found:
+            raise ValueError(f"the track file {self.file!r} has no rows of ship {key!r}")
+        return found[key]
+
+
+#: Fields a ``model: track`` ship may not have: it follows its track, not orders.
+TRACK_EXCLUDES: tuple[str, ...] = (
+    "agent", "autopilot", "destination", "waypoints", "orders", "target_speed_kn", "rudder_deg",
+    "rpm",
+)  # fmt: skip
+
+
 class ShipSpec(_Strict):
     """One ship of a scenario, as written in the file (before its preset is applied).
 
@@ -361,7 +444,10 @@ class ShipSpec(_Strict):
         id: ship name, unique within the scenario (mandatory).
         preset: name of a preset (``shiplab.presets.names()``) whose fields fill the ones not given.
         model: registered dynamics model (``shiplab.physics.models.names()``); default ``thesis``.
-        position: ``[x, y]`` start position of the pivot point [m], x north, y east (mandatory).
+            ``track``: the ship sails its recorded ``track`` (:mod:`shiplab.physics.models.track`).
+        track: the fixes of a ``model: track`` ship (:class:`TrackSpec`).
+        position: ``[x, y]`` start position of the pivot point [m], x north, y east (mandatory;
+            a track ship's comes from its track, as do its ``heading_deg`` and ``speed_kn``).
         heading_deg: start heading [deg], clockwise from north.
         speed_kn: start surge speed [kn].
         rudder_deg: start rudder angle [deg], positive to starboard.
@@ -403,6 +489,7 @@ class ShipSpec(_Strict):
     id: Id
     preset: str | None = None
     model: str | None = None
+    track: TrackSpec | None = None
     position: _XY
     heading_deg: Float = 0.0
     speed_kn: Float = 0.0
@@ -446,7 +533,9 @@ class ShipSpec(_Strict):
 
     @model_validator(mode="before")
     @classmethod
-    def _a_mapping(cls, data: Any) -> Any:
+    def _a_mapping(cls, data: Any, info: ValidationInfo) -> Any:
+        if isinstance(data, Mapping) and data.get("track") is not None:
+            return _track_start(data, info)
         if isinstance(data, Mapping | BaseModel):
             return data
         raise problem(f"expected a mapping of ship fields, got {short(data)}")
@@ -523,6 +612,59 @@ class ShipSpec(_Strict):
 
             copy._resolved = resolve_ship(copy)
         return copy
+
+
+def _track_start(data: Mapping[str, Any], info: ValidationInfo) -> Mapping[str, Any]:
+    """A track ship's fields with ``position``, ``heading_deg``, ``speed_kn`` from its track.
+
+    Where they are given they must be the track's at ``t = 0``; a track that does not validate
+    is left to the field's own validation (which reports it where it is).
+    """
+    from shiplab.scenario.tracks import start_of
+
+    try:
+        track = data["track"]
+        spec = track if isinstance(track, TrackSpec) else TrackSpec.model_validate(
+            track, context=info.context
+        )  # fmt: skip
+        fixes = spec.fixes_of(str(data.get("id")))
+    except (ValidationError, ValueError, TypeError):
+        # the track's own validation reports it; without it the start is unknown, not missing
+        return {"position": (0.0, 0.0), **data}
+    x, y, heading, speed = start_of(fixes)
+    out = {**data, "track": spec}
+    found = []
+    for key, value, tol, unit in (
+        ("position", (x, y), 0.01, "m"),
+        ("heading_deg", heading, 0.01, "deg"),
+        ("speed_kn", speed, 0.01, "kn"),
+    ):
+        if key not in data:
+            out[key] = value
+            continue
+        given = data[key]
+        try:
+            if key == "position":
+                off = math.hypot(float(given[0]) - x, float(given[1]) - y)
+            elif key == "heading_deg":
+                off = abs((float(given) - heading + 180.0) % 360.0 - 180.0)
+            else:
+                off = abs(float(given) - speed)
+        except (TypeError, ValueError, IndexError):
+            continue  # not a number: the field's validation says so
+        if off > tol:
+            shown = f"[{x:.3f}, {y:.3f}]" if key == "position" else f"{value:.3f}"
+            found.append(
+                (
+                    (key,),
+                    f"a track ship starts on its track: {key} at t = 0 is {shown} {unit} "
+                    "(leave it out)",
+                    given,
+                )
+            )
+    if found:
+        raise problems(found)
+    return out
 
 
 def _resolve(ship: ShipSpec) -> dict[str, Any]:

@@ -17,6 +17,12 @@ bit-identical outputs.
 
 from __future__ import annotations
 
+import sys
+import time
+from collections.abc import Iterator
+from contextlib import contextmanager
+from typing import Any
+
 import numpy as np
 
 from shiplab.core.controls import Controls
@@ -31,10 +37,12 @@ from shiplab.physics.kernel import (
     first_non_finite,
     step_kernel,
 )
-from shiplab.physics.models import DynamicsModel, get_model
+from shiplab.physics.models import DynamicsModel, get_model, track
 from shiplab.physics.shallow import ground
+from shiplab.world import _land
+from shiplab.world.world import PARALLEL_MIN_HULLS
 
-__all__ = ["NonFiniteStateError", "step"]
+__all__ = ["COMPILE_NOTICE", "NonFiniteStateError", "compile_notice", "step"]
 
 MAX_DT_S = 3600.0  # longest step [s]: the sub-step count grows with dt (a 1e10 s step hangs)
 PARALLEL_MIN_SHIPS = 4096  # from this fleet size the ships are advanced on all cores
@@ -93,6 +101,95 @@ def _environment(params: ShipParams) -> tuple[np.ndarray, np.ndarray, bool]:
     return cached
 
 
+COMPILE_NOTICE = "shiplab: compiling the simulation kernels (first run only)..."
+"""Printed on stderr before a step that has to compile kernels numba's disk cache does not hold."""
+
+_checked_paths: set[str] = set()  # step paths whose kernels this process has checked
+
+
+def _cached(kernel: Any) -> bool:
+    """Whether numba's dispatcher ``kernel`` needs no compiling: loaded already, or on disk.
+
+    Reads numba's cache index (``_cache._cache_file``, private but stable since numba 0.49): it
+    is empty when there is no cache, or one of another numba version or of an older source file.
+    Anything unexpected counts as cached, so the notice is never printed by mistake.
+    """
+    if getattr(kernel, "signatures", None):
+        return True
+    try:
+        return bool(kernel._cache._cache_file._load_index())
+    except Exception:
+        return True
+
+
+@contextmanager
+def compile_notice(path: str, kernels: tuple[Any, ...]) -> Iterator[None]:
+    """Say on stderr that ``kernels`` are being compiled, and when that is done.
+
+    Checked once per process for each ``path`` name (say ``"step"``): silent when every kernel
+    is loaded already or in numba's disk cache.  A notebook shows the lines too (stderr).
+    """
+    if path in _checked_paths:
+        yield
+        return
+    _checked_paths.add(path)
+    if all(_cached(k) for k in kernels):
+        yield
+        return
+    from tqdm import tqdm  # its write() keeps a running progress bar (simulate's) intact
+
+    tqdm.write(COMPILE_NOTICE, file=sys.stderr)
+    t0 = time.perf_counter()
+    yield
+    tqdm.write(f"shiplab: compiling done in {time.perf_counter() - t0:.0f} s", file=sys.stderr)
+
+
+def _step_kernels(p: ShipParams, fused: bool) -> tuple[str, tuple[Any, ...]]:
+    """The name of the step path that ``p`` takes and the compiled kernels it calls."""
+    kernels: tuple[Any, ...]
+    if fused:
+        path, kernels = "fused", (step_kernel,)
+    elif p.n_ships >= PARALLEL_MIN_SHIPS:
+        path = "parallel"
+        kernels = (begin_step, advance_compiled_parallel, ground, end_step, first_non_finite)
+    else:
+        path = "split"
+        kernels = (begin_step, advance_compiled, ground, end_step, first_non_finite)
+    env = p.world
+    if env is not None and getattr(env, "active", False):
+        big = any(index.size >= PARALLEL_MIN_HULLS for _, index in env.groups)
+        path += "+land-parallel" if big else "+land"
+        kernels += (_land.land_check_parallel if big else _land.land_check,)
+    return path, kernels
+
+
+def _tracks(params: ShipParams) -> np.ndarray:
+    """``params.track``, checked once (cached on them) against the ships of model ``track``.
+
+    Raises:
+        ValueError: a track ship's fixes are not in ``params.track`` (parameters rebuilt from a
+            table without their tracks).
+    """
+    cached = params.__dict__.get("_tracks")
+    if cached is None:
+        tb = params.table
+        on = np.nonzero(tb[C.MODEL_KIND] == track.KIND)[0]
+        first, count = tb[track.OFFSET, on], tb[track.N_FIXES, on]
+        if on.size and not (
+            np.all(first >= 0)
+            and np.all(count >= 1)
+            and np.all(first + count <= params.track.shape[1])
+        ):
+            raise ValueError(
+                f"ship {params.ids[on[0]]!r} sails a recorded track (model 'track') but "
+                f"ShipParams.track (shape {params.track.shape}) does not hold its fixes: pass "
+                "track on with the table"
+            )
+        cached = params.track
+        params.__dict__["_tracks"] = cached
+    return cached
+
+
 def step(
     state: SimState, controls: Controls | np.ndarray | None = None, dt: float | None = None
 ) -> SimState:
@@ -133,18 +230,34 @@ def step(
             f"dt must be a positive number of seconds, at most {MAX_DT_S:g} s, got {h}"
         )
     slow = _python_models(p)
+    fused = not slow and p.n_ships < PARALLEL_MIN_SHIPS
+    path = p.__dict__.get("_step_path")
+    if path not in _checked_paths:  # the first step of this kind: compiling kernels, maybe
+        path, kernels = _step_kernels(p, fused)
+        p.__dict__["_step_path"] = path
+        with compile_notice(path, kernels):
+            return _advance(state, packed, h, slow, fused)
+    return _advance(state, packed, h, slow, fused)
+
+
+def _advance(
+    state: SimState, packed: np.ndarray, h: float, slow: list[Any], fused: bool
+) -> SimState:
+    """The body of :func:`step`, on checked inputs."""
+    p = state.params
     et, grid, depth_grid = _environment(p)
+    trk = _tracks(p)
     table = sample_depth(p.table, et, grid, state.data) if depth_grid else p.table
     t0 = state.t
-    if not slow and p.n_ships < PARALLEL_MIN_SHIPS:
-        d, bad = step_kernel(state.data, packed, table, p.route, et, grid, t0, h)
+    if fused:
+        d, bad = step_kernel(state.data, packed, table, p.route, et, grid, trk, t0, h)
     else:
         d = state.data.copy()
         begin_step(d, packed, table, p.route)
         if p.n_ships >= PARALLEL_MIN_SHIPS:
-            advance_compiled_parallel(d, table, et, grid, t0, h)
+            advance_compiled_parallel(d, table, et, grid, trk, t0, h)
         else:
-            advance_compiled(d, table, et, grid, t0, h)
+            advance_compiled(d, table, et, grid, trk, t0, h)
         for model, index in slow:
             model.advance(d, table, index, h)
         ground(d, table, state.data)  # keels on the bottom (shallow water only)

@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from shiplab.core.layout import C
+from shiplab.physics.models import track
 from shiplab.world import _land
 from shiplab.world.world import PARALLEL_MIN_HULLS, World
 
@@ -96,9 +97,13 @@ class Environment:
 
         ``prev`` is the state array before the step (for the area each hull swept on its way).
         Ship-ship collisions, on touch or within the collision distance, are the step kernel's
-        (``end_step``).
+        (``end_step``).  Ships of model ``track`` are where their record puts them: they do not
+        hit land (a coastline is coarser than a pier).
         """
         for (w, index), no_range in zip(self.groups, self._no_range, strict=True):
+            moving = table[C.MODEL_KIND, index] != track.KIND  # recorded tracks cross no land
+            if not moving.all():
+                index, no_range = index[moving], no_range[moving]
             kernel = (
                 _land.land_check_parallel if index.size >= PARALLEL_MIN_HULLS else _land.land_check
             )

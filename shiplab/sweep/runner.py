@@ -138,7 +138,7 @@ def _drive(
     plan = _Plan(worker.n_workers, chunksize)
     pending: list[Any] = []
     start = 0
-    bar = tqdm(total=rows.n, unit="row", disable=not progress, leave=False)
+    bar = tqdm(total=rows.n, unit="row", disable=not progress)  # stays after the run
     try:
         while start < rows.n or pending:
             while start < rows.n and len(pending) < plan.in_flight():

@@ -149,6 +149,11 @@ def train(
     backend: str = "sb3",
     address: str | None = None,
     env_runners: int | None = None,
+    eval_scenarios: ScenarioSource | None = None,
+    pretrain: str | None = None,
+    pretrain_steps: int = 60_000,
+    pretrain_rounds: int = 3,
+    pretrain_params: dict[str, Any] | None = None,
 ) -> TrainResult:
     """Train an agent on ``scenarios`` with stable-baselines3 (or RLlib) and save it to ``out``.
 
@@ -181,6 +186,15 @@ def train(
             never shut down); ``None`` starts an embedded local Ray for the run.
         env_runners: RLlib only: env runner actors (default: the cluster's CPUs less one);
             ``n_envs`` environment copies are shared out among them.
+        eval_scenarios: the scenarios of the periodic and the final evaluation (default
+            ``scenarios``), e.g. a validation draw of the training suites.
+        pretrain: PPO only: a rule-based agent (``colreg`` or ``velocity_obstacle``) to clone
+            first, by DAgger on the training environments (:func:`shiplab.training.pretrain.
+            pretrain`); PPO then fine-tunes the cloned policy for ``steps``.  The evaluation
+            history starts with the cloned policy (``timesteps`` 0).
+        pretrain_steps: environment steps of the cloning, all rounds together.
+        pretrain_rounds: DAgger rounds (1: plain behaviour cloning of the expert's runs).
+        pretrain_params: the expert's parameters (e.g. ``{"safe_lengths": 3.0}``).
 
     Returns:
         A :class:`TrainResult` (the model, where it was saved, its last evaluation).
@@ -211,11 +225,17 @@ def train(
     if address is not None or env_runners is not None:
         raise ValueError("address= and env_runners= are for backend='rllib' only")
     key, cls, cfg, scs, folder = _prepare(scenarios, algo, steps, out, config, threads)
+    evs = scs if eval_scenarios is None else as_scenarios(eval_scenarios)
     env = _training_env(scs, cfg, n_envs, seed)
     params = _hyperparams(key, steps, n_envs, hyperparams)
     model = cls("MlpPolicy", env, seed=seed, device="cpu", verbose=verbose, **params)
+    warm = None
+    if pretrain is not None:
+        warm = _pretrain(
+            model, key, scs, cfg, pretrain, pretrain_steps, pretrain_rounds, seed, pretrain_params
+        )
     callbacks = _callbacks(
-        scs,
+        evs,
         cfg,
         key,
         folder,
@@ -225,11 +245,67 @@ def train(
         checkpoint_freq=checkpoint_freq,
         progress=progress,
         time_limit_s=time_limit_s,
+        evaluate_start=warm is not None,
     )
     t0 = time.perf_counter()
     model.learn(total_timesteps=steps, callback=callbacks)
     seconds = time.perf_counter() - t0
-    return _result(model, scs, cfg, key, folder, steps=steps, seed=seed, seconds=seconds)
+    return _result(
+        model,
+        evs,
+        cfg,
+        key,
+        folder,
+        steps=steps,
+        seed=seed,
+        seconds=seconds,
+        warm=warm,
+        trained=scs,
+    )
+
+
+def _pretrain(
+    model: Any,
+    key: str,
+    scs: list[Scenario],
+    cfg: EnvConfig,
+    expert: str,
+    steps: int,
+    rounds: int,
+    seed: int,
+    params: dict[str, Any] | None = None,
+    verbose: bool = True,
+) -> dict[str, Any]:
+    """Clone ``expert`` into ``model``'s policy (DAgger); the record kept in the sidecar.
+
+    One line per round is printed (``verbose``).
+    """
+    from shiplab.training.pretrain import pretrain
+
+    if key != "ppo":
+        raise ValueError(f"pretrain= needs algo 'ppo' (an actor-critic policy), got {key!r}")
+    if steps <= 0 or rounds <= 0:
+        raise ValueError(f"pretrain_steps and pretrain_rounds must be positive ({steps}, {rounds})")
+    got = pretrain(
+        model.policy,
+        scs,
+        cfg,
+        expert=expert,
+        expert_params=params,
+        rounds=rounds,
+        steps_per_round=max(steps // rounds, 1),
+        n_envs=model.n_envs,
+        gamma=float(model.gamma),
+        seed=seed,
+        progress=verbose,
+    )
+    return {
+        "expert": expert,
+        "expert_params": dict(params or {}),
+        "steps": steps,
+        "seconds": got.seconds,
+        "rounds": got.rounds,
+    }
 
 
 def _train_rllib(
@@ -346,8 +422,14 @@ def _result(
     steps: int,
     seed: int,
     seconds: float,
+    warm: dict[str, Any] | None = None,
+    trained: list[Scenario] | None = None,
 ) -> TrainResult:
-    """The :class:`TrainResult` of a trained ``model``: evaluated, and saved with ``folder``."""
+    """The :class:`TrainResult` of a trained ``model``: evaluated, and saved with ``folder``.
+
+    ``scs`` are the scenarios it is evaluated on, ``trained`` those it trained on (default
+    ``scs``).
+    """
     from shiplab.training.callbacks import rollout_table
 
     table = rollout_table(model, scs, cfg)
@@ -356,12 +438,17 @@ def _result(
         meta = {
             "algo": key,
             "config": cfg.to_dict(),
-            "scenarios": [s.name for s in scs],
+            "scenarios": [s.name for s in (scs if trained is None else trained)],
             "steps": steps,
             "steps_done": int(model.num_timesteps),
             "seed": seed,
             "seconds": seconds,
+            "hold_s": cfg.dt_s,
         }
+        if trained is not None and trained is not scs:
+            meta["eval_scenarios"] = [s.name for s in scs]
+        if warm is not None:
+            meta["pretrain"] = warm
         path = _save(model, folder, meta, table)
     return TrainResult(
         model=model,
@@ -409,6 +496,7 @@ def _callbacks(
     checkpoint_freq: int | None,
     progress: bool,
     time_limit_s: float | None,
+    evaluate_start: bool = False,
 ) -> Any:
     """Progress bar, periodic evaluation, the time limit and checkpoints (with ``folder``)."""
     from stable_baselines3.common.callbacks import CallbackList
@@ -420,7 +508,9 @@ def _callbacks(
         TqdmProgress,
     )
 
-    evaluator = EvalEncountersCallback(scs, cfg, eval_freq or max(steps // 10, 1), folder)
+    evaluator = EvalEncountersCallback(
+        scs, cfg, eval_freq or max(steps // 10, 1), folder, at_start=evaluate_start
+    )
     callbacks: list[Any] = [TqdmProgress(disable=not progress), evaluator]
     if time_limit_s is not None:
         callbacks.append(TimeLimit(time_limit_s))

@@ -22,6 +22,7 @@ __all__ = [
     "EvalEncountersCallback",
     "TimeLimit",
     "TqdmProgress",
+    "plot_curve",
     "rollout_table",
 ]
 
@@ -131,8 +132,10 @@ def _nearest(env: Any) -> float:
 class EvalEncountersCallback(BaseCallback):
     """Every ``eval_freq`` environment steps, run the model on every scenario deterministically.
 
-    Each evaluation logs success rate and mean return, writes ``evaluations.csv`` and keeps
-    ``best_model.zip`` (most successes, then highest mean return).
+    Each evaluation logs success rate and mean return, writes ``evaluations.csv`` (also the
+    collisions and the smallest distance of the evaluation) and keeps ``best_model.zip`` (most
+    successes, then highest mean return).  With ``at_start`` the first evaluation is of the
+    model as training starts (e.g. a policy cloned by :mod:`shiplab.training.pretrain`).
     """
 
     def __init__(
@@ -142,8 +145,10 @@ class EvalEncountersCallback(BaseCallback):
         eval_freq: int,
         out: Path | None,
         verbose: int = 0,
+        at_start: bool = False,
     ) -> None:
         super().__init__(verbose)
+        self.at_start = at_start
         self.scenarios = scenarios
         self.config = config
         self.eval_freq = max(int(eval_freq), 1)
@@ -151,6 +156,10 @@ class EvalEncountersCallback(BaseCallback):
         self.history: list[dict[str, Any]] = []
         self.best: tuple[float, float] = (-1.0, -math.inf)
         self._next = self.eval_freq
+
+    def _on_training_start(self) -> None:
+        if self.at_start:
+            self.evaluate()
 
     def _on_step(self) -> bool:
         if self.num_timesteps >= self._next:
@@ -167,7 +176,13 @@ class EvalEncountersCallback(BaseCallback):
         table = rollout_table(self.model, self.scenarios, self.config)
         success = float(table["success"].mean())
         mean_return = float(table["return"].mean())
-        row = {"timesteps": self.num_timesteps, "success": success, "return": mean_return}
+        row = {
+            "timesteps": self.num_timesteps,
+            "success": success,
+            "return": mean_return,
+            "collisions": int(table["collided"].sum()),
+            "min_distance_m": float(table["min_distance_m"].min()),
+        }
         row |= {f"success_{r.scenario}": bool(r.success) for r in table.itertuples()}
         self.history.append(row)
         self.logger.record("eval/success", success)
@@ -180,3 +195,49 @@ class EvalEncountersCallback(BaseCallback):
         if self.verbose:
             print(f"eval @ {self.num_timesteps}: success {success:.2f}, return {mean_return:.2f}")
         return table
+
+
+def plot_curve(evaluations: Any, pretrain: Any = None, ax: Any = None) -> Any:
+    """The training curve: evaluation success and smallest distance against training steps.
+
+    Args:
+        evaluations: the ``evaluations.csv`` of :class:`EvalEncountersCallback` (a path or a
+            DataFrame).
+        pretrain: the ``pretrain`` record of the sidecar (``{"rounds": [...]}``), drawn as
+            the DAgger rounds' agreement left of step 0, or None.
+        ax: two matplotlib axes to draw in (default a new figure).
+
+    Returns:
+        The matplotlib figure.
+    """
+    import matplotlib.pyplot as plt
+
+    df = evaluations if isinstance(evaluations, pd.DataFrame) else pd.read_csv(evaluations)
+    if ax is None:
+        fig, ax = plt.subplots(1, 2, figsize=(10, 3.6), constrained_layout=True)
+    else:
+        fig = ax[0].figure
+    ax[0].plot(df["timesteps"], df["success"], "o-", label="evaluation success")
+    if "collisions" in df:
+        n = max(len([c for c in df.columns if c.startswith("success_")]), 1)
+        ax[0].plot(df["timesteps"], df["collisions"] / n, "s--", label="evaluation collisions")
+    if pretrain is not None and pretrain.get("rounds"):
+        rounds = pretrain["rounds"]
+        x = [
+            -(len(rounds) - k) * 0.05 * max(float(df["timesteps"].max()), 1.0)
+            for k in range(len(rounds))
+        ]
+        ax[0].plot(x, [r["agreement"] for r in rounds], "^:", label="DAgger round: agreement")
+        ax[0].axvline(0.0, color="0.6", lw=0.8)
+    ax[0].set_xlabel("PPO environment steps")
+    ax[0].set_ylabel("share of episodes / labels [-]")
+    ax[0].set_ylim(-0.02, 1.02)
+    ax[0].legend(loc="center right", fontsize=8)
+    if "min_distance_m" in df:
+        ax[1].plot(df["timesteps"], df["min_distance_m"], "o-")
+        ax[1].set_ylabel("smallest distance, centre to centre [m]")
+    ax[1].set_xlabel("PPO environment steps")
+    for a in ax:
+        a.grid(alpha=0.3)
+        a.ticklabel_format(axis="x", style="sci", scilimits=(3, 3))
+    return fig

@@ -312,6 +312,7 @@ def _one_scenario(traj: Trajectory, k: int, sc: Scenario) -> Trajectory:
         dt=p.dt,
         env=p.env[:, idx] if p.env.size else p.env,
         env_grid=p.env_grid,
+        track=p.track,  # the table's offsets point into the batch's pool
     )
     status = traj.stack[:, F.STATUS][:, idx]
     sailing = np.nonzero(np.any(status == ShipStatus.SAILING, axis=1))[0]

@@ -18,7 +18,7 @@ from shiplab.core.layout import F
 from shiplab.core.units import KNOT
 from shiplab.replay.static import StaticInfo
 
-__all__ = ["markdown_text", "readout_markdown", "ship_readout"]
+__all__ = ["markdown_text", "readout_markdown", "sea_markdown", "ship_readout"]
 
 #: Characters of HTML and of markdown syntax, each written as an HTML character reference.
 _MARKUP = {c: f"&#{ord(c)};" for c in "<>&\"'/\\`*_[]#!|~="} | {"\n": " ", "\r": " "}
@@ -125,3 +125,31 @@ def readout_markdown(r: dict[str, Any]) -> str:
     ]
     body = "\n".join(f"| {k} | {v} |" for k, v in rows)
     return f"**{markdown_text(r['ship'])}**\n\n| | |\n|---|---|\n{body}"
+
+
+def sea_markdown(environment: dict[str, Any]) -> str:
+    """The GUI's Sea line: the wind and the current figures of an environment payload.
+
+    ``environment`` is :func:`shiplab.replay.sea.environment_payload`'s; empty in calm water.
+
+    Examples:
+        >>> sea_markdown({"wind": {"speed_kn": 30.0, "from_deg": 270.0}, "current": None})
+        'Wind 30 kn from 270° (dark arrow, north-west corner)'
+    """
+    parts = []
+    wind = environment.get("wind")
+    if wind is not None:
+        parts.append(
+            f"Wind {wind['speed_kn']:.0f} kn from {wind['from_deg']:03.0f}° "
+            "(dark arrow, north-west corner)"
+        )
+    current = environment.get("current")
+    if current is not None:
+        if current["kind"] == "uniform":
+            parts.append(
+                f"current {current['speed_kn']:.1f} kn towards {current['towards_deg']:03.0f}°"
+            )
+        else:
+            parts.append(f"current up to {current['max_kn']:.1f} kn (arrow length by speed)")
+    text = " · ".join(parts)
+    return text[:1].upper() + text[1:]

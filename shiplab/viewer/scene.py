@@ -29,9 +29,10 @@ Nodes (names in the viser scene tree):
                     lattice of equal arrows over the water for a uniform current, the coarse
                     field of :func:`shiplab.replay.sea.environment_payload` for a grid
                     (arrow length by speed)
-``/wind``           the wind (when there is one): an arrow the way it blows, in the north-west
-                    corner of the scene, with the label ``/wind/label`` ("wind 30 kn from
-                    270°", its direction FROM as reported)
+``/wind``           the wind (when there is one): an arrow the way it blows, alone in the
+                    north-west lattice cell of the scene (:func:`wind_box`, where no current
+                    arrow is drawn); its figures ("wind 30 kn from 270°", the direction FROM
+                    as reported) are the GUI's Sea line, not a scene label
 ==================  ===========================================================================
 
 All positions go through :mod:`shiplab.viewer.frames` (viewer ``X`` east, ``Y`` north, ``Z`` up).
@@ -54,8 +55,9 @@ from shiplab.core.symbols import (
     display_rings,
     symbol_scale,
 )
+from shiplab.replay.graticule import graticule, pick_level
 from shiplab.replay.sea import environment_payload, timeline_params
-from shiplab.replay.static import StaticInfo
+from shiplab.replay.static import StaticInfo, scene_extent
 from shiplab.replay.timeline import Timeline
 from shiplab.viewer.frames import VIEWER_UP, heading_wxyz, to_viewer_xyz
 from shiplab.viewer.meshes import extrude_polygons, hull_centres, ship_symbol
@@ -75,6 +77,8 @@ __all__ = [
     "hull_height",
     "scene_extent",
     "sensor_segments",
+    "wind_box",
+    "wind_segments",
 ]
 
 
@@ -89,6 +93,14 @@ GRID_MIN_PX = 8.0
 SHIP_Z_M = 0.5
 """Height of the flat ship symbols above the water [m] (over the grid and the wakes)."""
 CURRENT_RGB = (42, 111, 151)
+REPLAY_RGB = (107, 123, 140)
+"""Colour of the replay (AIS) ships: grey, apart from the own ships' palette colours."""
+GRATICULE_RGB = (90, 113, 137)
+"""Colour of the lat/lon graticule (the notebook player's ``GRATICULE_COLOUR``)."""
+GRATICULE_Z_M = 0.3
+"""Height of the graticule lines above the water [m] (under the ships and sensors)."""
+GRATICULE_MAX_LINES = 30
+"""A graticule step is drawn only with at most this many lines each way (labels are DOM nodes)."""
 """Colour of the current arrows (``CURRENT_COLOUR`` of the notebook player)."""
 WIND_RGB = (16, 32, 48)
 CURRENT_LATTICE = 10
@@ -120,24 +132,6 @@ LAND_DISPLAY_TOLERANCE = 1e-3
 def hull_height(length: np.ndarray) -> np.ndarray:
     """``(n,)`` drawn hull height [m]: a tenth of the length, between 1 m and 20 m."""
     return np.clip(0.1 * np.asarray(length, dtype=np.float64), 1.0, 20.0)
-
-
-def scene_extent(
-    static: StaticInfo, timeline: Timeline, margin: float = 0.15
-) -> tuple[float, float, float, float]:
-    """``(x_min, x_max, y_min, y_max)`` [m] (x north, y east) around everything recorded.
-
-    The bounds hold every recorded position, route point and land corner, widened by ``margin``
-    of the span (at least 300 m each way).
-    """
-    st = timeline.window(0, len(timeline))
-    pts = [np.stack([st[:, F.X].ravel(), st[:, F.Y].ravel()], axis=1)]
-    pts += [r for r in static.routes if len(r)]
-    pts += [np.asarray(p.exterior.coords) for p in static.land]
-    allp = np.vstack(pts)
-    lo, hi = allp.min(axis=0), allp.max(axis=0)
-    pad = np.maximum(margin * (hi - lo), 300.0)
-    return (lo[0] - pad[0], hi[0] + pad[0], lo[1] - pad[1], hi[1] + pad[1])
 
 
 def sensor_segments(static: StaticInfo, frame: np.ndarray, z: float = SENSOR_Z_M) -> np.ndarray:
@@ -196,8 +190,32 @@ def arrow_segments(tail: np.ndarray, tip: np.ndarray, head: float = 0.25) -> np.
     return to_viewer_xyz(pts[..., 0], pts[..., 1], SENSOR_Z_M)
 
 
+def wind_box(extent: tuple[float, float, float, float]) -> tuple[float, float, float, float]:
+    """``(x_min, x_max, y_min, y_max)`` [m] kept for the wind symbol: the north-west lattice cell.
+
+    The cell of :data:`CURRENT_LATTICE` by :data:`CURRENT_LATTICE` over ``extent`` in its
+    north-west corner; no current arrow is drawn in it (:func:`current_segments`).
+    """
+    x0, x1, y0, y1 = extent
+    return (x1 - (x1 - x0) / CURRENT_LATTICE, x1, y0, y0 + (y1 - y0) / CURRENT_LATTICE)
+
+
+def wind_segments(wind: dict[str, Any], extent: tuple[float, float, float, float]) -> np.ndarray:
+    """``(3, 2, 3)`` viewer segments of the wind arrow, the way it blows, inside :func:`wind_box`.
+
+    Centred on the box, 0.8 of its smaller side long (barbs 0.3 of that), so it stays inside.
+    """
+    bx0, bx1, by0, by1 = wind_box(extent)
+    centre = np.array([0.5 * (bx0 + bx1), 0.5 * (by0 + by1)])
+    direction = np.asarray(wind["vector"], float) / math.hypot(*wind["vector"])
+    half = 0.4 * min(bx1 - bx0, by1 - by0) * direction
+    return arrow_segments(centre - half, centre + half, 0.3)
+
+
 def current_segments(
-    current: dict[str, Any] | None, extent: tuple[float, float, float, float]
+    current: dict[str, Any] | None,
+    extent: tuple[float, float, float, float],
+    keep_clear: tuple[float, float, float, float] | None = None,
 ) -> np.ndarray:
     """``(m, 2, 3)`` viewer segments of the current's arrows (see the ``/current`` node).
 
@@ -205,6 +223,8 @@ def current_segments(
         current: the ``"current"`` of :func:`shiplab.replay.sea.environment_payload`.
         extent: ``(x_min, x_max, y_min, y_max)`` [m] of the scene (a uniform current's lattice
             of :data:`CURRENT_LATTICE` by :data:`CURRENT_LATTICE` arrows covers it).
+        keep_clear: ``(x_min, x_max, y_min, y_max)`` [m] where no arrow may reach (the wind
+            symbol's :func:`wind_box`): arrows whose bounding box meets it are left out.
 
     Each arrow is centred on its point, the way the current sets; uniform: 0.4 of the lattice
     spacing long; grid: 0.8 of the field's spacing times its speed over the field's largest.
@@ -234,8 +254,18 @@ def current_segments(
     for i in np.nonzero(speed > 0)[0]:
         half = 0.5 * lengths[i] * vec[i] / speed[i]
         centre = np.array([gx[i], gy[i]])
-        parts.append(arrow_segments(centre - half, centre + half))
+        arrow = arrow_segments(centre - half, centre + half)
+        if keep_clear is not None and _meets(arrow, keep_clear):
+            continue
+        parts.append(arrow)
     return np.concatenate(parts) if parts else np.zeros((0, 2, 3))
+
+
+def _meets(segments: np.ndarray, box: tuple[float, float, float, float]) -> bool:
+    """Whether the bounding box of viewer ``segments`` ``(m, 2, 3)`` meets ``box`` (x, y) [m]."""
+    east, north = segments[..., 0], segments[..., 1]  # viewer X east, Y north
+    x0, x1, y0, y1 = box
+    return bool(north.max() >= x0 and north.min() <= x1 and east.max() >= y0 and east.min() <= y1)
 
 
 def _water_grid(
@@ -293,8 +323,14 @@ class SceneView:
         self.m_per_px: float | None = None  # the zoom of the last camera seen (None: none yet)
         self._height = hull_height(static.length)
         self._rgb = np.array(
-            [_rgb(palette.ship_colour(i)) for i in range(static.n_ships)], dtype=np.uint8
-        )
+            [
+                REPLAY_RGB if static.replay[i] else _rgb(palette.ship_colour(i))
+                for i in range(static.n_ships)
+            ],
+            dtype=np.uint8,
+        ).reshape(static.n_ships, 3)
+        self.graticule_levels: list[dict[str, Any]] = []
+        self.graticule_level: dict[str, Any] | None = None
         self._build()
 
     # --- static part -----------------------------------------------------------------------
@@ -316,6 +352,7 @@ class SceneView:
         self._add_labels(scene, pos)
         self.environment = environment_payload(timeline_params(self.timeline))
         self._add_environment(scene)
+        self._add_graticule(scene)
         self.set_camera()
 
     def _add_water(self, scene: Any) -> None:
@@ -488,8 +525,14 @@ class SceneView:
         )
 
     def _add_environment(self, scene: Any) -> None:
-        """``/current`` and ``/wind`` (with ``/wind/label``) when the scenario has them."""
-        segs = current_segments(self.environment.get("current"), self.extent)
+        """``/current`` and ``/wind`` when the scenario has them (the figures: the GUI's Sea line).
+
+        The wind arrow has the north-west lattice cell (:func:`wind_box`) to itself: no current
+        arrow is drawn there, so the two never overlap.
+        """
+        wind = self.environment.get("wind")
+        clear = wind_box(self.extent) if wind is not None else None
+        segs = current_segments(self.environment.get("current"), self.extent, clear)
         if len(segs):
             self.nodes["current"] = scene.add_line_segments(
                 "/current",
@@ -498,28 +541,78 @@ class SceneView:
                 thickness=1.5,
                 thickness_units="screen",
             )
-        wind = self.environment.get("wind")
         if wind is not None:
-            x0, x1, y0, y1 = self.extent
-            span = max(x1 - x0, y1 - y0)
-            n, e = np.asarray(wind["vector"]) / math.hypot(*wind["vector"])
-            centre = np.array([x1 - 0.08 * span, y0 + 0.08 * span])  # north-west corner
-            tip = centre + 0.04 * span * np.array([n, e])
             self.nodes["wind"] = scene.add_line_segments(
                 "/wind",
-                points=arrow_segments(centre - 0.04 * span * np.array([n, e]), tip, 0.3).astype(
-                    np.float32
-                ),
+                points=wind_segments(wind, self.extent).astype(np.float32),
                 colors=WIND_RGB,
                 thickness=3.0,
                 thickness_units="screen",
             )
-            self.nodes["wind_label"] = scene.add_label(
-                "/wind/label",
-                f"wind {wind['speed_kn']:.0f} kn from {wind['from_deg']:03.0f}°",
-                position=tuple(to_viewer_xyz(centre[0] - 0.06 * span, centre[1], 1.0).tolist()),
-                anchor="top-center",
+
+    def _add_graticule(self, scene: Any) -> None:
+        """``/graticule/<k>``: one node per step of the lat/lon graticule, the zoom's one shown.
+
+        Only with a map origin (:attr:`StaticInfo.origin`). Each level's parallels are labelled
+        on the scene's west edge and its meridians on its south edge (``/graticule/<k>/lat<j>``,
+        ``.../lon<j>``), children of the level's node, so they show and hide with it; lines
+        stand :data:`~shiplab.replay.graticule.MIN_SPACING_PX` apart, so labels never touch,
+        and none is placed in the wind symbol's corner cell.
+        """
+        levels = [
+            lv
+            for lv in graticule(self.static.origin, self.extent)
+            if max(len(lv["lat"]), len(lv["lon"])) <= GRATICULE_MAX_LINES
+        ]
+        self.graticule_levels = levels
+        x0, x1, y0, y1 = self.extent
+        clear = wind_box(self.extent) if self.environment.get("wind") is not None else None
+        for k, lv in enumerate(levels):
+            segs = []
+            for line in lv["lat"] + lv["lon"]:
+                pts = np.asarray(line["points"], float)
+                segs.append(np.stack([pts[:-1], pts[1:]], axis=1))
+            seg = np.concatenate(segs)
+            node = scene.add_line_segments(
+                f"/graticule/{k}",
+                points=to_viewer_xyz(seg[..., 0], seg[..., 1], GRATICULE_Z_M).astype(np.float32),
+                colors=GRATICULE_RGB,
+                thickness=1.0,
+                thickness_units="screen",
+                visible=False,
             )
+            self.nodes[f"graticule/{k}"] = node
+            for j, line in enumerate(lv["lat"]):
+                pts = np.asarray(line["points"], float)
+                x = float(np.interp(y0, pts[:, 1], pts[:, 0]))
+                if x0 < x < x1 and not (clear and clear[0] <= x <= clear[1]):
+                    scene.add_label(
+                        f"/graticule/{k}/lat{j}",
+                        line["label"],
+                        position=tuple(to_viewer_xyz(np.array(x), np.array(y0), 1.0).tolist()),
+                        anchor="bottom-left",
+                    )
+            for j, line in enumerate(lv["lon"]):
+                pts = np.asarray(line["points"], float)
+                y = float(np.interp(x0, pts[:, 0], pts[:, 1]))
+                if y0 < y < y1:
+                    scene.add_label(
+                        f"/graticule/{k}/lon{j}",
+                        line["label"],
+                        position=tuple(to_viewer_xyz(np.array(x0), np.array(y), 1.0).tolist()),
+                        anchor="bottom-left",
+                    )
+        x_span = max(x1 - x0, (y1 - y0) * 0.75)
+        self._show_graticule(x_span / 720.0)  # the start camera's zoom (a 720 px high view)
+
+    def _show_graticule(self, m_per_px: float) -> None:
+        """Show the graticule level of :func:`~shiplab.replay.graticule.pick_level`, hide others."""
+        level = pick_level(self.graticule_levels, m_per_px)
+        if level is self.graticule_level:
+            return
+        self.graticule_level = level
+        for k, lv in enumerate(self.graticule_levels):
+            self.nodes[f"graticule/{k}"].visible = lv is level
 
     def _add_labels(self, scene: Any, pos: np.ndarray) -> None:
         """``/labels/<k>``: the ids of the first ``label_limit`` ships, above their hulls."""
@@ -566,6 +659,7 @@ class SceneView:
         if water.cell_size != cell:
             water.cell_size = cell
             water.section_size = 10.0 * cell
+        self._show_graticule(m)
         if self.index >= 0:
             pos, _, scale, _ = self.poses(self.timeline.frame(self.index))
             ships = self.nodes["ships"]

@@ -24,7 +24,7 @@ import numpy as np
 from shiplab.replay.static import StaticInfo
 from shiplab.replay.timeline import ENGINE_ORDERS, Timeline
 from shiplab.viewer.frames import VIEWER_UP
-from shiplab.viewer.readout import readout_markdown, ship_readout
+from shiplab.viewer.readout import readout_markdown, sea_markdown, ship_readout
 from shiplab.viewer.scene import SceneView, scene_extent
 
 __all__ = [
@@ -35,6 +35,7 @@ __all__ = [
     "free_port",
     "resolve_source",
     "serve",
+    "water_point",
 ]
 
 SPEEDS: dict[str, float] = {
@@ -82,6 +83,22 @@ def follow_top_down(
     height = float(np.linalg.norm(np.asarray(position, float) - np.asarray(look_at, float)))
     x, y, z = (float(c) for c in ship)
     return (x, y, z + height), (x, y, z)
+
+
+def water_point(ray_origin: Any, ray_direction: Any) -> tuple[float, float] | None:
+    """Where a click's ray (viewer frame, z up) meets the water plane ``z = 0``, or None.
+
+    None when the ray runs level or upwards (it never meets the water).
+
+    Examples:
+        >>> water_point((0.0, 0.0, 100.0), (0.6, 0.0, -0.8))
+        (75.0, 0.0)
+    """
+    (ox, oy, oz), (dx, dy, dz) = (tuple(float(c) for c in v) for v in (ray_origin, ray_direction))
+    if not dz < 0.0 or not oz > 0.0:
+        return None
+    s = -oz / dz
+    return (ox + s * dx, oy + s * dy)
 
 
 def camera_m_per_px(position: Any, look_at: Any, fov: float, image_height: int) -> float:
@@ -184,6 +201,7 @@ class ViewerHandle:
             self._build_gui(speed)
             self._show(0)
             self.server.on_client_connect(self._watch_camera)
+            self.server.scene.on_click()(self._centre_on_click)
         except BaseException:
             with contextlib.redirect_stdout(io.StringIO()):
                 self.server.stop()
@@ -420,6 +438,9 @@ class ViewerHandle:
                 hint="lidar circles, camera cones",
             )
             g["info"] = gui.add_markdown("")
+            sea = sea_markdown(self.scene.environment)
+            if sea:
+                g["sea"] = gui.add_markdown(sea)
 
     def _add_orders_folder(self) -> None:
         """Rudder and engine sliders and the order buttons (enabled in live mode only)."""
@@ -554,6 +575,26 @@ class ViewerHandle:
             m = camera_m_per_px(cam.position, cam.look_at, cam.fov, cam.image_height)
             with self._lock, self.server.atomic():
                 self.scene.set_zoom(m)
+
+    def _centre_on_click(self, event: Any) -> None:
+        """A click on the scene centres that client's camera, top-down, on the clicked point.
+
+        The zoom (the camera's distance) is kept, so the wheel then zooms about that point:
+        viser's camera controls zoom about the point the camera looks at, never the cursor.
+        Following stops (the user picked a place to look at).
+        """
+        p = water_point(event.ray_origin, event.ray_direction)
+        if p is None:
+            return
+        follow = self.gui.get("follow")
+        if follow is not None and follow.value:
+            follow.value = False
+        cam = event.client.camera
+        pos, look = follow_top_down(cam.position, cam.look_at, (p[0], p[1], 0.0))
+        with event.client.atomic():  # one update: no tilted frame in between
+            cam.up_direction = VIEWER_UP
+            cam.position = pos
+            cam.look_at = look
 
     def _show(self, k: int) -> None:
         """Switch every node, the slider and the readout to frame ``k`` at once."""

@@ -130,6 +130,7 @@ class Player:
                 t0=self.timeline.time(0),
                 track_s=track_s,
                 vector_min=vector_min,
+                extent=_graticule_extent(self.timeline),
             ),
             top=self._top_index(),
             live=self.timeline.live,
@@ -677,3 +678,17 @@ def _rudder_tip(deg: float) -> str:
     if deg == 0.0:
         return "rudder midships (0 deg)"
     return f"rudder {abs(deg):.0f} deg to {'starboard' if deg > 0 else 'port'}"
+
+
+def _graticule_extent(timeline: Timeline) -> tuple[float, float, float, float] | None:
+    """Where the map's graticule reaches: the scene's extent and its span again each way.
+
+    None without a map origin (no graticule to draw). The margin leaves lines to pan onto.
+    """
+    if timeline.static.origin is None:
+        return None
+    from shiplab.replay.static import scene_extent
+
+    x0, x1, y0, y1 = scene_extent(timeline.static, timeline)
+    span = max(x1 - x0, y1 - y0)
+    return (x0 - span, x1 + span, y0 - span, y1 + span)

@@ -23,6 +23,7 @@ from shiplab.core.symbols import (
     display_rings,
     ship_outline,
 )
+from shiplab.replay.graticule import graticule
 from shiplab.replay.static import StaticInfo
 
 __all__ = ["FIELDS", "frame_bytes", "frame_fields", "scene_payload"]
@@ -46,6 +47,7 @@ def scene_payload(
     t0: float = 0.0,
     track_s: float = 600.0,
     vector_min: float = SPEED_VECTOR_MIN,
+    extent: tuple[float, float, float, float] | None = None,
 ) -> dict[str, Any]:
     """The static scene the browser draws under every frame (sent once).
 
@@ -56,6 +58,12 @@ def scene_payload(
         t0: time of frame 0 [s].
         track_s: how far back the past track lines reach [s] (``inf``: the whole run).
         vector_min: speed vector length, in minutes of sailing.
+        extent: ``(x_min, x_max, y_min, y_max)`` [m] the graticule covers (with a map origin,
+            :attr:`StaticInfo.origin`); None: no graticule.
+
+    The ``"replay"`` flags mark the replay (AIS) ships, drawn hollow with a grey edge; the
+    ``"graticule"`` holds the levels of :func:`shiplab.replay.graticule.graticule` (empty
+    without an origin), drawn instead of the metric grid.
 
     Examples:
         >>> import shiplab
@@ -72,8 +80,8 @@ def scene_payload(
         import shapely
 
         b = shapely.total_bounds(land)
-        extent = float(max(b[2] - b[0], b[3] - b[1]))
-        rings = display_rings(land, max(0.5, LAND_TOLERANCE_FRACTION * extent))
+        land_span = float(max(b[2] - b[0], b[3] - b[1]))
+        rings = display_rings(land, max(0.5, LAND_TOLERANCE_FRACTION * land_span))
     n = static.n_ships
     track_steps = track_s if math.isfinite(track_s) else 1e12
     return {
@@ -91,6 +99,8 @@ def scene_payload(
         "camera": [
             None if not math.isfinite(c[0]) else [float(c[0]), float(c[1])] for c in static.camera
         ],
+        "replay": [bool(r) for r in static.replay],
+        "graticule": graticule(static.origin, extent) if extent is not None else [],
         "dt": float(static.dt),
         "t0": float(t0),
         "width": int(width_px),

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -16,6 +17,7 @@ from shiplab.rules.colreg import ENCOUNTER_NAMES
 
 T0 = pd.Timestamp("2020-06-30T00:10:00Z")
 REPLAY_M = 30.0  # the issue's target: a replay ship within 30 m of its fix at t0 + 300 s
+TRACK_FILE_M = 1e-3  # the track file keeps positions to the millimetre
 QUICK = os.environ.get("SHIPLAB_QUICK") == "1"
 
 
@@ -27,7 +29,7 @@ def hour() -> pd.DataFrame:
 @pytest.fixture(scope="module")
 def replay(hour: pd.DataFrame, tmp_path_factory: pytest.TempPathFactory) -> tuple:
     folder = tmp_path_factory.mktemp("tracks")
-    sc = ais.to_scenario(hour, T0, duration_s=300.0, tracks_dir=folder)
+    sc = ais.to_scenario(hour, T0, duration_s=300.0, tracks_dir=folder, region="new_york")
     return sc, shiplab.simulate(sc)
 
 
@@ -40,7 +42,7 @@ def _fixes(hour: pd.DataFrame, sc: shiplab.Scenario, t0: pd.Timestamp) -> pd.Dat
 def test_ships_start_where_the_record_puts_them(hour: pd.DataFrame, replay: tuple) -> None:
     sc, _ = replay
     fixes = _fixes(hour, sc, T0)
-    assert all(s.id.isdigit() and s.agent == "ais_replay" for s in sc.ships)
+    assert all(s.id.isdigit() and s.model == "track" and s.track.ship == s.id for s in sc.ships)
     assert len(sc.ships) > 40
     for s in sc.ships[:20]:
         g = fixes[fixes["mmsi"] == int(s.id)].sort_values("t")
@@ -55,24 +57,43 @@ def test_ships_start_where_the_record_puts_them(hour: pd.DataFrame, replay: tupl
     assert known and all(sizes[str(m)][0] == static.loc[m, "length_m"] for m in known)
 
 
-def test_replay_ships_keep_to_their_fixes(hour: pd.DataFrame, replay: tuple) -> None:
-    """Each ship's last fix before t0 + 300 s against its simulated position at that time."""
-    sc, traj = replay
+def _errors_at(hour: pd.DataFrame, sc: shiplab.Scenario, traj: object, at_s: float) -> np.ndarray:
+    """Each ship's distance at ``at_s`` from its record then (linear between its two fixes)."""
     fixes = _fixes(hour, sc, T0)
-    fixes = fixes[(fixes["t"] > 200.0) & (fixes["t"] <= 300.0)]
+    k = int(np.searchsorted(traj.times, at_s))
+    assert traj.times[k] == at_s
     errors = []
     for i, sid in enumerate(traj.params.ids):
-        g = fixes[fixes["mmsi"] == int(sid)]
-        if g.empty:
-            continue
-        last = g.loc[g["t"].idxmax()]
-        x = np.interp(last["t"], traj.times, traj.stack[:, F.X, i])
-        y = np.interp(last["t"], traj.times, traj.stack[:, F.Y, i])
-        errors.append(float(np.hypot(x - last["x"], y - last["y"])))
-    errors = np.array(errors)
-    assert errors.size > 40
-    assert np.median(errors) < REPLAY_M
-    assert np.mean(errors < REPLAY_M) > 0.6
+        g = fixes[fixes["mmsi"] == int(sid)].sort_values("t")
+        t = g["t"].to_numpy()
+        if not t[0] <= at_s <= t[-1]:
+            continue  # no record of it then
+        j = min(int(np.searchsorted(t, at_s, side="right")), t.size - 1)
+        a, b = g.iloc[j - 1], g.iloc[j]
+        w = (at_s - a["t"]) / (b["t"] - a["t"])
+        x, y = a["x"] + w * (b["x"] - a["x"]), a["y"] + w * (b["y"] - a["y"])
+        errors.append(float(np.hypot(traj.stack[k, F.X, i] - x, traj.stack[k, F.Y, i] - y)))
+    return np.array(errors)
+
+
+def test_replay_ships_keep_to_their_fixes(hour: pd.DataFrame, replay: tuple) -> None:
+    """Every ship at t0 + 300 s against its record then, with the region's land."""
+    sc, traj = replay
+    errors = _errors_at(hour, sc, traj, 300.0)
+    assert errors.size > 40 and errors.size >= len(sc.ships) - 5  # nearly all are still recorded
+    assert errors.max() < REPLAY_M  # the issue's target, over all ships
+    assert errors.max() < TRACK_FILE_M  # and in fact: on the record
+
+
+def test_replay_by_the_agent_steers_along_the_record(hour: pd.DataFrame, tmp_path: Path) -> None:
+    sc = ais.to_scenario(hour, T0, duration_s=60.0, tracks_dir=tmp_path, replay="agent")
+    assert all(
+        s.agent == "ais_replay" and s.weights and s.resolved["model"] == "nomoto" for s in sc.ships
+    )
+    errors = _errors_at(hour, sc, shiplab.simulate(sc), 60.0)
+    assert np.median(errors) < REPLAY_M  # pure pursuit through the ship's dynamics: close
+    with pytest.raises(ValueError, match="replay must be"):
+        ais.to_scenario(hour, T0, replay="ghost")
 
 
 def test_the_replay_agent_interpolates_its_track(tmp_path: os.PathLike[str]) -> None:
@@ -92,10 +113,10 @@ def test_the_replay_agent_interpolates_its_track(tmp_path: os.PathLike[str]) -> 
 def test_an_own_ship_among_real_traffic(hour: pd.DataFrame, replay: tuple) -> None:
     sc, _ = replay
     mover = next(s for s in sc.ships if s.speed_kn > 8)
-    own = ais.to_scenario(hour, T0, duration_s=300.0, own=int(mover.id))
+    own = ais.to_scenario(hour, T0, duration_s=300.0, own=int(mover.id), region="new_york")
     ship = own.ship(mover.id)
     assert ship.agent == "colreg" and ship.train and ship.destination is not None
-    assert ship.position == pytest.approx(mover.position)
+    assert ship.position == pytest.approx(mover.position, abs=0.01)
     added = ais.to_scenario(hour, T0, duration_s=60.0, own={"id": "own", "preset": "lifeboat",
                             "lat": 40.65, "lon": -74.05, "agent": "keep_course"})  # fmt: skip
     assert added.ship("own").train and len(added.ships) == len(sc.ships) + 1

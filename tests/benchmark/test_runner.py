@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 
+import numpy as np
 import pandas as pd
 import pytest
 
@@ -11,8 +12,9 @@ from shiplab import ScenarioBuilder, benchmark, presets
 from shiplab.benchmark.runner import _evaluate
 from shiplab.scenario.schema import Scenario
 
-#: Lifeboat length [m] (the preset's).
+#: Lifeboat length and beam [m] (the preset's).
 L_BOAT = 16.0
+B_BOAT = 5.34
 #: How far a straight autopilot track strays from its line in these runs [m].
 TRACK_TOL_M = 1.0
 
@@ -51,15 +53,17 @@ def _table(*offsets: float) -> pd.DataFrame:
 
 
 def test_head_on_pass_with_a_known_gap() -> None:
+    """The gap is hull to hull: the tracks' offset less half a beam of each boat, abeam."""
     df = _table(100.0, 20.0)
     wide, close = df.iloc[0], df.iloc[1]
     assert list(df.columns[: len(benchmark.COLUMNS)]) == list(benchmark.COLUMNS)
-    assert wide["min_gap_m"] == pytest.approx(100.0, abs=TRACK_TOL_M)
-    assert wide["min_gap_lengths"] == pytest.approx(100.0 / L_BOAT, abs=TRACK_TOL_M / L_BOAT)
+    assert wide["min_gap_m"] == pytest.approx(100.0 - B_BOAT, abs=TRACK_TOL_M)  # 94.66 m
+    gap_lengths = (100.0 - B_BOAT) / L_BOAT
+    assert wide["min_gap_lengths"] == pytest.approx(gap_lengths, abs=TRACK_TOL_M / L_BOAT)
     assert not wide["collided_own"] and not wide["collided_any"] and wide["arrived"]
     assert wide["passed"] and wide["time_inside_safe_s"] == 0.0
-    assert close["min_gap_m"] == pytest.approx(20.0, abs=TRACK_TOL_M)
-    assert not close["collided_own"] and not close["passed"]  # 1.25 lengths: too close
+    assert close["min_gap_m"] == pytest.approx(20.0 - B_BOAT, abs=TRACK_TOL_M)  # 14.66 m
+    assert not close["collided_own"] and not close["passed"]  # 0.92 lengths: too close
     # inside two lengths (32 m) while the ships are within sqrt(32^2 - 20^2) = 25 m along the
     # track of each other: 50 m of relative track at 2 x 10 kn (10.3 m/s), 4.9 s in 1 s steps
     assert 4.0 <= close["time_inside_safe_s"] <= 6.0
@@ -109,9 +113,12 @@ def test_a_head_on_encounter_is_typed_and_no_crossing() -> None:
 
 
 def test_a_collision_counts_for_own_and_any() -> None:
+    """A collision on touch (the default threshold, 0 m): the hulls' gap is 0."""
+    sc = _passing(0.0)
     row = _table(0.0).iloc[0]
     assert row["collided_own"] and row["collided_any"] and not row["passed"]
     assert not row["arrived"]
+    assert 0.0 <= row["min_gap_m"] <= sc.simulation.collision_distance_m == 0.0
 
 
 def test_sweep_backend_gives_the_same_table() -> None:
@@ -152,3 +159,37 @@ def test_rule_based_baselines_pass_a_quick_suite_for_every_preset(agent: str) ->
     assert len(df) == 3 * len(presets.names()) == 15
     assert not df["collided_own"].any()
     assert (df["min_gap_lengths"] >= benchmark.PASS_LENGTHS).all(), df[["scenario", "min_gap_m"]]
+
+
+@pytest.mark.parametrize("agent", ["colreg", "velocity_obstacle"])
+def test_rule_based_baselines_pass_the_land_and_sea_suites_for_every_preset(agent: str) -> None:
+    """The first scenario of the channel, archipelago and current-and-wind suites for every
+    preset: no own collision with a ship or land, two own lengths kept hull to hull."""
+    names = ("channel", "archipelago", "current_wind")
+    quick = [dataclasses.replace(benchmark.suites()[n], n=1) for n in names]
+    df = benchmark.run([agent], quick, ships=presets.names())
+    assert len(df) == 3 * len(presets.names()) == 15
+    assert not df["collided_own"].any(), df.loc[df["collided_own"], "scenario"].tolist()
+    assert not df["grounding"].any()
+    assert (df["min_gap_lengths"] >= benchmark.PASS_LENGTHS).all(), df[["scenario", "min_gap_m"]]
+
+
+def test_grounding_counts_as_an_own_collision() -> None:
+    """A lifeboat keeping its course into the channel's bank (the suite's land, one own-ship
+    length of 16 m off the straight route): aground, ``collided_own`` but no ship collision."""
+    sc = benchmark.make_suite("channel", ships=["lifeboat"])[0]
+    bank = max(sc.land, key=lambda ring: min(y for _, y in ring))  # the starboard bank
+    y_bank = min(y for _, y in bank)
+    x_mid = 0.5 * (min(x for x, _ in bank) + max(x for x, _ in bank))
+    into = (
+        ScenarioBuilder("into_bank")
+        .ship("own", preset="lifeboat", position=(x_mid, 0.0), heading_deg=90.0, speed_kn=8.0,
+              destination=(x_mid, 2.0 * y_bank), autopilot=True)
+        .land([tuple(p) for p in bank])
+        .simulation(max_steps=200)
+        .build()
+    )  # fmt: skip
+    row = _evaluate({"autopilot": "autopilot"}, [into], benchmark.suites()["channel"], False)
+    row = row.iloc[0]
+    assert row["collided_own"] and row["grounding"] and not row["collision"]
+    assert not row["passed"] and np.isnan(row["min_gap_m"])  # alone: no other ship

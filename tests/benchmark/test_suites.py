@@ -28,6 +28,9 @@ PINNED = {
     "three_ship": "f0fe1904aae0a8bf12f52b88f6a2acf15dd08c35186809d1792a92e5b6b52f57",
     "four_ship": "243b536705865a2fc7db9a2a4e933a58bdd201dd338d50b12446261c704b0249",
     "mixed_sizes": "1742bab79ffb1640797efea938e1ea8bcd9957a524968ff44da9c06f58d7131e",
+    "channel": "fad5ec93247eb949c69113caf727f471fdcb17af64379e5a8721722ec9e14b2b",
+    "archipelago": "8ede7738b1af4275a66ca0c11a35aa7b4ccf558b1e481ffa53e03cc7dc98e779",
+    "current_wind": "6d58e6a0c608896d9795433d74156eebc4c2c65d9a4965d727c9cffd9c7a6668",
 }
 
 
@@ -129,3 +132,44 @@ def test_suites_dump_and_load(tmp_path) -> None:  # type: ignore[no-untyped-def]
         for k, sc in enumerate(scs)
     ]
     assert benchmark.suite_hash(back) == benchmark.suite_hash(scs)
+
+
+@pytest.mark.parametrize("name", ["channel", "archipelago"])
+def test_land_suites_keep_ships_and_routes_on_water(name: str) -> None:
+    """Every ship starts on water and its straight route clears the land by the suite's margin
+    (banks: one length of the ship; islands: three); the channel is 10 own lengths wide."""
+    import shapely
+
+    clear = {"channel": 1.0, "archipelago": 3.0}[name]
+    for preset in ("lifeboat", "kvlcc2"):
+        length = presets.load(preset).ship["length_m"]
+        for sc in benchmark.make_suite(name, ships=[preset]):
+            land = [shapely.Polygon(ring) for ring in sc.land]
+            assert land, sc.name
+            for ship in sc.ships:
+                l_ship = presets.load(ship.preset).ship["length_m"]
+                route = shapely.LineString([ship.position, ship.destination])
+                gap = min(route.distance(q) for q in land)
+                assert gap >= clear * l_ship - 0.2, (sc.name, ship.id, gap)  # 0.1 m rounding
+            if name == "channel":
+                ys = sorted({round(y, 1) for ring in sc.land for _, y in ring})
+                inner = [y for y in ys if abs(y) == min(abs(v) for v in ys)]
+                assert len(inner) == 2 and inner[1] - inner[0] == pytest.approx(
+                    10 * length, abs=0.2
+                )
+
+
+def test_current_wind_suite_draws_the_sea_within_its_bounds() -> None:
+    """A uniform current up to 2 kn and wind up to 30 kn (Froude-scaled for the 2.3 kn model
+    ship: by 2.29 / 15); one or two targets."""
+    speeds = {"lifeboat": 1.0, "oil_tanker": 1.0, "kvlcc2_l7": 2.2937365011 / 15.0}
+    counts = set()
+    for preset, scale in speeds.items():
+        for sc in benchmark.make_suite("current_wind", ships=[preset]):
+            env = sc.environment
+            assert env.current is not None and env.wind is not None
+            assert 0.0 <= env.current.speed_kn <= 2.0 * scale + 1e-3
+            assert 0.0 <= env.wind.speed_kn <= 30.0 * scale + 1e-3
+            assert 0.0 <= env.current.direction_deg < 360.0
+            counts.add(len(sc.ships) - 1)
+    assert counts == {1, 2}

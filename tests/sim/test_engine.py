@@ -332,6 +332,7 @@ def test_large_fleet_parallel_kernel_is_bit_identical_to_the_serial_one():
             s.params.route,
             engine._NO_ENV,
             s.params.env_grid,
+            s.params.track,
             0.0,
             1.0,
         )

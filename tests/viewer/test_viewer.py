@@ -28,6 +28,7 @@ from shiplab.core.symbols import outline_at, ship_outline
 from shiplab.viewer import heading_wxyz, serve, to_viewer_xyz
 from shiplab.viewer.scene import GRID_CELL_M, STATUS_RGB
 from shiplab.world.world import World
+from tests.helpers import on_the_earth
 
 POSE_TOL = 1e-3  # m: float32 positions of the scene messages
 ANGLE_TOL = 1e-6
@@ -478,7 +479,9 @@ def test_zoom_enlarges_small_hulls_to_the_minimum_symbol_and_coarsens_the_grid()
 
 def test_viewer_draws_the_current_as_arrows_and_the_wind_with_its_figures():
     # 2 kn setting towards 090 (east): a 10 x 10 lattice of arrows, each a shaft and two barbs,
-    # every shaft pointing east; a 30 kn wind FROM 270 (blowing east): one arrow, labelled
+    # every shaft pointing east, less the north-west cell, which the wind arrow has to itself:
+    # (10 * 10 - 1) arrows * 3 segments; a 30 kn wind FROM 270 (blowing east): one arrow, its
+    # figures in the GUI's Sea line
     sc = (
         shiplab.ScenarioBuilder("sea")
         .ship("a", preset="lifeboat", position=(0, 0), speed_kn=5)
@@ -490,14 +493,59 @@ def test_viewer_draws_the_current_as_arrows_and_the_wind_with_its_figures():
     )
     with serve(shiplab.simulate(sc, steps=5)) as v:
         cur = np.asarray(v.scene.nodes["current"].points, np.float64)
-        assert cur.shape == (300, 2, 3)
+        assert cur.shape == ((10 * 10 - 1) * 3, 2, 3)
         shafts = cur[0::3]
         d = shafts[:, 1] - shafts[:, 0]  # viewer (east, north)
         assert np.all(d[:, 0] > 0) and np.allclose(d[:, 1], 0.0, atol=1e-3)
         wind = np.asarray(v.scene.nodes["wind"].points, np.float64)
         w = wind[0, 1] - wind[0, 0]
         assert w[0] > 0 and abs(w[1]) < 1e-3
-        assert v.scene.nodes["wind_label"].text == "wind 30 kn from 270°"
+        # nothing overlaps: the wind arrow lies inside the north-west tenth of the scene
+        # (by hand from the extent), and no current arrow reaches into that cell
+        x0, x1, y0, y1 = v.scene.extent
+        cell_n, cell_e = (x1 - x0) / 10, (y1 - y0) / 10
+        east, north = wind[..., 0], wind[..., 1]
+        assert north.min() > x1 - cell_n and north.max() < x1
+        assert east.min() > y0 and east.max() < y0 + cell_e
+        for arrow in cur.reshape(-1, 3, 2, 3):
+            a_east, a_north = arrow[..., 0], arrow[..., 1]
+            assert a_north.max() < x1 - cell_n or a_east.min() > y0 + cell_e
+        assert "wind_label" not in v.scene.nodes
+        assert v.gui["sea"].content == (
+            "Wind 30 kn from 270° (dark arrow, north-west corner) · current 2.0 kn towards 090°"
+        )
     calm = shiplab.ScenarioBuilder("calm").ship("a", preset="lifeboat", position=(0, 0)).build()
     with serve(shiplab.simulate(calm, steps=2)) as v:
         assert "current" not in v.scene.nodes and "wind" not in v.scene.nodes
+
+
+def test_viewer_graticule_follows_the_zoom_and_replay_ships_are_grey():
+    from shiplab.replay.graticule import MIN_SPACING_PX
+    from shiplab.viewer.scene import REPLAY_RGB
+
+    sc = shiplab.ScenarioBuilder("ny").ship("own", preset="lifeboat", position=(0, 0)).build()
+    with serve(shiplab.simulate(on_the_earth(sc, replay_at=(800.0, 300.0)), steps=3)) as v:
+        scene = v.scene
+        colours = np.asarray(scene.nodes["ships"].batched_colors)
+        assert colours[1].tolist() == list(REPLAY_RGB)
+        assert colours[0].tolist() == [int(SHIP_COLOURS[0][k : k + 2], 16) for k in (1, 3, 5)]
+        levels = scene.graticule_levels
+        assert levels
+        for m_per_px in (0.5, 2.0, 8.0):
+            scene.set_zoom(m_per_px)
+            shown = [k for k in range(len(levels)) if scene.nodes[f"graticule/{k}"].visible]
+            assert len(shown) == 1  # one step at a time
+            lv = levels[shown[0]]
+            finer = [x for x in levels if x["step_min"] < lv["step_min"]]
+            assert min(lv["spacing_m"]) / m_per_px >= MIN_SPACING_PX or lv is levels[0]
+            assert all(min(x["spacing_m"]) / m_per_px < MIN_SPACING_PX for x in finer)
+        # the origin's parallel runs along x = 0: 40°42'N in the 1' level, its segments at
+        # viewer north ~ 0 where they cross east = 0
+        one = next(k for k, lv in enumerate(levels) if lv["step_min"] == 1.0)
+        seg = np.asarray(scene.nodes[f"graticule/{one}"].points, np.float64)
+        flat = np.abs(seg[:, 1, 1] - seg[:, 0, 1]) < 1.0  # parallels: east-west segments
+        crossing = flat & (seg[:, 0, 0] <= 0.0) & (seg[:, 1, 0] >= 0.0)
+        assert np.abs(seg[crossing][:, :, 1]).min() < 0.5
+    with serve(shiplab.simulate(sc, steps=3)) as v:  # no origin: no graticule
+        assert v.scene.graticule_levels == []
+        assert not any(name.startswith("graticule") for name in v.scene.nodes)

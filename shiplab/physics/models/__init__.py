@@ -93,10 +93,12 @@ def _register_builtin() -> None:
     from shiplab.physics.models.mmg import MMGModel
     from shiplab.physics.models.nomoto import NomotoModel
     from shiplab.physics.models.thesis import ThesisModel
+    from shiplab.physics.models.track import TrackModel
 
     register_model("thesis", ThesisModel())
     register_model("mmg", MMGModel())
     register_model("nomoto", NomotoModel())
+    register_model("track", TrackModel())
 
 
 _register_builtin()

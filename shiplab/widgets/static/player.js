@@ -15,6 +15,9 @@ const STATUS_ARRIVED = 1;
 const STATUS_COLLIDED = 2;
 
 const CURRENT_COLOUR = "#2a6f97";
+const GRATICULE_MIN_PX = 90; // shiplab.replay.graticule.MIN_SPACING_PX
+const GRATICULE_COLOUR = "#5a7189";
+const REPLAY_EDGE = "#6b7b8c"; // replay (AIS) ships: hollow symbols with a grey edge
 const CURRENT_SPACING_PX = 110;
 const CURRENT_ARROW_PX = 26;
 
@@ -500,7 +503,80 @@ class Map2D {
     }
   }
 
+  graticuleLevel() {
+    // the finest level whose lines stand GRATICULE_MIN_PX apart (else the coarsest); null: none
+    const levels = this.scene.graticule || [];
+    if (!levels.length) return null;
+    const s = this.scale();
+    const ok = levels.filter((lv) => Math.min(...lv.spacing_m) * s >= GRATICULE_MIN_PX);
+    return ok.length ? ok[ok.length - 1] : levels[0];
+  }
+
+  drawGraticule(ctx, level) {
+    // parallels and meridians as polylines; labels at the left edge (parallels) and the top edge
+    // (meridians), clear of the clock, the north arrow and the scale bar, and of one another
+    const { width, height } = this.scene;
+    ctx.save();
+    ctx.strokeStyle = GRATICULE_COLOUR;
+    ctx.globalAlpha = 0.55;
+    ctx.lineWidth = 1;
+    ctx.beginPath();
+    const screen = (line) => line.points.map(([x, y]) => this.toScreen(x, y));
+    const lat = level.lat.map(screen), lon = level.lon.map(screen);
+    for (const pts of [...lat, ...lon]) pts.forEach(([x, y], j) => (j ? ctx.lineTo(x, y) : ctx.moveTo(x, y)));
+    ctx.stroke();
+    ctx.globalAlpha = 1;
+    ctx.font = "10px sans-serif";
+    ctx.fillStyle = "#102030";
+    const taken = [];
+    const free = (b) => !taken.some((a) => b[0] < a[2] && b[2] > a[0] && b[1] < a[3] && b[3] > a[1]);
+    const cross = (pts, axis, at) => {
+      // the screen point where a polyline crosses x = at (axis 0) or y = at (axis 1)
+      for (let j = 1; j < pts.length; j++) {
+        const a = pts[j - 1][axis] - at, b = pts[j][axis] - at;
+        if (a === 0) return pts[j - 1];
+        if (a * b < 0) {
+          const f = a / (a - b);
+          return [pts[j - 1][0] + f * (pts[j][0] - pts[j - 1][0]), pts[j - 1][1] + f * (pts[j][1] - pts[j - 1][1])];
+        }
+      }
+      return null;
+    };
+    const label = (text, x, y) => {
+      const w = ctx.measureText(text).width + 4, h = 12;
+      const b = [x, y, x + w, y + h];
+      if (b[0] < 0 || b[2] > width || b[1] < 26 || b[3] > height - 34 || !free(b)) return;
+      if (b[1] < 40 && (b[0] < 90 || b[2] > width - 44)) return; // the clock, the north arrow
+      taken.push(b);
+      ctx.globalAlpha = 0.8;
+      ctx.fillStyle = "#ffffff";
+      ctx.fillRect(b[0], b[1], w, h);
+      ctx.globalAlpha = 1;
+      ctx.fillStyle = "#102030";
+      ctx.fillText(text, x + 2, y + 1);
+    };
+    ctx.textAlign = "left";
+    ctx.textBaseline = "top";
+    level.lon.forEach((line, j) => {
+      const p = cross(lon[j], 1, 28);
+      if (p) label(line.label, p[0] + 2, 28);
+    });
+    level.lat.forEach((line, j) => {
+      const p = cross(lat[j], 0, 2);
+      if (p) label(line.label, 2, p[1] - 13);
+    });
+    ctx.restore();
+    this.labelsDrawn = taken.length;
+  }
+
   drawGrid(ctx) {
+    const level = this.graticuleLevel();
+    if (level) {
+      this.drawGraticule(ctx, level);
+      this.gridText = `graticule ${level.step_min >= 1 ? level.step_min + "'" : level.step_min.toFixed(1) + "'"}`;
+      this.canvas.dataset.graticule = String(level.step_min);
+      return;
+    }
     const s = this.scale();
     const major = nice(this.view.span / 4);
     const minor = major / 5;
@@ -529,6 +605,7 @@ class Map2D {
     lines(major, 0.8, 1);
     ctx.globalAlpha = 1;
     this.gridStep = major;
+    this.gridText = `grid ${fmtLength(major)}`;
   }
 
   drawLand(ctx) {
@@ -611,8 +688,10 @@ class Map2D {
     const every = Math.max(1, Math.ceil(steps / 150));
     ctx.lineWidth = 1.5;
     ctx.globalAlpha = 0.75;
+    const replay = this.scene.replay || [];
     for (let i = 0; i < this.n; i++) {
-      ctx.strokeStyle = this.scene.colours[i];
+      ctx.strokeStyle = replay[i] ? REPLAY_EDGE : this.scene.colours[i];
+      ctx.lineWidth = replay[i] ? 1 : 1.5;
       ctx.beginPath();
       let [px, py] = this.toScreen(ships[i].x, ships[i].y);
       ctx.moveTo(px, py);
@@ -634,7 +713,8 @@ class Map2D {
     ships.forEach((sh, i) => {
       const pts = this.outlinePx(i, sh);
       const [px, py] = this.toScreen(sh.x, sh.y);
-      const colour = this.scene.colours[i];
+      const replay = !!(this.scene.replay || [])[i]; // an AIS target: hollow, grey edge
+      const colour = replay ? REPLAY_EDGE : this.scene.colours[i];
       // speed vector: where the ship is in `minutes` at its speed and course over ground
       const v = sh.sog * 60 * minutes * s;
       if (v > 1) {
@@ -667,12 +747,20 @@ class Map2D {
         ctx.strokeStyle = this.scene.palette.selection;
         ctx.stroke();
       }
-      ctx.fillStyle = colour;
-      ctx.fill();
-      ctx.lineWidth = 1;
-      ctx.strokeStyle = i === sel ? "#ffffff" : "#1b2a38";
-      ctx.stroke();
-      ctx.fill();
+      if (replay) {
+        ctx.fillStyle = this.scene.palette.water;
+        ctx.fill();
+        ctx.lineWidth = 1.5;
+        ctx.strokeStyle = REPLAY_EDGE;
+        ctx.stroke();
+      } else {
+        ctx.fillStyle = colour;
+        ctx.fill();
+        ctx.lineWidth = 1;
+        ctx.strokeStyle = i === sel ? "#ffffff" : "#1b2a38";
+        ctx.stroke();
+        ctx.fill();
+      }
       const xs = pts.map((p) => p[0]), ys = pts.map((p) => p[1]);
       const box = [Math.min(...xs), Math.min(...ys), Math.max(...xs), Math.max(...ys)];
       this.boxes.push(box);
@@ -884,7 +972,7 @@ class Map2D {
     ctx.font = "11px sans-serif";
     ctx.textAlign = "left";
     ctx.textBaseline = "bottom";
-    ctx.fillText(`${fmtLength(length)}   grid ${fmtLength(this.gridStep || length)}`, x, y - 3);
+    ctx.fillText(`${fmtLength(length)}   ${this.gridText || "grid " + fmtLength(length)}`, x, y - 3);
   }
 
   destroy() {
