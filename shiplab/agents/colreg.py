@@ -321,7 +321,7 @@ class ColregAgent(StateAgent[ColregMemory]):
             return np.full(tracks.shape[0], np.inf)
         need = self.land_lengths * sc.length
         n = max(2, int(np.searchsorted(times, self.land_horizon_lengths * sc.length / sc.u)))
-        gap = sc.land_distances(tracks[:, :n], psi[:, :n], cap=4.0 * need)
+        gap = sc.land_distances(tracks[:, :n:2], psi[:, :n:2], cap=4.0 * need)
         return np.asarray(gap.min(axis=1) / need)
 
     def _land_clear(self, sc: Scene, headings: np.ndarray, times: np.ndarray) -> np.ndarray:

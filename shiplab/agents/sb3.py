@@ -53,7 +53,7 @@ SHIPPED_AGENTS: dict[str, str] = {
     "ppo_encounters": "PPO on the thesis's four two-ship encounters (the tanker)",
     "ppo_multiship": (
         "PPO on the three- and four-ship benchmark suites (training seeds) for the tanker and "
-        "KVLCC2, warm-started by cloning the colreg agent (DAgger)"
+        "KVLCC2, warm-started by cloning the colreg agent (DAgger, safe_lengths 2.5)"
     ),
 }
 

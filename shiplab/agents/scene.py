@@ -29,6 +29,7 @@ from shiplab.physics.bridge import OMEGA_PER_U_L
 from shiplab.physics.environment import current_field
 from shiplab.physics.models import nomoto
 from shiplab.sim.environment import world_of
+from shiplab.world import _land
 
 __all__ = [
     "SPEED_LOSS",
@@ -134,14 +135,24 @@ class Scene:
         shape = tracks.shape[:-1]
         if self.world is None or self.world.empty:
             return np.full(shape, cap)
+        reach = float(np.hypot(*(tracks - self.pos).reshape(-1, 2).T).max()) + self.length
+        here = hull_corners(
+            np.array([self.pos[0]]), np.array([self.pos[1]]), np.array([self.psi]),
+            np.array([self.length]), np.array([self.width]), np.array([self.bow]),
+        )  # fmt: skip
+        if np.isnan(self.world.hull_distance(here, reach + cap)[0]):
+            return np.full(shape, cap)  # no land within reach of any of the tracks
         n = int(np.prod(shape))
         one = np.ones(n)
         corners = hull_corners(
             tracks[..., 0].ravel(), tracks[..., 1].ravel(), psi.ravel(),
             self.length * one, self.width * one, self.bow * one,
         )  # fmt: skip
-        dist = self.world.hull_distance(corners, cap)
-        return np.where(np.isnan(dist), cap, dist).reshape(shape)
+        # the serial kernel: an agent's few thousand hulls a decision gain nothing from threads
+        dist, _ = _land.hull_land_distance(
+            np.ascontiguousarray(corners), np.full(n, float(cap)), self.world.kernel_land
+        )
+        return np.where(np.isfinite(dist), dist, cap).reshape(shape)
 
 
 def scene(state: SimState, index: int) -> Scene:

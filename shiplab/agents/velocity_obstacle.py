@@ -216,6 +216,6 @@ class VelocityObstacleAgent(StateAgent[_Memory]):
         need = self.land_lengths * sc.length
         n = max(2, int(np.searchsorted(times, self.land_horizon_lengths * sc.length / sc.u)))
         gaps = [
-            sc.land_distances(p[:, :n], q[:, :n], cap=2.0 * need).min(axis=1) for p, q in motion
+            sc.land_distances(p[:, :n:2], q[:, :n:2], cap=2.0 * need).min(axis=1) for p, q in motion
         ]
         return np.clip((need - np.stack(gaps, axis=1)) / need, 0.0, None)

@@ -81,7 +81,7 @@ class Trajectory:
     def _records(self) -> pd.DataFrame:
         """The records, built once (sensors make that slow); never handed out, only copies."""
         steps = np.array([s.step_index for s in self.states])
-        where = {s.name: (o.lat, o.lon) for s in self.scenarios if (o := s.map.origin)}
+        where = {s.name: (o.lat, o.lon) for s in self.scenarios if (o := s.earth_origin)}
         origins = [where.get(name) for name in self.params.scenario_names]
         return records_frame(self.stack, self.times, steps, self.params, origins)
 

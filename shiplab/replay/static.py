@@ -24,7 +24,7 @@ from shiplab.analysis.records import hull_gaps
 from shiplab.core.hull import hull_corners
 from shiplab.core.layout import C, F
 from shiplab.core.state import ShipParams
-from shiplab.scenario.schema import Scenario, ShipSpec, coast_origin
+from shiplab.scenario.schema import Scenario, ShipSpec
 
 __all__ = [
     "DEFAULT_LENGTH_M",
@@ -64,10 +64,10 @@ def map_origin(scenarios: Sequence[Scenario]) -> tuple[float, float] | None:
     """``(lat, lon)`` [deg] of the first scenario's ``[0, 0]`` on the Earth, or None.
 
     The map's ``origin``, else the centre of its first coast's box (the plane its coast land
-    lies in, :func:`shiplab.scenario.schema.coast_origin`).
+    lies in, :attr:`shiplab.scenario.schema.Scenario.earth_origin`).
     """
     for sc in scenarios[:1]:
-        o = coast_origin(sc.map, getattr(sc, "coasts", ()))
+        o = sc.earth_origin
         if o is not None:
             return (float(o.lat), float(o.lon))
     return None

@@ -1002,9 +1002,18 @@ class Scenario(_Strict):
     environment: EnvironmentSpec = Field(default_factory=EnvironmentSpec)
 
     @property
+    def earth_origin(self) -> OriginSpec | None:
+        """Where ``[0, 0]`` lies on the Earth: the map's origin, else its first coast's centre.
+
+        The one origin of the scenario's plane: its coast land, its records' ``lat``/``lon``
+        and its views' graticule all use it (:func:`coast_origin`).
+        """
+        return coast_origin(self.map, self.coasts)
+
+    @property
     def coast_files(self) -> tuple[str, ...]:
         """The GeoJSON land files of ``coasts`` in the plane about the map's origin (cached)."""
-        origin = coast_origin(self.map, self.coasts)
+        origin = self.earth_origin
         return tuple(c.geojson(origin) for c in self.coasts if origin is not None)
 
     @model_validator(mode="after")

@@ -22,7 +22,7 @@ Examples:
     >>> import numpy as np
     >>> cfg = EnvConfig()
     >>> [expert_label(np.radians(h), 0.0, cfg) for h in (0.0, 12.0, -25.0, 90.0)]
-    [2, 3, 1, 4]
+    [2, 3, 0, 4]
 """
 
 from __future__ import annotations

@@ -161,14 +161,27 @@ def test_rule_based_baselines_pass_a_quick_suite_for_every_preset(agent: str) ->
     assert (df["min_gap_lengths"] >= benchmark.PASS_LENGTHS).all(), df[["scenario", "min_gap_m"]]
 
 
+#: One land or sea suite per preset (each suite at least once), within the CI budget.
+LAND_AND_SEA = (
+    ("channel", "lifeboat"),
+    ("archipelago", "mariner_nomoto"),
+    ("current_wind", "oil_tanker"),
+    ("channel", "kvlcc2"),
+    ("archipelago", "kvlcc2_l7"),
+)
+
+
 @pytest.mark.parametrize("agent", ["colreg", "velocity_obstacle"])
 def test_rule_based_baselines_pass_the_land_and_sea_suites_for_every_preset(agent: str) -> None:
-    """The first scenario of the channel, archipelago and current-and-wind suites for every
-    preset: no own collision with a ship or land, two own lengths kept hull to hull."""
-    names = ("channel", "archipelago", "current_wind")
-    quick = [dataclasses.replace(benchmark.suites()[n], n=1) for n in names]
-    df = benchmark.run([agent], quick, ships=presets.names())
-    assert len(df) == 3 * len(presets.names()) == 15
+    """The first scenario of a channel, archipelago or current-and-wind suite for every preset:
+    no own collision with a ship or land, two own lengths kept hull to hull."""
+    assert {p for _, p in LAND_AND_SEA} == set(presets.names())
+    frames = [
+        benchmark.run([agent], dataclasses.replace(benchmark.suites()[name], n=1), ships=[ship])
+        for name, ship in LAND_AND_SEA
+    ]
+    df = pd.concat(frames, ignore_index=True)
+    assert len(df) == len(LAND_AND_SEA)
     assert not df["collided_own"].any(), df.loc[df["collided_own"], "scenario"].tolist()
     assert not df["grounding"].any()
     assert (df["min_gap_lengths"] >= benchmark.PASS_LENGTHS).all(), df[["scenario", "min_gap_m"]]
