@@ -25,6 +25,7 @@ Usage::
 
     python benchmarks/bench_step.py            # full run (about a minute)
     python benchmarks/bench_step.py --quick    # short run
+    python benchmarks/bench_step.py --environment-only   # current and wind against calm only
 """
 
 from __future__ import annotations
@@ -34,6 +35,7 @@ import math
 import os
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
 from typing import NamedTuple
 
@@ -185,22 +187,53 @@ def bench_environment(
     """``(calm, current and wind)`` steps/s of the turning fleet, timed in the same run.
 
     The environment is :data:`ENVIRONMENT` (a 2 kn current and a 30 kn wind on every ship).
+    The two fleets are timed in turn, ``repeats`` rounds of each, and the best of each kept, so
+    that a change in the machine's load during the run weighs on both alike.
     """
     turn = shiplab.Controls.from_degrees(rudder_deg=TURN_RUDDER_DEG)
-    rates = []
+    holders = []
     for env in (None, ENVIRONMENT):
         state, _ = make_fleet(preset, n_ships, env)
-        state = shiplab.step(shiplab.step(state, turn, dt=DT), None, dt=DT)
-        holder = [state]
+        holders.append([shiplab.step(shiplab.step(state, turn, dt=DT), None, dt=DT)])
 
-        def run(k: int, holder: list[SimState] = holder) -> None:
+    def runner(holder: list[SimState]) -> Callable[[int], None]:
+        def run(k: int) -> None:
             s = holder[0]
             for _ in range(k):
                 s = shiplab.step(s, None, dt=DT)
             holder[0] = s
 
-        rates.append(_time_loop(run, min_time, repeats))
-    return rates[0], rates[1]
+        return run
+
+    runs = [runner(h) for h in holders]
+    best = [0.0, 0.0]
+    for _ in range(repeats):
+        for k, run in enumerate(runs):
+            best[k] = max(best[k], _time_loop(run, min_time))
+    return best[0], best[1]
+
+
+def environment_section(
+    presets: tuple[str, ...], sizes: list[int], min_time: float, repeats: int
+) -> list[str]:
+    """Print the current-and-wind rows (calm against :data:`ENVIRONMENT`); missed targets."""
+    print(
+        f"\ncurrent {ENVIRONMENT['current']} and wind {ENVIRONMENT['wind']} on, against calm "
+        f"water (same run); target: at most {TARGET_ENV_SLOWDOWN:g}x slower"
+    )
+    missed = []
+    for preset in presets:
+        for n in sizes:
+            calm, windy = bench_environment(preset, n, min_time, repeats)
+            slow = calm / windy
+            ok = slow <= TARGET_ENV_SLOWDOWN
+            print(
+                f"{preset:>12} {n:>6} ships | calm {_fmt(calm * n):>12} ship-steps/s | "
+                f"current+wind {_fmt(windy * n):>12} | {slow:.2f}x -> "
+                f"{'MET' if ok else 'MISSED'}"
+            )
+            missed += [] if ok else [f"{preset}: environment at {n} ships"]
+    return missed
 
 
 def _model_of(preset: str) -> str:
@@ -337,9 +370,20 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument(
         "--no-environment", action="store_true", help="skip the current-and-wind comparison"
     )
+    ap.add_argument(
+        "--environment-only",
+        action="store_true",
+        help="only the current-and-wind comparison (at 1 and 10 000 ships, or --sizes)",
+    )
     args = ap.parse_args(argv)
     min_time, base_time, repeats = (0.1, 0.1, 1) if args.quick else (0.5, 0.5, 3)
     presets = PRESETS if args.preset == "all" else (args.preset,)
+    if args.environment_only:
+        sizes = [n for n in args.sizes if n in ENV_SIZES] or args.sizes
+        missed = environment_section(presets, sizes, min_time, max(repeats, 3))
+        if missed:
+            print("missed targets: " + ", ".join(missed))
+        return 1 if (missed and args.strict) else 0
     print(
         f"shiplab {shiplab.__version__}, numpy {np.__version__}, python {sys.version.split()[0]}; "
         f"best of {repeats} timings >= {min_time:g} s each (shiplab), >= {base_time:g} s (baseline)"
@@ -373,21 +417,7 @@ def main(argv: list[str] | None = None) -> int:
             missed += [] if ok else [f"{preset}: 10000 ships"]
     env_sizes = [n for n in ENV_SIZES if n in args.sizes]
     if env_sizes and not args.no_environment:
-        print(
-            f"\ncurrent {ENVIRONMENT['current']} and wind {ENVIRONMENT['wind']} on, against calm "
-            f"water (same run); target: at most {TARGET_ENV_SLOWDOWN:g}x slower"
-        )
-        for preset in presets:
-            for n in env_sizes:
-                calm, windy = bench_environment(preset, n, min_time, repeats)
-                slow = calm / windy
-                ok = slow <= TARGET_ENV_SLOWDOWN
-                print(
-                    f"{preset:>12} {n:>6} ships | calm {_fmt(calm * n):>12} ship-steps/s | "
-                    f"current+wind {_fmt(windy * n):>12} | {slow:.2f}x -> "
-                    f"{'MET' if ok else 'MISSED'}"
-                )
-                missed += [] if ok else [f"{preset}: environment at {n} ships"]
+        missed += environment_section(presets, env_sizes, min_time, repeats)
     if args.one_scenario:
         missed += one_scenario_section("oil_tanker", args.one_scenario, min_time, repeats)
     if missed:

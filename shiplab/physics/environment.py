@@ -70,6 +70,11 @@ oscillating surge, sway or yaw; no slowly varying (group) part either.
 
 The loads are evaluated at the start of each integration sub-step and held within it, as the
 actuators are (they change slowly against the sub-step); the wind, gusts included, once per step.
+In the step, what does not change within it (the uniform current, the wind, the windage and
+waterline and the per-ship parts of the formulas) is read once per step into a :class:`Sea`
+(:func:`sea_of`), and the sub-steps take their loads from it (:func:`sea_loads`,
+:func:`sea_leeway`) with nothing but scalars: the same operations in the same order as
+:func:`loads`, so the same bits, at a fraction of the cost.
 
 **Sway of the models without a sway equation** (thesis, Nomoto): a lateral load gives a leeway
 ``v_lw`` at which the hull's lateral resistance balances it, ``Y = c_1 |u| v_lw + c_2 v_lw |v_lw|``
@@ -94,6 +99,7 @@ from __future__ import annotations
 
 import math
 from enum import IntEnum
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
@@ -108,15 +114,20 @@ __all__ = [
     "N_GUST",
     "WAVE_BOW_FRACTION",
     "E",
+    "Sea",
     "bilinear",
     "current_at",
     "current_field",
+    "grid_current",
     "gust_harmonics",
     "gust_speed",
     "leeway",
     "loads",
     "pack_grid",
     "sample_depth",
+    "sea_leeway",
+    "sea_loads",
+    "sea_of",
     "sway_coefficients",
     "wave_load",
     "wave_reflection",
@@ -235,12 +246,18 @@ def bilinear(g: np.ndarray, off: int, field: int, x: float, y: float) -> float:
 
 
 @njit(cache=True, inline="always")
+def grid_current(g: np.ndarray, off: int, x: float, y: float) -> tuple[float, float]:
+    """``(c_N, c_E)`` [m/s] of the current grid at offset ``off`` of ``g`` at ``(x, y)`` [m]."""
+    return bilinear(g, off, 0, x, y), bilinear(g, off, 1, x, y)
+
+
+@njit(cache=True, inline="always")
 def current_at(et: np.ndarray, g: np.ndarray, i: int, x: float, y: float) -> tuple[float, float]:
     """``(c_N, c_E)`` current velocity [m/s] at ``(x, y)`` [m] for ship ``i``."""
     off = int(et[E.CUR_GRID, i])
     if off < 0:
         return et[E.CUR_N, i], et[E.CUR_E, i]
-    return bilinear(g, off, 0, x, y), bilinear(g, off, 1, x, y)
+    return grid_current(g, off, x, y)
 
 
 @njit(cache=True)
@@ -315,26 +332,19 @@ def wind_load_coefficients(
     return cx, cy, cn
 
 
-@njit(cache=True)
-def wind_load(
-    et: np.ndarray, i: int, length: float, psi: float, u: float, v: float, cur_n: float,
-    cur_e: float, wind_n: float, wind_e: float,
-) -> tuple[float, float, float]:  # fmt: skip
-    """``(X, Y, N)`` wind force [N] (body frame) and moment [N m] about midships on ship ``i``.
-
-    ``u, v`` is the ship's velocity through the water (body frame), ``cur_n, cur_e`` the current
-    and ``wind_n, wind_e`` the true wind velocity [m/s] (earth frame).
-    """
-    al = et[E.AREA_L, i]
+@njit(cache=True, inline="always")
+def _wind(
+    s: Sea, c: float, sn: float, u: float, v: float, cur_n: float, cur_e: float
+) -> tuple[float, float, float]:
+    """:func:`wind_load` in the sea ``s`` (:func:`sea_of`), heading cosine ``c`` and sine ``sn``."""
+    al = s.area_l
     if al == 0.0:  # no wind in the scenario
         return 0.0, 0.0, 0.0
-    c = math.cos(psi)
-    s = math.sin(psi)
     # apparent wind: the wind relative to the ship, body frame (ship over ground = (u, v) + c)
-    rn = wind_n - cur_n
-    re = wind_e - cur_e
-    u_w = rn * c + re * s  # wind's body-frame velocity not counting the ship's motion
-    v_w = -rn * s + re * c
+    rn = s.wind_n - cur_n
+    re = s.wind_e - cur_e
+    u_w = rn * c + re * sn  # wind's body-frame velocity not counting the ship's motion
+    v_w = -rn * sn + re * c
     u_rw = u - u_w
     v_rw = v - v_w
     v2 = u_rw * u_rw + v_rw * v_rw
@@ -345,19 +355,36 @@ def wind_load(
     speed = math.sqrt(v2)
     cos_g = u_rw / speed
     sin_g = -v_rw / speed
-    af = et[E.AREA_F, i]
-    cdt = et[E.CDT, i]
-    cdl_af = et[E.CDL_BOW, i] if cos_g >= 0.0 else et[E.CDL_STERN, i]
+    if cos_g >= 0.0:
+        cdl_af = s.cdl_bow
+        half_delta_dl = s.half_delta_dl_bow
+    else:
+        cdl_af = s.cdl_stern
+        half_delta_dl = s.half_delta_dl_stern
     s2 = 2.0 * sin_g * cos_g
-    den = 1.0 - 0.5 * et[E.DELTA, i] * (1.0 - cdl_af * af / (al * cdt)) * s2 * s2
+    den = 1.0 - half_delta_dl * s2 * s2
     abs_gamma = math.atan2(abs(v_rw), u_rw)
     q = 0.5 * AIR_DENSITY * v2 / den
-    fy = q * al * cdt * sin_g
+    fy = q * al * s.cdt * sin_g
     return (
-        -q * af * cdl_af * cos_g,
+        -q * s.area_f * cdl_af * cos_g,
         fy,
-        fy * length * (et[E.S_L, i] / length - 0.18 * (abs_gamma - 0.5 * math.pi)),
+        fy * s.length * (s.sl_over_l - 0.18 * (abs_gamma - 0.5 * math.pi)),
     )
+
+
+@njit(cache=True)
+def wind_load(
+    et: np.ndarray, i: int, length: float, psi: float, u: float, v: float, cur_n: float,
+    cur_e: float, wind_n: float, wind_e: float,
+) -> tuple[float, float, float]:  # fmt: skip
+    """``(X, Y, N)`` wind force [N] (body frame) and moment [N m] about midships on ship ``i``.
+
+    ``u, v`` is the ship's velocity through the water (body frame), ``cur_n, cur_e`` the current
+    and ``wind_n, wind_e`` the true wind velocity [m/s] (earth frame).
+    """
+    s = _sea(et, i, length, 0.0, wind_n, wind_e)
+    return _wind(s, math.cos(psi), math.sin(psi), u, v, cur_n, cur_e)
 
 
 @njit(cache=True)
@@ -435,31 +462,28 @@ def _face(
     return fx, fy, xc * fy - yc * fx
 
 
-@njit(cache=True)
-def wave_load(
-    et: np.ndarray, i: int, length: float, width: float, psi: float
-) -> tuple[float, float, float]:
-    """``(X, Y, N)`` mean wave drift force [N] (body frame) and moment about midships [N m]."""
-    q = et[E.WAVE_Q, i]
+@njit(cache=True, inline="always")
+def _waves(s: Sea, psi: float) -> tuple[float, float, float]:
+    """:func:`wave_load` of the sea ``s`` (:func:`sea_of`: its drift load and waterline)."""
+    q = s.wave_q
     if q == 0.0:
         return 0.0, 0.0, 0.0
-    beta = et[E.WAVE_FROM, i] - psi  # where the waves come from, relative to the bow
+    beta = s.wave_from - psi  # where the waves come from, relative to the bow
     kx = -math.cos(beta)  # the waves' direction of travel, body frame
     ky = -math.sin(beta)
-    half_l = 0.5 * length
-    half_b = 0.5 * width
-    lb = WAVE_BOW_FRACTION * length
-    side = length - lb
-    wedge = math.sqrt(lb * lb + half_b * half_b)
-    sa = half_b / wedge  # sin of the entrance half-angle
-    ca = lb / wedge
-    x_side = -0.5 * lb  # centre of the parallel sides
-    x_wedge = half_l - 0.5 * lb
+    half_l = s.wave_half_l
+    half_b = s.wave_half_b
+    side = s.wave_side
+    wedge = s.wave_wedge
+    sa = s.wave_sin_a
+    ca = s.wave_cos_a
+    x_side = s.wave_x_side
+    x_wedge = s.wave_x_wedge
     x = 0.0
     y = 0.0
     n = 0.0
     for fx, fy, fn in (
-        _face(q, kx, ky, width, -1.0, 0.0, -half_l, 0.0),  # transom
+        _face(q, kx, ky, s.width, -1.0, 0.0, -half_l, 0.0),  # transom
         _face(q, kx, ky, side, 0.0, 1.0, x_side, half_b),  # starboard side
         _face(q, kx, ky, side, 0.0, -1.0, x_side, -half_b),  # port side
         _face(q, kx, ky, wedge, sa, ca, x_wedge, 0.5 * half_b),  # starboard bow
@@ -471,7 +495,126 @@ def wave_load(
     return x, y, n
 
 
+@njit(cache=True)
+def wave_load(
+    et: np.ndarray, i: int, length: float, width: float, psi: float
+) -> tuple[float, float, float]:
+    """``(X, Y, N)`` mean wave drift force [N] (body frame) and moment about midships [N m]."""
+    return _waves(_sea(et, i, length, width, 0.0, 0.0), psi)
+
+
 # -- together ---------------------------------------------------------------------------------
+class Sea(NamedTuple):
+    """One ship's sea for one step (:func:`sea_of`), read once and held by its sub-steps.
+
+    Everything the sub-steps' loads need that does not change within the step: the uniform
+    current, the true wind at the step's start (gusts included), the windage and the
+    waterline of the wave drift, in SI, with the per-ship parts of the formulas worked out.
+    """
+
+    cur_grid: float  # offset of the current grid in env_grid (-1: uniform current)
+    cur_n: float  # uniform current, north component [m/s]
+    cur_e: float  # uniform current, east component [m/s]
+    wind_n: float  # true wind at the step's start, north component [m/s] (the way it blows)
+    wind_e: float  # true wind, east component [m/s]
+    area_f: float  # A_F [m^2] (0 with A_L: no wind)
+    area_l: float  # A_L [m^2]
+    cdt: float  # C_Dt
+    cdl_bow: float  # C_Dl,AF for wind from ahead
+    cdl_stern: float  # C_Dl,AF for wind from astern
+    half_delta_dl_bow: float  # delta / 2 (1 - C_Dl / C_Dt) with the bow C_Dl,AF
+    half_delta_dl_stern: float  # the same with the stern C_Dl,AF
+    sl_over_l: float  # s_L / L_oa
+    length: float  # L [m]
+    width: float  # B [m]
+    mid_ahead: float  # midships ahead of the position reference point [m]
+    wave_q: float  # drift load per metre of face [N/m] (0: no waves)
+    wave_from: float  # direction the waves come from [rad]
+    wave_half_l: float  # L / 2 [m]: the waterline of the wave drift (wave_load)
+    wave_half_b: float  # B / 2 [m]
+    wave_side: float  # length of the parallel sides [m]
+    wave_wedge: float  # length of each face of the wedge bow [m]
+    wave_sin_a: float  # sine of the wedge's entrance half-angle
+    wave_cos_a: float  # its cosine
+    wave_x_side: float  # centre of the parallel sides ahead of midships [m]
+    wave_x_wedge: float  # centre of the wedge ahead of midships [m]
+    sway_lin: float  # c_1 of the leeway [kg/m]
+    sway_quad: float  # c_2 of the leeway [kg/m]
+
+
+@njit(cache=True, inline="always")
+def _sea(et: np.ndarray, i: int, length: float, width: float, wind_n: float, wind_e: float) -> Sea:
+    """The :class:`Sea` of column ``i`` of ``et`` for a hull ``length x width`` [m] in a wind."""
+    al = et[E.AREA_L, i]
+    af = et[E.AREA_F, i]
+    cdt = et[E.CDT, i]
+    bow = et[E.CDL_BOW, i]
+    stern = et[E.CDL_STERN, i]
+    half_delta = 0.5 * et[E.DELTA, i]
+    dl_bow = half_delta * (1.0 - bow * af / (al * cdt)) if al != 0.0 else 0.0
+    dl_stern = half_delta * (1.0 - stern * af / (al * cdt)) if al != 0.0 else 0.0
+    q = et[E.WAVE_Q, i]
+    half_l = 0.5 * length
+    half_b = 0.5 * width
+    lb = WAVE_BOW_FRACTION * length
+    wedge = math.sqrt(lb * lb + half_b * half_b)
+    sa = half_b / wedge if q != 0.0 else 0.0  # sin of the entrance half-angle
+    ca = lb / wedge if q != 0.0 else 0.0
+    return Sea(
+        et[E.CUR_GRID, i],
+        et[E.CUR_N, i],
+        et[E.CUR_E, i],
+        wind_n,
+        wind_e,
+        af,
+        al,
+        cdt,
+        bow,
+        stern,
+        dl_bow,
+        dl_stern,
+        et[E.S_L, i] / length if al != 0.0 else 0.0,
+        length,
+        width,
+        et[E.MID_AHEAD, i],
+        q,
+        et[E.WAVE_FROM, i],
+        half_l,
+        half_b,
+        length - lb,
+        wedge,
+        sa,
+        ca,
+        -0.5 * lb,
+        half_l - 0.5 * lb,
+        et[E.SWAY_LIN, i],
+        et[E.SWAY_QUAD, i],
+    )
+
+
+@njit(cache=True, inline="always")
+def sea_of(tb: np.ndarray, et: np.ndarray, g: np.ndarray, i: int, t: float) -> Sea:
+    """Ship ``i``'s :class:`Sea` for the step that starts at time ``t`` [s] (wind at ``t``)."""
+    wind_n, wind_e = wind_at(et, g, i, t)
+    return _sea(et, i, tb[C.LENGTH, i], tb[C.WIDTH, i], wind_n, wind_e)
+
+
+@njit(cache=True, inline="always")
+def sea_loads(
+    s: Sea, psi: float, u: float, v: float, r: float, cur_n: float, cur_e: float
+) -> tuple[float, float, float]:
+    """``(X, Y, N)`` of wind and waves in the sea ``s`` [N, N, N m], body frame, about midships.
+
+    ``u, v`` is the velocity through the water of the position reference point; the apparent
+    wind is taken at midships (``mid_ahead`` ahead of the reference point).  (The cosine and
+    sine of the heading are taken whether there is wind or not: the model's first RK4 stage
+    takes the same ones, and the compiler computes them once.)
+    """
+    x, y, n = _wind(s, math.cos(psi), math.sin(psi), u, v + r * s.mid_ahead, cur_n, cur_e)
+    wx, wy, wn = _waves(s, psi)
+    return x + wx, y + wy, n + wn
+
+
 @njit(cache=True)
 def loads(
     tb: np.ndarray, et: np.ndarray, i: int, psi: float, u: float, v: float, r: float,
@@ -480,13 +623,26 @@ def loads(
     """``(X, Y, N)`` of wind and waves on ship ``i`` [N, N, N m], body frame, about midships.
 
     ``u, v`` is the velocity through the water of the position reference point; the apparent
-    wind is taken at midships (``MID_AHEAD`` ahead of the reference point).
+    wind is taken at midships (``MID_AHEAD`` ahead of the reference point).  (The step itself
+    reads the sea once per step, :func:`sea_of`, and calls :func:`sea_loads`.)
     """
-    length = tb[C.LENGTH, i]
-    v_mid = v + r * et[E.MID_AHEAD, i]
-    x, y, n = wind_load(et, i, length, psi, u, v_mid, cur_n, cur_e, wind_n, wind_e)
-    wx, wy, wn = wave_load(et, i, length, tb[C.WIDTH, i], psi)
-    return x + wx, y + wy, n + wn
+    s = _sea(et, i, tb[C.LENGTH, i], tb[C.WIDTH, i], wind_n, wind_e)
+    return sea_loads(s, psi, u, v, r, cur_n, cur_e)
+
+
+@njit(cache=True, inline="always")
+def _leeway(c1: float, c2: float, u: float, force_y: float) -> float:
+    """:func:`leeway` with the resistance coefficients ``c_1``, ``c_2`` [kg/m]."""
+    if force_y == 0.0:
+        return 0.0
+    a = c1 * abs(u)
+    return 2.0 * force_y / (a + math.sqrt(a * a + 4.0 * c2 * abs(force_y)))
+
+
+@njit(cache=True, inline="always")
+def sea_leeway(s: Sea, u: float, force_y: float) -> float:
+    """:func:`leeway` in the sea ``s``."""
+    return _leeway(s.sway_lin, s.sway_quad, u, force_y)
 
 
 @njit(cache=True, inline="always")
@@ -496,11 +652,7 @@ def leeway(et: np.ndarray, i: int, u: float, force_y: float) -> float:
     Solves ``c_1 |u| v + c_2 v |v| = force_y`` (the module docstring) in a form without
     cancellation.
     """
-    if force_y == 0.0:
-        return 0.0
-    a = et[E.SWAY_LIN, i] * abs(u)
-    c2 = et[E.SWAY_QUAD, i]
-    return 2.0 * force_y / (a + math.sqrt(a * a + 4.0 * c2 * abs(force_y)))
+    return _leeway(et[E.SWAY_LIN, i], et[E.SWAY_QUAD, i], u, force_y)
 
 
 def wave_reflection(period_s: float, draught_m: float) -> float:

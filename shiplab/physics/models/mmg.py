@@ -104,8 +104,9 @@ from numba import njit
 
 from shiplab.core.layout import C, F, ShipStatus
 from shiplab.physics.bridge import bridge_substep, load_ship, speed_control, store_ship
-from shiplab.physics.environment import current_at, loads, wind_at
+from shiplab.physics.environment import Sea
 from shiplab.physics.integrate import rk4_step
+from shiplab.physics.models.sea import advance_in_sea
 from shiplab.physics.propeller import side_per_thrust
 from shiplab.physics.shallow import mmg_factors
 
@@ -516,18 +517,36 @@ def _derivs_env(
 ) -> tuple[float, float, float, float, float, float]:
     """:func:`_derivs` at the velocity through the water, with current, wind and waves.
 
-    ``args = (sin(delta), cos(delta), n, constants, cur_n, cur_e, fx, fy, fn)``, held within
-    the sub-step: the loads of :func:`shiplab.physics.environment.loads` join ``X_H + X_R +
-    X_P``, ``Y_H + Y_R`` and ``N_H + N_R`` in eq. 4; the position moves with the current.
+    ``args = (sin(delta), cos(delta), n, constants, cur_n, cur_e, du_load, dv_load, dr_load)``,
+    held within the sub-step (:func:`_hold_env`): the loads of
+    :func:`shiplab.physics.environment.sea_loads` join ``X_H + X_R + X_P``, ``Y_H + Y_R`` and
+    ``N_H + N_R`` in eq. 4 (as the accelerations they give through the mass matrix); the
+    position moves with the current.
     """
-    sd, cd, n, k, cur_n, cur_e, fx, fy, fn = args
+    sd, cd, n, k, cur_n, cur_e, du_load, dv_load, dr_load = args
     du, dv, dr = _accel(u, v, r, sd, cd, n, k)
-    du += fx / k[41]
-    dv += k[44] * fy + k[45] * fn
-    dr += k[45] * fy + k[46] * fn
+    du += du_load
+    dv += dv_load
+    dr += dr_load
     c = math.cos(psi)
     s = math.sin(psi)
     return u * c - v * s + cur_n, u * s + v * c + cur_e, r, du, dv, dr
+
+
+@njit(cache=True, inline="always")
+def _hold_env(
+    tb: np.ndarray, i: int, k: tuple[float, ...], sea: Sea, u: float, dm: float, nm: float,
+    cur_n: float, cur_e: float, fx: float, fy: float, fn: float,
+) -> tuple[Any, ...]:  # fmt: skip
+    """What :func:`_derivs_env` holds within a sub-step (``k`` is :func:`_constants`).
+
+    The ``hold`` of :func:`~shiplab.physics.models.sea.advance_in_sea`: the accelerations of
+    the loads ``fx, fy, fn`` (surge mass ``m + m_x``, the inverse sway-yaw mass matrix).
+    """
+    du_load = fx / k[41]
+    dv_load = k[44] * fy + k[45] * fn
+    dr_load = k[45] * fy + k[46] * fn
+    return (math.sin(dm), math.cos(dm), nm, k, cur_n, cur_e, du_load, dv_load, dr_load)
 
 
 @njit(cache=True)
@@ -536,28 +555,10 @@ def advance_ship_env(
 ) -> None:
     """:func:`advance_ship` in current, wind and waves (``ShipParams.env``, ``env_grid``).
 
-    The wind (gusts included) is taken at the step's start time ``t`` [s]; the current, the
-    loads (and leeway) at the ship's position and motion at the start of each sub-step, held
-    within it (as the actuators are).
+    The shared sub-step loop :func:`~shiplab.physics.models.sea.advance_in_sea` with this
+    model's speed controller and :func:`_hold_env`, :func:`_derivs_env`.
     """
-    n_sub = max(1, int(math.ceil(dt / tb[C.MAX_SUBSTEP, i] - 1e-9)))  # noqa: RUF046
-    h = dt / n_sub
-    x, y, psi, u, v, r, delta, n, integ, rudder_order, n_order, heading_order, speed_order = (
-        load_ship(d, i)
-    )
-    k = _constants(tb, i)
-    wind_n, wind_e = wind_at(et, g, i, t)
-    for _ in range(n_sub):
-        n_cmd = math.nan if math.isnan(speed_order) else speed_control(u, speed_order, tb, i)
-        delta, n, dm, nm, integ, rudder_order, n_order = bridge_substep(
-            psi, r, u, delta, n, integ, rudder_order, n_order, heading_order, n_cmd, h, tb, i
-        )
-        cur_n, cur_e = current_at(et, g, i, x, y)
-        fx, fy, fn = loads(tb, et, i, psi, u, v, r, cur_n, cur_e, wind_n, wind_e)
-        args = (math.sin(dm), math.cos(dm), nm, k, cur_n, cur_e, fx, fy, fn)
-        x, y, psi, u, v, r = rk4_step(_derivs_env, h, x, y, psi, u, v, r, args)
-        u = min(max(u, tb[C.U_MIN, i]), tb[C.U_MAX, i])
-    store_ship(d, i, x, y, psi, u, v, r, delta, n, integ, rudder_order, n_order)
+    advance_in_sea(d, tb, et, g, t, i, dt, _constants(tb, i), speed_control, _hold_env, _derivs_env)
 
 
 @njit(cache=True)

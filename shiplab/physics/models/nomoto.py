@@ -44,8 +44,9 @@ from numba import njit
 from shiplab.core.layout import C, F, ShipStatus
 from shiplab.core.units import KNOT
 from shiplab.physics.bridge import bridge_substep, load_ship, speed_control, store_ship
-from shiplab.physics.environment import current_at, leeway, loads, wind_at
+from shiplab.physics.environment import Sea, sea_leeway
 from shiplab.physics.integrate import rk4_step
+from shiplab.physics.models.sea import advance_in_sea
 from shiplab.physics.shallow import resistance_factor, yaw_damping_factor
 
 __all__ = ["COEF_NAMES", "KIND", "NomotoModel"]
@@ -67,24 +68,58 @@ U_FLOOR_FRACTION = 0.1  # T uses max(|u|, U_FLOOR_FRACTION * u_max)
 
 
 @njit(cache=True, inline="always")
+def _coefs(tb: np.ndarray, i: int) -> tuple[float, ...]:
+    """Ship ``i``'s coefficients of :func:`_derivs_of`, its per-ship products worked out.
+
+    ``(M, L, K', T' L, u_floor, f_N, K_pt, D_p^4, b_d f_R M, K_rd A_rd)`` (``f_N``, ``f_R``: the
+    shallow-water factors of :mod:`shiplab.physics.shallow`, 1.0 in deep water), each the same
+    expression, and so the same bits, as the equations of the module docstring evaluate.
+    """
+    m = tb[C.MASS, i]
+    length = tb[C.LENGTH, i]
+    return (
+        m,
+        length,
+        tb[KP, i],
+        tb[TP, i] * length,
+        tb[UFLOOR, i],
+        yaw_damping_factor(tb, i),
+        tb[KPT, i],
+        tb[DP, i] ** 4,
+        tb[BD, i] * resistance_factor(tb, i) * m,
+        tb[KRD, i] * tb[ARD, i],
+    )
+
+
+@njit(cache=True, inline="always")
+def _derivs_of(
+    psi: float, u: float, r: float, delta: float, n: float, k: tuple[float, ...]
+) -> tuple[float, float, float, float, float, float]:
+    """``(x', y', psi', u', v', r')`` (no sway: ``v' = 0``), ``k`` of :func:`_coefs`.
+
+    ``delta`` [rad] and ``n`` [rev/s] are held within the sub-step.
+    """
+    m, length, k_prime, t_l, u_floor, f_n, kpt, dp4, drag_m, rudder = k
+    gain = k_prime * u / length
+    t = t_l / max(abs(u), u_floor)
+    dr = (gain * delta - f_n * r) / t  # K / f, T / f in shallow water
+    thrust = kpt * n * abs(n) * dp4
+    drag = drag_m * u * abs(u)
+    rudder_drag = rudder * u * abs(u) * delta * math.sin(delta)
+    du = (thrust - drag - rudder_drag) / m
+    return u * math.cos(psi), u * math.sin(psi), r, du, 0.0, dr
+
+
+@njit(cache=True, inline="always")
 def _derivs(
     psi: float, u: float, v: float, r: float, args: tuple[float, float, np.ndarray, int]
 ) -> tuple[float, float, float, float, float, float]:
     """``(x', y', psi', u', v', r')`` of ship ``i`` (no sway: ``v`` is 0 and ``v' = 0``).
 
-    ``args = (delta, n, tb, i)``, held within the sub-step.
+    ``args = (delta, n, tb, i)``, held within the sub-step (:func:`_derivs_of`).
     """
     delta, n, tb, i = args
-    m = tb[C.MASS, i]
-    length = tb[C.LENGTH, i]
-    k = tb[KP, i] * u / length
-    t = tb[TP, i] * length / max(abs(u), tb[UFLOOR, i])
-    dr = (k * delta - yaw_damping_factor(tb, i) * r) / t  # K / f, T / f in shallow water
-    thrust = tb[KPT, i] * n * abs(n) * tb[DP, i] ** 4
-    drag = tb[BD, i] * resistance_factor(tb, i) * m * u * abs(u)
-    rudder_drag = tb[KRD, i] * tb[ARD, i] * u * abs(u) * delta * math.sin(delta)
-    du = (thrust - drag - rudder_drag) / m
-    return u * math.cos(psi), u * math.sin(psi), r, du, 0.0, dr
+    return _derivs_of(psi, u, r, delta, n, _coefs(tb, i))
 
 
 @njit(cache=True)
@@ -112,22 +147,39 @@ def _derivs_env(
 ) -> tuple[float, float, float, float, float, float]:
     """:func:`_derivs` at the velocity through the water, with current, wind and waves.
 
-    ``args = (delta, n, tb, i, cur_n, cur_e, fx, v_lw, fn)``, held within the sub-step.  Surge
-    takes ``X / M``; yaw ``T r' + r = K delta + T N / I_z`` (``I_z = M L^2 / 12``, the yaw
-    damping moment is then ``I_z r / T``); the sway ``v`` (0 in calm water) relaxes to the
-    leeway ``v_lw`` (:func:`~shiplab.physics.environment.leeway`) with the time constant ``T``.
+    ``args = (delta, n, k, cur_n, cur_e, du_load, dr_load, v_lw)``, held within the sub-step
+    (:func:`_hold_env`; ``k`` of :func:`_coefs`, read once per step).  Surge takes
+    ``du_load = X / M``; yaw ``T r' + r = K delta + T N / I_z``, ``dr_load = N / I_z``
+    (``I_z = M L^2 / 12``, the yaw damping moment is then ``I_z r / T``); the sway ``v`` (0 in
+    calm water) relaxes to the leeway ``v_lw`` (:func:`~shiplab.physics.environment.leeway`)
+    with the time constant ``T``.
     """
-    delta, n, tb, i, cur_n, cur_e, fx, v_lw, fn = args
-    _, _, dpsi, du, _, dr = _derivs(psi, u, 0.0, r, (delta, n, tb, i))
-    m = tb[C.MASS, i]
-    length = tb[C.LENGTH, i]
-    t = tb[TP, i] * length / max(abs(u), tb[UFLOOR, i])
-    du += fx / m
-    dr += fn * 12.0 / (m * length * length)
+    delta, n, k, cur_n, cur_e, du_load, dr_load, v_lw = args
+    _, _, dpsi, du, _, dr = _derivs_of(psi, u, r, delta, n, k)
+    t = k[3] / max(abs(u), k[4])
+    du += du_load
+    dr += dr_load
     dv = (v_lw - v) / t
     c = math.cos(psi)
     s = math.sin(psi)
     return u * c - v * s + cur_n, u * s + v * c + cur_e, dpsi, du, dv, dr
+
+
+@njit(cache=True, inline="always")
+def _hold_env(
+    tb: np.ndarray, i: int, k: tuple[float, ...], sea: Sea, u: float, dm: float, nm: float,
+    cur_n: float, cur_e: float, fx: float, fy: float, fn: float,
+) -> tuple[Any, ...]:  # fmt: skip
+    """What :func:`_derivs_env` holds within a sub-step: the loads' accelerations, the leeway.
+
+    The ``hold`` of :func:`~shiplab.physics.models.sea.advance_in_sea`; ``k`` is
+    :func:`_coefs`.
+    """
+    m = k[0]
+    length = k[1]
+    du_load = fx / m
+    dr_load = fn * 12.0 / (m * length * length)
+    return (dm, nm, k, cur_n, cur_e, du_load, dr_load, sea_leeway(sea, u, fy))
 
 
 @njit(cache=True)
@@ -136,27 +188,10 @@ def advance_ship_env(
 ) -> None:
     """:func:`advance_ship` in current, wind and waves (``ShipParams.env``, ``env_grid``).
 
-    The wind (gusts included) is taken at the step's start time ``t`` [s]; the current, the
-    loads (and leeway) at the ship's position and motion at the start of each sub-step, held
-    within it (as the actuators are).
+    The shared sub-step loop :func:`~shiplab.physics.models.sea.advance_in_sea` with this
+    model's speed controller and :func:`_hold_env`, :func:`_derivs_env`.
     """
-    n_sub = max(1, int(math.ceil(dt / tb[C.MAX_SUBSTEP, i] - 1e-9)))  # noqa: RUF046
-    h = dt / n_sub
-    x, y, psi, u, v, r, delta, n, integ, rudder_order, n_order, heading_order, speed_order = (
-        load_ship(d, i)
-    )
-    wind_n, wind_e = wind_at(et, g, i, t)
-    for _ in range(n_sub):
-        n_cmd = math.nan if math.isnan(speed_order) else speed_control(u, speed_order, tb, i)
-        delta, n, dm, nm, integ, rudder_order, n_order = bridge_substep(
-            psi, r, u, delta, n, integ, rudder_order, n_order, heading_order, n_cmd, h, tb, i
-        )
-        cur_n, cur_e = current_at(et, g, i, x, y)
-        fx, fy, fn = loads(tb, et, i, psi, u, v, r, cur_n, cur_e, wind_n, wind_e)
-        args = (dm, nm, tb, i, cur_n, cur_e, fx, leeway(et, i, u, fy), fn)
-        x, y, psi, u, v, r = rk4_step(_derivs_env, h, x, y, psi, u, v, r, args)
-        u = min(max(u, tb[C.U_MIN, i]), tb[C.U_MAX, i])
-    store_ship(d, i, x, y, psi, u, v, r, delta, n, integ, rudder_order, n_order)
+    advance_in_sea(d, tb, et, g, t, i, dt, _coefs(tb, i), speed_control, _hold_env, _derivs_env)
 
 
 @njit(cache=True)

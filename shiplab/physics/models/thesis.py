@@ -106,8 +106,9 @@ from numba import njit
 from shiplab.core.layout import C, F, ShipStatus
 from shiplab.core.units import KNOT
 from shiplab.physics.bridge import bridge_substep, load_ship, speed_control, store_ship
-from shiplab.physics.environment import current_at, leeway, loads, wind_at
+from shiplab.physics.environment import Sea, sea_leeway
 from shiplab.physics.integrate import rk4_step
+from shiplab.physics.models.sea import advance_in_sea
 from shiplab.physics.propeller import side_per_thrust
 from shiplab.physics.shallow import resistance_factor, yaw_damping_factor
 
@@ -170,35 +171,73 @@ def _thrust(u: float, thrust0: float, slope: float) -> float:
 
 
 @njit(cache=True, inline="always")
+def _coefs(tb: np.ndarray, i: int) -> tuple[float, ...]:
+    """Ship ``i``'s coefficients of :func:`_derivs_of`, its per-ship products worked out.
+
+    ``(M, L, b_d f_R M, c_d, K_rd A_rd, c_t M, L/6, M (1 + k_x), I_z, f_u, b_y f_N, u_max,
+    side force per thrust, -c_v L, b_y)`` (``f_R``, ``f_N``: the shallow-water factors of
+    :mod:`shiplab.physics.shallow`, 1.0 in deep water), each the same expression, and so the
+    same bits, as the equations of the module docstring evaluate.
+    """
+    m = tb[C.MASS, i]
+    length = tb[C.LENGTH, i]
+    return (
+        m,
+        length,
+        tb[BD, i] * resistance_factor(tb, i) * m,
+        tb[CD, i],
+        tb[KRD, i] * tb[ARD, i],
+        tb[CT, i] * m,
+        PIVOT_TO_MIDSHIP * length,
+        m * (1.0 + tb[KX, i]),
+        m * length * length / 12.0,
+        tb[FU, i],
+        tb[BY, i] * yaw_damping_factor(tb, i),
+        tb[C.U_MAX, i],
+        side_per_thrust(tb, i),
+        -tb[CV, i] * length,
+        tb[BY, i],
+    )
+
+
+@njit(cache=True, inline="always")
+def _derivs_of(
+    psi: float, u: float, v: float, r: float, delta: float, thrust0: float, slope: float,
+    k: tuple[float, ...],
+) -> tuple[float, float, float, float, float, float]:  # fmt: skip
+    """``(x', y', psi', u', v', r')`` (the module docstring's equations), ``k`` of :func:`_coefs`.
+
+    ``delta`` [rad], ``thrust0``, ``slope`` (:func:`_thrust`) are held within the sub-step.
+    """
+    _, length, drag_m, c_d, rudder, turn, pivot, m_x, iz, fu, b_y0, u_max, side, drift, _ = k
+    thrust = _thrust(u, thrust0, slope)
+    drag = drag_m * u * abs(u)
+    if u < 0.0:
+        drag *= c_d  # astern resistance (extension 6)
+    f_rudder = rudder * u * abs(u) * delta
+    x_turn = turn * (pivot * r - v) * r  # -c_t M v_G r
+    du = (thrust - drag - f_rudder * math.sin(delta) - x_turn) / m_x
+    b_y = b_y0 * (1.0 - fu + fu * abs(u) / u_max)
+    dr = f_rudder * 0.5 * length / iz - b_y * r
+    if thrust0 < 0.0:  # astern: the propeller's side force at the stern, L/2 behind midships
+        if side != 0.0:
+            dr -= side * abs(thrust) * 0.5 * length / iz
+    dv = b_y * (drift * r - v)  # first-order drift of the reference (extension 7)
+    c = math.cos(psi)
+    s = math.sin(psi)
+    return u * c - v * s, u * s + v * c, r, du, dv, dr
+
+
+@njit(cache=True, inline="always")
 def _derivs(
     psi: float, u: float, v: float, r: float, args: tuple[float, float, float, np.ndarray, int]
 ) -> tuple[float, float, float, float, float, float]:
-    """``(x', y', psi', u', v', r')`` of ship ``i`` (the module docstring's equations).
+    """``(x', y', psi', u', v', r')`` of ship ``i`` (:func:`_derivs_of`).
 
     ``args = (delta, thrust0, slope, tb, i)``, held within the sub-step (see :func:`_thrust`).
     """
     delta, thrust0, slope, tb, i = args
-    m = tb[C.MASS, i]
-    length = tb[C.LENGTH, i]
-    thrust = _thrust(u, thrust0, slope)
-    drag = tb[BD, i] * resistance_factor(tb, i) * m * u * abs(u)  # (1.0 in deep water)
-    if u < 0.0:
-        drag *= tb[CD, i]  # astern resistance (extension 6)
-    f_rudder = tb[KRD, i] * tb[ARD, i] * u * abs(u) * delta
-    x_turn = tb[CT, i] * m * (PIVOT_TO_MIDSHIP * length * r - v) * r  # -c_t M v_G r
-    du = (thrust - drag - f_rudder * math.sin(delta) - x_turn) / (m * (1.0 + tb[KX, i]))
-    iz = m * length * length / 12.0
-    fu = tb[FU, i]
-    b_y = tb[BY, i] * yaw_damping_factor(tb, i) * (1.0 - fu + fu * abs(u) / tb[C.U_MAX, i])
-    dr = f_rudder * 0.5 * length / iz - b_y * r
-    if thrust0 < 0.0:  # astern: the propeller's side force at the stern, L/2 behind midships
-        side = side_per_thrust(tb, i)
-        if side != 0.0:
-            dr -= side * abs(thrust) * 0.5 * length / iz
-    dv = b_y * (-tb[CV, i] * length * r - v)  # first-order drift of the reference (extension 7)
-    c = math.cos(psi)
-    s = math.sin(psi)
-    return u * c - v * s, u * s + v * c, r, du, dv, dr
+    return _derivs_of(psi, u, v, r, delta, thrust0, slope, _coefs(tb, i))
 
 
 @njit(cache=True)
@@ -264,22 +303,43 @@ def _derivs_env(
 ) -> tuple[float, float, float, float, float, float]:
     """:func:`_derivs` at the velocity through the water, with current, wind and waves.
 
-    ``args = (delta, thrust0, slope, tb, i, cur_n, cur_e, fx, v_lw, fn)``, held within the
-    sub-step: the surge and yaw take the loads ``fx`` [N], ``fn`` [N m] of
-    :func:`shiplab.physics.environment.loads` (the yaw inertia ``M L^2 / 12``), the reference
-    point's sway relaxes to ``-c_v L r`` plus the leeway ``v_lw`` [m/s]
-    (:func:`~shiplab.physics.environment.leeway`), and the position moves with the current.
+    ``args = (delta, thrust0, slope, k, cur_n, cur_e, du_load, dr_load, v_lw)``, held within
+    the sub-step (:func:`_hold_env`; ``k`` of :func:`_coefs`, read once per step): the surge
+    and yaw take the accelerations ``du_load = X / (M (1 + k_x))``, ``dr_load = N / I_z``
+    (``I_z = M L^2 / 12``) of the loads of :func:`shiplab.physics.environment.sea_loads`, the
+    reference point's sway relaxes to ``-c_v L r`` plus the leeway ``v_lw`` [m/s]
+    (:func:`~shiplab.physics.environment.leeway`) at the deep-water rate
+    ``b_y (1 - f_u + f_u |u| / u_max)``, and the position moves with the current.
     """
-    delta, thrust0, slope, tb, i, cur_n, cur_e, fx, v_lw, fn = args
-    dx, dy, dpsi, du, dv, dr = _derivs(psi, u, v, r, (delta, thrust0, slope, tb, i))
-    m = tb[C.MASS, i]
-    length = tb[C.LENGTH, i]
-    fu = tb[FU, i]
-    b_y = tb[BY, i] * (1.0 - fu + fu * abs(u) / tb[C.U_MAX, i])
-    du += fx / (m * (1.0 + tb[KX, i]))
-    dr += fn * 12.0 / (m * length * length)
+    delta, thrust0, slope, k, cur_n, cur_e, du_load, dr_load, v_lw = args
+    dx, dy, dpsi, du, dv, dr = _derivs_of(psi, u, v, r, delta, thrust0, slope, k)
+    fu = k[9]
+    b_y = k[14] * (1.0 - fu + fu * abs(u) / k[11])
+    du += du_load
+    dr += dr_load
     dv += b_y * v_lw
     return dx + cur_n, dy + cur_e, dpsi, du, dv, dr
+
+
+@njit(cache=True, inline="always")
+def _hold_env(
+    tb: np.ndarray, i: int, k: tuple[float, ...], sea: Sea, u: float, dm: float, nm: float,
+    cur_n: float, cur_e: float, fx: float, fy: float, fn: float,
+) -> tuple[Any, ...]:  # fmt: skip
+    """What :func:`_derivs_env` holds within a sub-step: the thrust, the loads, the leeway.
+
+    The ``hold`` of :func:`~shiplab.physics.models.sea.advance_in_sea`: the thrust of the
+    revolutions ``nm`` (:func:`_thrust`), the accelerations of the loads ``fx``, ``fn`` and the
+    leeway of the lateral load ``fy``, worked out once per sub-step; ``k`` is :func:`_coefs`.
+    """
+    dp = tb[DP, i]
+    thrust0 = tb[KPT, i] * _tau(nm, tb, i) * nm * abs(nm) * dp**4
+    slope = tb[CA, i] / (abs(nm) * dp) if nm != 0.0 else 0.0
+    m = k[0]
+    length = k[1]
+    du_load = fx / k[7]
+    dr_load = fn * 12.0 / (m * length * length)
+    return (dm, thrust0, slope, k, cur_n, cur_e, du_load, dr_load, sea_leeway(sea, u, fy))
 
 
 @njit(cache=True)
@@ -288,30 +348,10 @@ def advance_ship_env(
 ) -> None:
     """:func:`advance_ship` in current, wind and waves (``ShipParams.env``, ``env_grid``).
 
-    The wind (gusts included) is taken at the step's start time ``t`` [s]; the current, the
-    loads and the leeway at the ship's position and motion at the start of each sub-step, held
-    within it (as the actuators are).
+    The shared sub-step loop :func:`~shiplab.physics.models.sea.advance_in_sea` with this
+    model's speed controller and :func:`_hold_env`, :func:`_derivs_env`.
     """
-    n_sub = max(1, int(math.ceil(dt / tb[C.MAX_SUBSTEP, i] - 1e-9)))  # noqa: RUF046
-    h = dt / n_sub
-    x, y, psi, u, v, r, delta, n, integ, rudder_order, n_order, heading_order, speed_order = (
-        load_ship(d, i)
-    )
-    wind_n, wind_e = wind_at(et, g, i, t)
-    for _ in range(n_sub):
-        n_cmd = math.nan if math.isnan(speed_order) else _speed_control(u, speed_order, tb, i)
-        delta, n, dm, nm, integ, rudder_order, n_order = bridge_substep(
-            psi, r, u, delta, n, integ, rudder_order, n_order, heading_order, n_cmd, h, tb, i
-        )
-        dp = tb[DP, i]
-        thrust0 = tb[KPT, i] * _tau(nm, tb, i) * nm * abs(nm) * dp**4
-        slope = tb[CA, i] / (abs(nm) * dp) if nm != 0.0 else 0.0
-        cur_n, cur_e = current_at(et, g, i, x, y)
-        fx, fy, fn = loads(tb, et, i, psi, u, v, r, cur_n, cur_e, wind_n, wind_e)
-        args = (dm, thrust0, slope, tb, i, cur_n, cur_e, fx, leeway(et, i, u, fy), fn)
-        x, y, psi, u, v, r = rk4_step(_derivs_env, h, x, y, psi, u, v, r, args)
-        u = min(max(u, tb[C.U_MIN, i]), tb[C.U_MAX, i])
-    store_ship(d, i, x, y, psi, u, v, r, delta, n, integ, rudder_order, n_order)
+    advance_in_sea(d, tb, et, g, t, i, dt, _coefs(tb, i), _speed_control, _hold_env, _derivs_env)
 
 
 @njit(cache=True)
