@@ -23,6 +23,36 @@ from shiplab.physics.shallow import ground
 __all__ = ["advance_compiled", "advance_compiled_parallel", "first_non_finite", "step_kernel"]
 
 
+@njit(cache=True, inline="always")
+def _advance_ship(
+    d: np.ndarray,
+    tb: np.ndarray,
+    et: np.ndarray,
+    g: np.ndarray,
+    trk: np.ndarray,
+    t: float,
+    dt: float,
+    i: int,
+) -> None:
+    """Advance sailing ship ``i`` by its model's branch (the one dispatch of both loops)."""
+    kind = tb[C.MODEL_KIND, i]
+    if kind == track.KIND:  # a prescribed track: no dynamics, no environment
+        track.advance_ship(d, tb, trk, i, t, dt)
+    elif tb[C.ENV, i] > 0.0:
+        if kind == thesis.KIND:
+            thesis.advance_ship_env(d, tb, et, g, t, i, dt)
+        elif kind == mmg.KIND:
+            mmg.advance_ship_env(d, tb, et, g, t, i, dt)
+        elif kind == nomoto.KIND:
+            nomoto.advance_ship_env(d, tb, et, g, t, i, dt)
+    elif kind == thesis.KIND:
+        thesis.advance_ship(d, tb, i, dt)
+    elif kind == mmg.KIND:
+        mmg.advance_ship(d, tb, i, dt)
+    elif kind == nomoto.KIND:
+        nomoto.advance_ship(d, tb, i, dt)
+
+
 @njit(cache=True)
 def advance_compiled(
     d: np.ndarray,
@@ -41,24 +71,8 @@ def advance_compiled(
     fixes of ``track`` ships, :mod:`shiplab.physics.models.track`).
     """
     for i in range(d.shape[1]):
-        if d[F.STATUS, i] != ShipStatus.SAILING:
-            continue
-        kind = tb[C.MODEL_KIND, i]
-        if kind == track.KIND:  # a prescribed track: no dynamics, no environment
-            track.advance_ship(d, tb, trk, i, t, dt)
-        elif tb[C.ENV, i] > 0.0:
-            if kind == thesis.KIND:
-                thesis.advance_ship_env(d, tb, et, g, t, i, dt)
-            elif kind == mmg.KIND:
-                mmg.advance_ship_env(d, tb, et, g, t, i, dt)
-            elif kind == nomoto.KIND:
-                nomoto.advance_ship_env(d, tb, et, g, t, i, dt)
-        elif kind == thesis.KIND:
-            thesis.advance_ship(d, tb, i, dt)
-        elif kind == mmg.KIND:
-            mmg.advance_ship(d, tb, i, dt)
-        elif kind == nomoto.KIND:
-            nomoto.advance_ship(d, tb, i, dt)
+        if d[F.STATUS, i] == ShipStatus.SAILING:
+            _advance_ship(d, tb, et, g, trk, t, dt, i)
 
 
 @njit(cache=True, parallel=True)
@@ -77,24 +91,8 @@ def advance_compiled_parallel(
     the serial kernel whatever the number of threads.
     """
     for i in prange(d.shape[1]):
-        if d[F.STATUS, i] != ShipStatus.SAILING:
-            continue
-        kind = tb[C.MODEL_KIND, i]
-        if kind == track.KIND:  # a prescribed track: no dynamics, no environment
-            track.advance_ship(d, tb, trk, i, t, dt)
-        elif tb[C.ENV, i] > 0.0:
-            if kind == thesis.KIND:
-                thesis.advance_ship_env(d, tb, et, g, t, i, dt)
-            elif kind == mmg.KIND:
-                mmg.advance_ship_env(d, tb, et, g, t, i, dt)
-            elif kind == nomoto.KIND:
-                nomoto.advance_ship_env(d, tb, et, g, t, i, dt)
-        elif kind == thesis.KIND:
-            thesis.advance_ship(d, tb, i, dt)
-        elif kind == mmg.KIND:
-            mmg.advance_ship(d, tb, i, dt)
-        elif kind == nomoto.KIND:
-            nomoto.advance_ship(d, tb, i, dt)
+        if d[F.STATUS, i] == ShipStatus.SAILING:
+            _advance_ship(d, tb, et, g, trk, t, dt, i)
 
 
 @njit(cache=True)
