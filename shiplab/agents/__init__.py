@@ -9,7 +9,9 @@ to :func:`shiplab.load_scenario` (``allowed_agents=``) together with the factori
 
 Built-in agents: ``keep_course``, ``autopilot``, ``random`` (seeded), ``colreg`` (rule based,
 :class:`ColregAgent`), ``velocity_obstacle`` (:class:`VelocityObstacleAgent`); the shipped
-trained agents ``ppo_encounters`` and ``ppo_multiship`` (:data:`.sb3.SHIPPED_AGENTS`).
+trained agents ``ppo_encounters`` and ``ppo_multiship`` (:data:`.sb3.SHIPPED_AGENTS`);
+``safety_filter`` (:class:`SafetyFilter`: any agent's heading orders checked against the
+predicted tracks) and ``ppo_multiship_safe`` (``ppo_multiship`` behind it).
 
 Examples:
     >>> from shiplab import agents
@@ -31,7 +33,8 @@ from shiplab.agents.basic import Autopilot, KeepCourse, RandomAgent
 from shiplab.agents.colreg import ColregAgent, ColregMemory
 from shiplab.agents.protocol import Action, Agent, AgentObservation, agent_name, as_action
 from shiplab.agents.rllib import RLlibAgent
-from shiplab.agents.sb3 import SHIPPED_AGENTS, SB3Agent, shipped_factory
+from shiplab.agents.safety import SafetyFilter
+from shiplab.agents.sb3 import SHIPPED_AGENTS, SB3Agent, shipped_agent, shipped_factory
 from shiplab.agents.velocity_obstacle import VelocityObstacleAgent
 from shiplab.core.registry import AGENTS
 
@@ -44,6 +47,7 @@ __all__ = [
     "ColregMemory",
     "KeepCourse",
     "RandomAgent",
+    "SafetyFilter",
     "VelocityObstacleAgent",
     "agent_name",
     "as_action",
@@ -134,3 +138,14 @@ register("ais_replay", AisReplay)
 register("rllib", RLlibAgent)
 for _shipped in SHIPPED_AGENTS:  # the shipped trained agents, by name (loaded when made)
     register(_shipped, shipped_factory(_shipped))
+register("safety_filter", SafetyFilter)
+
+
+def _ppo_multiship_safe(**params: Any) -> SafetyFilter:
+    """The shipped ``ppo_multiship`` behind a :class:`SafetyFilter` (``params``: the filter's)."""
+    agent = SafetyFilter(shipped_agent("ppo_multiship"), **params)
+    agent.name = "ppo_multiship_safe"
+    return agent
+
+
+register("ppo_multiship_safe", _ppo_multiship_safe)

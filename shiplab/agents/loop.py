@@ -11,7 +11,7 @@ else ``shiplab.observation.vector.decode_action(action, state, index)`` (importe
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -23,7 +23,7 @@ from shiplab.core.layout import C, K
 from shiplab.core.state import ShipStatus, SimState
 from shiplab.scenario.schema import Scenario
 
-__all__ = ["AgentLoop"]
+__all__ = ["AgentLoop", "observation_for", "orders_of", "pack_action"]
 
 
 class AgentLoop:
@@ -93,22 +93,13 @@ class AgentLoop:
         any_order = False
         status = state.status
         for agent, ships in zip(self._agents, self._ships, strict=True):
-            by_state = getattr(agent, "observes", None) == "state"
             for i in ships:
                 i = int(i)
                 if status[i] != ShipStatus.SAILING:
                     continue
                 start = i not in self._started
                 self._started.add(i)
-                if by_state:
-                    sensors = self._sensors(state, i) if self._sensors is not None else None
-                    obs: Any = AgentObservation(state=state, index=i, sensors=sensors)
-                elif callable(getattr(agent, "observe", None)):
-                    obs = agent.observe(state, i)  # e.g. a trained model with its env settings
-                else:
-                    from shiplab.observation.vector import observe
-
-                    obs = observe(state, i)
+                obs = observation_for(agent, state, i, self._sensors)
                 raw, memory = agent.predict(
                     obs,
                     state=self._memory.get(i),
@@ -116,37 +107,76 @@ class AgentLoop:
                     deterministic=True,
                 )
                 self._memory[i] = memory
-                if by_state or raw is None or isinstance(raw, Action | Mapping):
-                    action = as_action(raw)
-                elif callable(getattr(agent, "to_controls", None)):
-                    col = np.asarray(agent.to_controls(raw, state, i), dtype=np.float64)
-                    given = ~np.isnan(col)
-                    if given.any():
-                        out[given, i] = col[given]
-                        any_order = True
+                col = orders_of(agent, raw, state, i)
+                if col is None:
                     continue
-                else:
-                    from shiplab.observation.vector import decode_action
-
-                    action = as_action(decode_action(raw, state, i))
-                if action is None or action.empty:
-                    continue
-                any_order = True
-                _pack(out, i, action, state)
+                given = ~np.isnan(col)
+                if given.any():
+                    out[given, i] = col[given]
+                    any_order = True
         return out if any_order else None
 
 
-def _pack(out: np.ndarray, i: int, a: Action, state: SimState) -> None:
-    """Write one ship's action into the packed orders (the rows of :class:`shiplab.Controls`)."""
+def observation_for(
+    agent: Any, state: SimState, i: int, sensors: Callable[[SimState, int], Any] | None = None
+) -> Any:
+    """What ``agent`` observes of ship ``i``.
+
+    An :class:`AgentObservation` for agents with ``observes = "state"`` (with the readings of
+    ``sensors(state, i)`` when given), the agent's own ``observe(state, i)`` where it has one,
+    else the vector of :func:`shiplab.observation.vector.observe`.
+    """
+    if getattr(agent, "observes", None) == "state":
+        return AgentObservation(
+            state=state, index=i, sensors=None if sensors is None else sensors(state, i)
+        )
+    if callable(getattr(agent, "observe", None)):
+        return agent.observe(state, i)  # e.g. a trained model with its env settings
+    from shiplab.observation.vector import observe
+
+    return observe(state, i)
+
+
+def orders_of(agent: Any, raw: Any, state: SimState, i: int) -> np.ndarray | None:
+    """The packed orders ``(K.COUNT,)`` of ``agent``'s answer ``raw`` for ship ``i``.
+
+    NaN entries give no order; None: no order at all.  An :class:`Action` (or a mapping of its
+    fields) is packed by :func:`pack_action`, a numeric action by the agent's
+    ``to_controls(raw, state, i)`` where it has one, else by the environments' decoder.
+    """
+    if (
+        getattr(agent, "observes", None) == "state"
+        or raw is None
+        or isinstance(raw, Action | Mapping)
+    ):
+        action = as_action(raw)
+    elif callable(getattr(agent, "to_controls", None)):
+        return np.asarray(agent.to_controls(raw, state, i), dtype=np.float64)
+    else:
+        from shiplab.observation.vector import decode_action
+
+        action = as_action(decode_action(raw, state, i))
+    if action is None or action.empty:
+        return None
+    return pack_action(action, state, i)
+
+
+def pack_action(a: Action, state: SimState, i: int) -> np.ndarray:
+    """Ship ``i``'s action as packed orders ``(K.COUNT,)``.
+
+    The rows of :class:`shiplab.Controls`; NaN where the action gives no order.
+    """
+    out = np.full(int(K.COUNT), np.nan)
     tb = state.params.table
     if a.rudder is not None:
-        out[K.RUDDER, i] = a.rudder
+        out[K.RUDDER] = a.rudder
     if a.engine is not None:
         e = min(max(float(a.engine), -1.0), 1.0)
-        out[K.N, i] = telegraph_revolutions(e, tb[C.N_MAX, i], tb[C.N_MIN, i])
+        out[K.N] = telegraph_revolutions(e, tb[C.N_MAX, i], tb[C.N_MIN, i])
     if a.heading is not None:
-        out[K.HEADING, i] = a.heading
+        out[K.HEADING] = a.heading
     if a.speed is not None:
-        out[K.SPEED, i] = a.speed
+        out[K.SPEED] = a.speed
     if a.autopilot is not None:
-        out[K.AUTOPILOT, i] = 1.0 if a.autopilot else 0.0
+        out[K.AUTOPILOT] = 1.0 if a.autopilot else 0.0
+    return out

@@ -179,15 +179,14 @@ def test_policy_overrides_agent_orders() -> None:
 
 def test_actions_pack_into_controls() -> None:
     s = shiplab.make_state(_boat())
-    from shiplab.agents.loop import _pack
+    from shiplab.agents.loop import pack_action
 
-    out = np.full((K.COUNT, 1), np.nan)
-    _pack(out, 0, Action(engine=-0.5, heading=1.0, autopilot=False), s)
+    out = pack_action(Action(engine=-0.5, heading=1.0, autopilot=False), s, 0)
     tb = s.params.table
-    assert tb[C.N_MIN, 0] < 0.0
-    assert out[K.N, 0] == pytest.approx(0.5 * tb[C.N_MIN, 0])  # half astern revolutions
-    assert out[K.HEADING, 0] == 1.0 and out[K.AUTOPILOT, 0] == 0.0
-    assert np.isnan(out[K.RUDDER, 0])
+    assert out.shape == (K.COUNT,) and tb[C.N_MIN, 0] < 0.0
+    assert out[K.N] == pytest.approx(0.5 * tb[C.N_MIN, 0])  # half astern revolutions
+    assert out[K.HEADING] == 1.0 and out[K.AUTOPILOT] == 0.0
+    assert np.isnan(out[K.RUDDER])
     with pytest.raises(TypeError, match="unknown action keys"):
         agents.as_action({"rudder_deg": 3})
 
