@@ -59,9 +59,7 @@ def test_quick_four_ship_episodes_pass() -> None:
     # the first episodes of the published four-ship suite (a suite with a smaller n draws the
     # same first scenarios), for both ships of the target
     few = replace(benchmark.suites()["four_ship"], n=1 if shiplab_quick() else 2)
-    df = benchmark.run(
-        ["ppo_multiship", "ppo_multiship_safe"], few, ships=["oil_tanker", "kvlcc2"]
-    )
+    df = benchmark.run(["ppo_multiship", "ppo_multiship_safe"], few, ships=["oil_tanker", "kvlcc2"])
     published = benchmark.make_suite("four_ship", ships=["oil_tanker", "kvlcc2"])
     assert set(df["scenario"]) <= {sc.name for sc in published}
     assert set(df["agent"]) == {"ppo_multiship", "ppo_multiship_safe"}
