@@ -19,7 +19,17 @@ not change the situation) from the relative bearings (:func:`shiplab.analysis.cl
 - when the only threats are an overtaking or an overtaken ship, alterations to port are
   considered too (Rule 13 allows either side), at an extra cost of ``port_penalty_deg``;
 - no rule situation (a risk of collision nonetheless): alter to starboard if the other is forward of
-  the beam, else stand on.
+  the beam, else stand on;
+- when no alteration these call for clears, alterations to port are considered as well (Rule
+  2(b): the departure from the rules needed to avoid immediate danger, e.g. from a ship
+  overtaking from the starboard quarter across the bow while another crosses from port).
+
+A track clears another ship when the distance between their reference points keeps ``margin``
+times the safe distance and the gap between the hulls keeps ``hull_margin`` times it: that
+distance less how far the two hulls reach towards each other along the line of sight (up to
+a length end on, :func:`shiplab.agents.scene.hull_allowance`).  Other ships keep their
+velocity over ground until they arrive at their destination, where they stop
+(:class:`shiplab.agents.scene.Scene`).
 
 With land (the scenario's world), an alteration must also keep the hull ``land_lengths`` own
 lengths off land along its predicted track for ``land_horizon_lengths`` ``L / u`` (the agent
@@ -52,9 +62,10 @@ from shiplab.agents.protocol import Action, AgentObservation, StateAgent
 from shiplab.agents.scene import (
     Scene,
     course_heading,
+    hull_allowance,
     predict_motion,
-    predict_tracks,
     route_heading,
+    target_tracks,
     track_distances,
 )
 from shiplab.core.angles import wrap_2pi_float, wrap_pi
@@ -106,6 +117,10 @@ class ColregAgent(StateAgent[ColregMemory]):
             distance between reference points at which their hulls keep the safe distance
             apart is larger by up to half of each ship's length).
         margin: plan alterations for ``margin * safe distance`` (covers prediction errors).
+        hull_margin: ... and for a hull-to-hull gap of ``hull_margin * safe distance`` (the
+            distance between reference points less how far the two hulls reach towards each
+            other along the line of sight: up to a length between two ships end on, about a
+            breadth beam on); 0: reference points only.
         resume_margin: resume the route when it clears ``resume_margin * safe distance``.
         horizon_lengths: look-ahead horizon in units of ``L / u`` [s].
         stand_on_lengths: a stand-on ship acts when the TCPA falls below this many ``L / u``.
@@ -131,6 +146,7 @@ class ColregAgent(StateAgent[ColregMemory]):
     safe_lengths: float = 2.0
     hull_lengths: float = 0.0
     margin: float = 1.5
+    hull_margin: float = 1.15
     resume_margin: float = 1.7
     horizon_lengths: float = 25.0
     stand_on_lengths: float = 12.0
@@ -208,14 +224,14 @@ class ColregAgent(StateAgent[ColregMemory]):
         dist = np.hypot(rel_p[:, 0], rel_p[:, 1])
         roles = dict(mem.roles)
         # fast path: on the route, nobody near or closing within the horizon
-        quiet = (dcpa > 2.0 * need) | (tcpa < 0.0) | (tcpa > horizon)
+        quiet = ((dcpa > 2.0 * need) | (tcpa < 0.0) | (tcpa > horizon)) & (sc.t_stop > horizon)
         if not held and not roles and abs(float(wrap_pi(sc.psi - goal))) < _STRAIGHT:
             if bool(np.all(quiet & (dist > 2.0 * need))):
                 return self._resume(s, i, mem), mem
         times = np.linspace(0.0, horizon, _N_TIMES)
         # predicted passing distances if the ship steered for its route (or held course)
-        route_d = track_distances(sc, predict_tracks(sc, np.array([goal]), times), times)[0]
-        threat = route_d.min(axis=1) < need
+        factor = self.resume_margin if held else self.margin
+        threat = ~self._clears(sc, np.array([goal]), times, safe, factor)[1][0]
         for k, j in enumerate(sc.others.tolist()):  # forget encounters that are over
             if j in roles and not threat[k] and tcpa[k] <= 0.0:
                 del roles[j]
@@ -291,16 +307,39 @@ class ColregAgent(StateAgent[ColregMemory]):
             cand = np.concatenate([[held], cand])
             delta = np.concatenate([[0.0], delta])
             extra = np.concatenate([[0.0], extra])
-        tracks, psi = predict_motion(sc, cand, times)
-        dist = track_distances(sc, tracks, times)  # (m, n_t, n_times)
-        ok = np.all(dist.min(axis=2) >= self.margin * safe, axis=1)
-        land = self._land_gap(sc, tracks, psi, times)  # (m,) in units of the gap to keep
-        ok &= land >= 1.0
         crossing = give_way & (role == _CROSS_GIVE)
-        if crossing.any():
-            ok &= ~_crosses_ahead(sc, tracks, times, crossing)
+
+        def judge(headings: np.ndarray) -> tuple[np.ndarray, ...]:
+            """The predicted tracks, distances, land gaps and whether each heading clears."""
+            (tracks, psi, dist), clears = self._clears(sc, headings, times, safe, self.margin)
+            ok = np.all(clears, axis=1)
+            land = self._land_gap(sc, tracks, psi, times)  # (m,) in units of the gap to keep
+            ok &= land >= 1.0
+            if crossing.any():
+                ok &= ~_crosses_ahead(sc, tracks, times, crossing)
+            return tracks, dist, land, ok
+
+        tracks, dist, land, ok = judge(cand)
         if held is not None and ok[0]:
             return float(held)
+        port = -self.step_deg * np.arange(1, n_alt // 2 + 1)
+        port = port[~np.isin(port, delta)]
+        side = 0.0 if held is None else float(np.sign(wrap_pi(held - goal)))
+        if (not ok.any() or side < 0.0) and port.size:
+            # Rule 2(b): when no alteration the rules call for clears, turning to port may be
+            # the departure needed to avoid immediate danger (a ship overtaking from the
+            # starboard quarter across the bow while another crosses from port); one begun
+            # goes on while it clears (below)
+            more = judge(goal + np.radians(port))
+            tracks, dist, land, ok = (
+                np.concatenate([a, b]) for a, b in zip((tracks, dist, land, ok), more, strict=True)
+            )
+            cand = np.concatenate([cand, goal + np.radians(port)])
+            delta = np.concatenate([delta, port])
+            extra = np.concatenate([extra, np.zeros(port.size)])
+        same = ok & (np.sign(delta) == side)
+        if side != 0.0 and same.any():
+            ok = same  # Rule 8: an alteration is not reversed while one the same way clears
         if ok.any():
             clear = _clear_time(sc, tracks, times, goal, self.margin * safe)
             cost = np.abs(delta) + self.clear_weight_deg * clear * sc.u / sc.length
@@ -309,6 +348,28 @@ class ColregAgent(StateAgent[ColregMemory]):
             return float(wrap_2pi_float(cand[int(np.argmin(cost))]))
         score = np.minimum((dist.min(axis=2) / safe).min(axis=1, initial=np.inf), land)
         return float(wrap_2pi_float(cand[int(np.argmax(score))]))
+
+    def _clears(
+        self, sc: Scene, headings: np.ndarray, times: np.ndarray, safe: np.ndarray, factor: float
+    ) -> tuple[tuple[np.ndarray, np.ndarray, np.ndarray], np.ndarray]:
+        """Whether the predicted track after ordering each heading passes each other ship.
+
+        It passes when the distance between reference points keeps ``factor`` times the safe
+        distance and the hull-to-hull gap (that distance less how far the two hulls reach
+        towards each other, :func:`~shiplab.agents.scene.hull_allowance`) keeps
+        ``hull_margin`` times it (plus the same surplus as ``factor`` over ``margin``).
+
+        Returns:
+            The predicted tracks ``(m, n_times, 2)``, headings ``(m, n_times)`` and distances
+            ``(m, n_t, n_times)``, and ``(m, n_t)`` whether each track passes each ship.
+        """
+        tracks, psi = predict_motion(sc, headings, times)
+        dist = track_distances(sc, tracks, times)  # (m, n_t, n_times)
+        ok = dist.min(axis=2) >= factor * safe
+        if self.hull_margin > 0.0:
+            gap = dist - hull_allowance(sc, tracks, psi, times)
+            ok &= gap.min(axis=2) >= (self.hull_margin + factor - self.margin) * safe
+        return (tracks, psi, dist), ok
 
     def _land_gap(
         self, sc: Scene, tracks: np.ndarray, psi: np.ndarray, times: np.ndarray
@@ -363,7 +424,7 @@ def _crosses_ahead(
     for k in np.nonzero(which)[0]:
         h = np.array([math.cos(sc.t_psi[k]), math.sin(sc.t_psi[k])])
         n = np.array([-h[1], h[0]])  # to the target's starboard
-        rel = tracks - (sc.t_pos[k] + sc.t_vel[k] * times[:, None])  # (m, n_times, 2)
+        rel = tracks - target_tracks(sc, times)[k]  # (m, n_times, 2)
         along = rel @ h
         cross = rel @ n
         side0 = np.sign(cross[:, :1])
@@ -384,9 +445,11 @@ def _clear_time(
     tau = times[k]
     pos = tracks[:, k, :]  # (m, K, 2)
     v_r = sc.u * np.array([math.cos(goal), math.sin(goal)])
-    t_pos = sc.t_pos[None, None, :, :] + sc.t_vel[None, None, :, :] * tau[None, :, None, None]
+    t_pos = target_tracks(sc, tau).transpose(1, 0, 2)[None]  # (1, K, n_t, 2)
     rel = t_pos - pos[:, :, None, :]  # (m, K, n_t, 2)
-    dcpa, tcpa = cpa_tcpa(rel, sc.t_vel[None, None, :, :] - v_r)
+    # from then on straight lines; a ship that has stopped by then stays at rest
+    t_vel = np.where((tau[:, None] < sc.t_stop[None, :])[..., None], sc.t_vel[None], 0.0)
+    dcpa, tcpa = cpa_tcpa(rel, t_vel[None] - v_r)
     now = np.hypot(rel[..., 0], rel[..., 1])
     clear = np.all(((dcpa >= need) | (tcpa <= 0.0)) & (now >= need), axis=2)  # (m, K)
     first = np.where(clear.any(axis=1), np.argmax(clear, axis=1), k.size - 1)

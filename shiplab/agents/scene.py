@@ -3,7 +3,8 @@
 Own-ship motion is predicted with the closed loop of the step kernel's heading controller
 (critically damped, natural frequency ``wn = 0.5 u / L``,
 :func:`shiplab.physics.bridge.heading_control`): after a new heading set-point the heading error
-decays as ``e(t) = e0 (1 + wn t) exp(-wn t)``, with the turn rate capped at the hard-over rate
+decays as ``e(t) = (e0 (1 + wn t) + r0 t) exp(-wn t)`` (the critically damped loop's response
+from the present turn rate ``r0``), with the turn rate capped at the hard-over rate
 ``K(u) delta_max`` of the Nomoto model.  A turning ship loses speed: the speed through the water
 follows ``u0 / (1 + c r'^2)`` (``r' = r L / u0`` the non-dimensional turn rate) with a lag of
 ``SPEED_LAG_LENGTHS`` ``L / u0``; ``c`` = :data:`SPEED_LOSS` (from turning trials of the thesis and
@@ -12,7 +13,9 @@ speed).  Other ships keep their velocity over ground.  In a current (the one at 
 :func:`shiplab.physics.environment.current_field`) velocities are over ground and the own track
 drifts with it; :func:`course_heading` gives the heading that makes good a course.  Land
 (:meth:`Scene.land_distances`) is the scenario's :class:`~shiplab.world.World`, queried with the
-predicted hull outlines.
+predicted hull outlines.  A ship on the last leg of its route stops when it arrives (the engine
+freezes it within its arrival radius of its destination), so each other ship's track is
+predicted straight on until then and at rest after (``Scene.t_stop``).
 """
 
 from __future__ import annotations
@@ -20,6 +23,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from shiplab.core.angles import wrap_2pi_float, wrap_pi
 from shiplab.core.hull import hull_corners
@@ -35,10 +39,12 @@ __all__ = [
     "SPEED_LOSS",
     "Scene",
     "course_heading",
+    "hull_allowance",
     "predict_motion",
     "predict_tracks",
     "route_heading",
     "scene",
+    "target_tracks",
     "track_distances",
 ]
 
@@ -66,12 +72,18 @@ class Scene:
     Attributes:
         index: the own ship.
         others: ``(n_t,)`` indices of the other ships.
-        pos: ``(2,)`` own position [m]; ``psi`` heading [rad]; ``u`` surge [m/s] (at least 0.1).
+        pos: ``(2,)`` own position [m]; ``psi`` heading [rad]; ``r`` turn rate [rad/s]; ``u``
+            surge [m/s] (at least 0.1).
         vel: ``(2,)`` own velocity over ground [m/s].
         length: own length [m]; ``wn`` closed-loop heading bandwidth [rad/s]; ``r_max`` hard-over
             turn rate [rad/s].
         t_pos, t_vel: ``(n_t, 2)`` positions [m] and velocities [m/s] of the others.
-        t_psi: ``(n_t,)`` their headings [rad]; ``t_length`` their lengths [m].
+        t_psi: ``(n_t,)`` their headings [rad]; ``t_length``, ``t_width``, ``t_bow`` their
+            lengths, breadths and bow distances [m].
+        t_stop: ``(n_t,)`` the time [s] at which each other ship will stop: when one on the last
+            leg of its route comes within its arrival radius of the destination at its present
+            speed (``inf`` for one with a route point still to pass or no route; ships that
+            have stopped have zero velocity).
         width, bow: own breadth and bow distance [m] (the hull outline).
         speed_loss: the coefficient ``c`` of the speed lost in a turn.
         current: ``(2,)`` the current at the own ship [m/s] (north, east; zeros in still water).
@@ -89,6 +101,7 @@ class Scene:
         c, s = math.cos(psi), math.sin(psi)
         self.pos = np.array([d[F.X, i], d[F.Y, i]])
         self.psi = psi
+        self.r = float(d[F.R, i])
         self.u = max(u_raw, 0.1)
         self.vel = np.array([u_raw * c - v_raw * s, u_raw * s + v_raw * c])
         self.length = float(tb[C.LENGTH, i])
@@ -109,7 +122,10 @@ class Scene:
         self.t_vel = np.column_stack([tu * ct - tv * st, tu * st + tv * ct])
         self.t_psi = t_psi
         self.t_length = tb[C.LENGTH, o]
+        self.t_width = tb[C.WIDTH, o]
+        self.t_bow = tb[C.BOW, o]
         p = state.params
+        self.t_stop = _stop_times(state, o, np.hypot(self.t_vel[:, 0], self.t_vel[:, 1]))
         self.current = np.zeros(2)
         here = current_field(tb, p.env, p.env_grid, d[F.X][None, :], d[F.Y][None, :])
         if here is not None:  # velocities over ground
@@ -117,6 +133,7 @@ class Scene:
             self.current = np.array([c_n[i], c_e[i]])
             self.vel = self.vel + self.current
             self.t_vel = self.t_vel + np.column_stack([c_n[o], c_e[o]])
+            self.t_vel[~moving] = 0.0  # a stopped ship is frozen, whatever the current
         self.world = world_of(p, int(p.scenario[i]))
 
     def land_distances(
@@ -153,6 +170,28 @@ class Scene:
             np.ascontiguousarray(corners), np.full(n, float(cap)), self.world.kernel_land
         )
         return np.where(np.isfinite(dist), dist, cap).reshape(shape)
+
+
+def _stop_times(state: SimState, others: np.ndarray, speed: np.ndarray) -> np.ndarray:
+    """``(n_t,)`` the time [s] until each of ``others`` stops at its destination.
+
+    At its present speed over ground ``speed`` [m/s]: when a ship on the last leg of its route
+    comes within its arrival radius of the destination; ``inf`` for one with more route points
+    ahead, without a route, or at rest.
+    """
+    p = state.params
+    d = state.data
+    out = np.full(others.size, np.inf)
+    n_route = p.table[C.N_ROUTE, others]
+    k = d[F.WAYPOINT, others].astype(np.int64)
+    last = (n_route > 0) & (k + 1 >= n_route) & (speed > 0.0)
+    if last.any():
+        j = others[last]
+        end = p.route[j, k[last]]
+        dist = np.hypot(end[:, 0] - d[F.X, j], end[:, 1] - d[F.Y, j])
+        reach = np.maximum(dist - p.table[C.ARRIVAL_RADIUS, j], 0.0)
+        out[last] = reach / speed[last]
+    return out
 
 
 def scene(state: SimState, index: int) -> Scene:
@@ -199,9 +238,10 @@ def predict_motion(
     u = sc.u if speed is None else speed
     e0 = wrap_pi(sc.psi - np.asarray(headings, dtype=np.float64))[:, None]  # (m, 1)
     wt = sc.wn * times
-    decay = (1.0 + wt) * np.exp(-wt)  # (n_times,)
+    fade = np.exp(-wt)
+    decay = (1.0 + wt) * fade  # (n_times,)
     cap = sc.r_max * times
-    change = np.clip(e0 * (1.0 - decay), -cap, cap)  # turn-rate cap
+    change = np.clip(e0 * (1.0 - decay) - sc.r * times * fade, -cap, cap)  # turn-rate cap
     psi = sc.psi - change
     dt = float(times[1] - times[0]) if times.size > 1 else 0.0
     out = np.empty((*psi.shape, 2))
@@ -232,7 +272,47 @@ def predict_tracks(
 
 
 def track_distances(sc: Scene, tracks: np.ndarray, times: np.ndarray) -> np.ndarray:
-    """``(n_cand, n_t, n_times)`` distances [m] from predicted own tracks to the other ships."""
-    t_future = sc.t_pos[None, :, None, :] + sc.t_vel[None, :, None, :] * times[None, None, :, None]
-    diff = t_future - tracks[:, None, :, :]
+    """``(n_cand, n_t, n_times)`` distances [m] from predicted own tracks to the other ships.
+
+    Each other ship keeps its velocity over ground until it stops (``Scene.t_stop``).
+    """
+    diff = target_tracks(sc, times)[None] - tracks[:, None, :, :]
     return np.hypot(diff[..., 0], diff[..., 1])
+
+
+def target_tracks(sc: Scene, times: np.ndarray) -> np.ndarray:
+    """``(n_t, n_times, 2)`` predicted positions [m] of the other ships at ``times`` [s].
+
+    Straight on at their velocity over ground, at rest once they stop at their destination
+    (``Scene.t_stop``).
+    """
+    moving = np.minimum(np.asarray(times, dtype=np.float64)[None, :], sc.t_stop[:, None])
+    return sc.t_pos[:, None, :] + sc.t_vel[:, None, :] * moving[..., None]
+
+
+def hull_allowance(sc: Scene, tracks: np.ndarray, psi: np.ndarray, times: np.ndarray) -> np.ndarray:
+    """``(n_cand, n_t, n_times)`` how far [m] the two hulls reach towards each other.
+
+    The distance between reference points less this is the hull-to-hull gap of two rectangles
+    facing each other across the line of sight (a close upper bound on the true gap): the own
+    hull on its predicted poses (``tracks``, headings ``psi`` of :func:`predict_motion`) and
+    each other ship's on its predicted track (:func:`target_tracks`), each reaching along the
+    line of sight as far as its rectangle does: ``bow cos(a)`` forward (``(L - bow) |cos(a)|``
+    aft) plus ``B/2 |sin(a)|``, with ``a`` the bearing of the other relative to the heading.
+    Beam on, that is about half of both breadths; end on, the bow and stern distances.
+    """
+    rel = target_tracks(sc, times)[None] - tracks[:, None, :, :]  # (m, n_t, n_times, 2)
+    los = np.arctan2(rel[..., 1], rel[..., 0])
+    own = _reach(sc.length, sc.width, sc.bow, los - psi[:, None, :])
+    t_rel = los + math.pi - sc.t_psi[None, :, None]
+    other = _reach(
+        sc.t_length[None, :, None], sc.t_width[None, :, None], sc.t_bow[None, :, None], t_rel
+    )
+    return np.asarray(own + other)
+
+
+def _reach(length: ArrayLike, width: ArrayLike, bow: ArrayLike, bearing: np.ndarray) -> np.ndarray:
+    """How far a hull reaches from its reference point along a relative ``bearing`` [m]."""
+    c = np.cos(bearing)
+    along = np.where(c >= 0.0, np.multiply(bow, c), np.multiply(np.subtract(bow, length), c))
+    return np.asarray(along + 0.5 * np.multiply(width, np.abs(np.sin(bearing))))

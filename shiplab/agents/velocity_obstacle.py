@@ -21,7 +21,11 @@ Candidates are headings around the route heading (``step_deg`` apart, ``port_deg
 ``starboard_deg`` to starboard) at fractions ``speed_fractions`` of the cruise speed.  The cost is
 ``|v - v_des|^2 / u^2`` plus ``port_penalty`` per radian of alteration to port plus ``hold_penalty``
 per radian away from the velocity held last step; candidates inside an obstacle cost
-``collision_cost`` more, scaled by how deep inside.  While the desired velocity is free (by
+``collision_cost`` more, scaled by how deep inside.  Against a ship already inside the radius
+the obstacle is the present distance (a candidate that comes closer still is blocked), and
+when every candidate is blocked the headings further round are candidates too (a turn away).
+Other ships keep their velocity over ground until they arrive at their destination, where they
+stop (:class:`shiplab.agents.scene.Scene`).  While the desired velocity is free (by
 ``resume_margin R`` once the ship has left its route) the ship follows its route autopilot.
 Between two such agents the starboard preference is the reciprocal rule: each takes the
 starboard side of its cone, so the two turn away from each other (Rules 14, 15) instead of into
@@ -151,17 +155,36 @@ class VelocityObstacleAgent(StateAgent[_Memory]):
             np.arange(-self.port_deg, self.starboard_deg + 1e-9, self.step_deg)
         )  # (h,)
         fr = np.asarray(self.speed_fractions)
+        twice = self._reciprocal(s, sc)
+        base = predict_motion(sc, np.array([sc.psi]), times)[0] if twice.any() else None
+
+        # a ship already inside the radius blocks what would bring it closer still (every
+        # candidate starts at the present distance, so the full radius would block them all)
+        now = np.hypot(*(sc.t_pos - sc.pos).T)
+        inside = np.maximum(np.minimum(radius, now), 1e-6)
+
+        def closest(rel: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+            """``(h, f, n_t)`` closest approaches and ``(h, f)`` depths of the candidates."""
+            motion = [predict_motion(sc, goal + rel, times, u) for u in cruise * fr]
+            d = np.stack([self._closest(sc, pos, base, twice, times) for pos, _ in motion], axis=1)
+            depth = np.clip((inside - d) / inside, 0.0, None).max(axis=-1)  # (h, f)
+            return d, np.maximum(depth, self._land_depth(sc, motion, times))
+
+        d, depth = closest(rel)
+        if bool(np.all(depth > 0.0)):
+            # every candidate is blocked (a ship at rest by the route's end, one already
+            # inside the radius): the headings further round may turn away from them
+            back = np.radians(
+                np.arange(self.starboard_deg, 360.0 - self.port_deg - 1e-9, self.step_deg)[1:]
+            )
+            if back.size:
+                d_back, depth_back = closest(back)
+                rel = np.concatenate([rel, back])
+                d = np.concatenate([d, d_back])
+                depth = np.concatenate([depth, depth_back])
         heading = (goal + rel)[:, None] * np.ones_like(fr)[None, :]
         speed = cruise * fr[None, :] * np.ones_like(rel)[:, None]
         v = np.stack([speed * np.cos(heading), speed * np.sin(heading)], axis=-1)  # (h, f, 2)
-        motion = [predict_motion(sc, goal + rel, times, u) for u in cruise * fr]
-        twice = self._reciprocal(s, sc)
-        base = predict_motion(sc, np.array([sc.psi]), times)[0] if twice.any() else None
-        d = np.stack(
-            [self._closest(sc, pos, base, twice, times) for pos, _ in motion], axis=1
-        )  # (h, f, n_t) the closest approach to each ship on each candidate manoeuvre
-        depth = np.clip((radius - d) / radius, 0.0, None).max(axis=-1)  # (h, f)
-        depth = np.maximum(depth, self._land_depth(sc, motion, times))
         blocked = depth > 0.0
         k0 = int(np.argmin(np.abs(rel)))
         need = self.resume_margin * radius if held is not None else radius
@@ -173,7 +196,7 @@ class VelocityObstacleAgent(StateAgent[_Memory]):
             return None, (cruise, None)
         v_des = np.array([math.cos(goal), math.sin(goal)]) * cruise
         cost = np.sum((v - v_des) ** 2, axis=-1) / cruise**2
-        cost = cost + self.port_penalty * np.clip(-rel, 0.0, None)[:, None]
+        cost = cost + self.port_penalty * np.clip(-wrap_pi(rel), 0.0, None)[:, None]
         if held is not None:
             cost = cost + self.hold_penalty * np.abs(wrap_pi(heading - held))
         cost = cost + blocked * (self.collision_cost * (1.0 + depth))

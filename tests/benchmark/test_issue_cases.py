@@ -2,6 +2,10 @@
 
 from __future__ import annotations
 
+import os
+from typing import Any
+
+import pandas as pd
 import pytest
 
 from shiplab import ScenarioBuilder, benchmark, presets
@@ -34,3 +38,61 @@ def test_colreg_overtakes_dead_ahead_with_two_lengths(preset: str) -> None:
     row = _evaluate({"colreg": "colreg"}, [_overtaking_dead_ahead(preset)], suite, False).iloc[0]
     assert not row["collided_own"] and row["arrived"]
     assert row["min_gap_lengths"] >= benchmark.PASS_LENGTHS
+
+
+#: Episodes of the published suites (v1) that a baseline did not pass before its planners
+#: predicted other ships stopping at their destinations, their own turn from its present
+#: rate, the hulls' reach along the line of sight (``colreg``), Rule 2(b)'s turn to port when
+#: no alteration the rules call for clears (``colreg``), and a turn away from what already
+#: blocks every candidate (``velocity_obstacle``); gaps then 0.69 to 1.96 own lengths.
+FORMER_MISSES = [
+    ("colreg", "three_ship", "kvlcc2", 3),
+    ("colreg", "four_ship", "lifeboat", 5),
+    ("colreg", "channel", "lifeboat", 5),
+    ("colreg", "current_wind", "lifeboat", 4),
+    ("colreg", "current_wind", "oil_tanker", 5),
+    ("velocity_obstacle", "three_ship", "mariner_nomoto", 0),
+    ("velocity_obstacle", "three_ship", "kvlcc2_l7", 4),
+    ("velocity_obstacle", "four_ship", "lifeboat", 2),
+    ("velocity_obstacle", "current_wind", "oil_tanker", 7),
+]
+#: The short ones (small ships, few steps), run in quick mode too.
+_QUICK = {"lifeboat", "kvlcc2_l7"}
+
+
+def _quick() -> bool:
+    """Whether the tests run in quick mode (``SHIPLAB_QUICK=1``)."""
+    return os.environ.get("SHIPLAB_QUICK", "") not in ("", "0")
+
+
+def _episode(agent: Any, suite: str, preset: str, index: int) -> pd.Series:
+    """The benchmark row of one episode of a published suite."""
+    s = benchmark.suites()[suite]
+    scenario = benchmark.make_suite(s, ships=[preset])[index]
+    return _evaluate({"agent": agent}, [scenario], s, False).iloc[0]
+
+
+@pytest.mark.parametrize(
+    ("agent", "suite", "preset", "index"),
+    FORMER_MISSES,
+    ids=[f"{a}-{s}-{p}-{k}" for a, s, p, k in FORMER_MISSES],
+)
+def test_former_misses_pass(agent: str, suite: str, preset: str, index: int) -> None:
+    """Each now passes: no own collision and a hull-to-hull gap of two own lengths."""
+    if _quick() and preset not in _QUICK:
+        pytest.skip("a big ship's long episode: full mode only")
+    row = _episode(agent, suite, preset, index)
+    assert not row["collided_own"]
+    assert row["min_gap_lengths"] >= benchmark.PASS_LENGTHS, row["min_gap_lengths"]
+
+
+def test_colreg_hull_allowance_decides_an_end_on_pass() -> None:
+    """A lifeboat in a current with a ship passing astern of it (``current_wind`` v1, episode
+    4): planned on reference points alone (``hull_margin=0``) the pass keeps about three lengths
+    between them but less than two between the hulls, which reach a length towards each other
+    end on; with the hull allowance the gap keeps two lengths."""
+    from shiplab.agents import ColregAgent
+
+    plain = _episode(ColregAgent(hull_margin=0.0), "current_wind", "lifeboat", 4)
+    hull = _episode(ColregAgent(), "current_wind", "lifeboat", 4)
+    assert plain["min_gap_lengths"] < benchmark.PASS_LENGTHS <= hull["min_gap_lengths"]
