@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import os
 from typing import Any
 
 import pandas as pd
@@ -56,13 +55,6 @@ FORMER_MISSES = [
     ("velocity_obstacle", "four_ship", "lifeboat", 2),
     ("velocity_obstacle", "current_wind", "oil_tanker", 7),
 ]
-#: The short ones (small ships, few steps), run in quick mode too.
-_QUICK = {"lifeboat", "kvlcc2_l7"}
-
-
-def _quick() -> bool:
-    """Whether the tests run in quick mode (``SHIPLAB_QUICK=1``)."""
-    return os.environ.get("SHIPLAB_QUICK", "") not in ("", "0")
 
 
 def _episode(agent: Any, suite: str, preset: str, index: int) -> pd.Series:
@@ -79,8 +71,6 @@ def _episode(agent: Any, suite: str, preset: str, index: int) -> pd.Series:
 )
 def test_former_misses_pass(agent: str, suite: str, preset: str, index: int) -> None:
     """Each now passes: no own collision and a hull-to-hull gap of two own lengths."""
-    if _quick() and preset not in _QUICK:
-        pytest.skip("a big ship's long episode: full mode only")
     row = _episode(agent, suite, preset, index)
     assert not row["collided_own"]
     assert row["min_gap_lengths"] >= benchmark.PASS_LENGTHS, row["min_gap_lengths"]
