@@ -64,9 +64,9 @@ from shiplab.agents.scene import (
     course_heading,
     hull_allowance,
     predict_motion,
+    relative_tracks,
     route_heading,
     target_tracks,
-    track_distances,
 )
 from shiplab.core.angles import wrap_2pi_float, wrap_pi
 from shiplab.core.layout import C, F
@@ -364,10 +364,11 @@ class ColregAgent(StateAgent[ColregMemory]):
             ``(m, n_t, n_times)``, and ``(m, n_t)`` whether each track passes each ship.
         """
         tracks, psi = predict_motion(sc, headings, times)
-        dist = track_distances(sc, tracks, times)  # (m, n_t, n_times)
+        rel = relative_tracks(sc, tracks, times)  # (m, n_t, n_times, 2)
+        dist = np.hypot(rel[..., 0], rel[..., 1])  # as track_distances
         ok = dist.min(axis=2) >= factor * safe
         if self.hull_margin > 0.0:
-            gap = dist - hull_allowance(sc, tracks, psi, times)
+            gap = dist - hull_allowance(sc, tracks, psi, times, rel=rel)
             ok &= gap.min(axis=2) >= (self.hull_margin + factor - self.margin) * safe
         return (tracks, psi, dist), ok
 

@@ -42,6 +42,7 @@ __all__ = [
     "hull_allowance",
     "predict_motion",
     "predict_tracks",
+    "relative_tracks",
     "route_heading",
     "scene",
     "target_tracks",
@@ -276,8 +277,13 @@ def track_distances(sc: Scene, tracks: np.ndarray, times: np.ndarray) -> np.ndar
 
     Each other ship keeps its velocity over ground until it stops (``Scene.t_stop``).
     """
-    diff = target_tracks(sc, times)[None] - tracks[:, None, :, :]
+    diff = relative_tracks(sc, tracks, times)
     return np.hypot(diff[..., 0], diff[..., 1])
+
+
+def relative_tracks(sc: Scene, tracks: np.ndarray, times: np.ndarray) -> np.ndarray:
+    """``(n_cand, n_t, n_times, 2)`` the other ships' predicted positions less the own [m]."""
+    return target_tracks(sc, times)[None] - tracks[:, None, :, :]
 
 
 def target_tracks(sc: Scene, times: np.ndarray) -> np.ndarray:
@@ -290,7 +296,13 @@ def target_tracks(sc: Scene, times: np.ndarray) -> np.ndarray:
     return sc.t_pos[:, None, :] + sc.t_vel[:, None, :] * moving[..., None]
 
 
-def hull_allowance(sc: Scene, tracks: np.ndarray, psi: np.ndarray, times: np.ndarray) -> np.ndarray:
+def hull_allowance(
+    sc: Scene,
+    tracks: np.ndarray,
+    psi: np.ndarray,
+    times: np.ndarray,
+    rel: np.ndarray | None = None,
+) -> np.ndarray:
     """``(n_cand, n_t, n_times)`` how far [m] the two hulls reach towards each other.
 
     The distance between reference points less this is the hull-to-hull gap of two rectangles
@@ -300,8 +312,10 @@ def hull_allowance(sc: Scene, tracks: np.ndarray, psi: np.ndarray, times: np.nda
     line of sight as far as its rectangle does: ``bow cos(a)`` forward (``(L - bow) |cos(a)|``
     aft) plus ``B/2 |sin(a)|``, with ``a`` the bearing of the other relative to the heading.
     Beam on, that is about half of both breadths; end on, the bow and stern distances.
+    ``rel`` is :func:`relative_tracks` of the same tracks where the caller has it already.
     """
-    rel = target_tracks(sc, times)[None] - tracks[:, None, :, :]  # (m, n_t, n_times, 2)
+    if rel is None:
+        rel = relative_tracks(sc, tracks, times)  # (m, n_t, n_times, 2)
     los = np.arctan2(rel[..., 1], rel[..., 0])
     own = _reach(sc.length, sc.width, sc.bow, los - psi[:, None, :])
     t_rel = los + math.pi - sc.t_psi[None, :, None]
