@@ -1,20 +1,37 @@
 #!/usr/bin/env bash
 # The whole test suite, from a fresh machine with only Python 3.11+ (Debian):
 # installs Debian's chromium for the real-browser tests when it is missing (as root, or via sudo),
-# makes .venv (or $SHIPLAB_VENV), installs shiplab with every extra (torch pinned to the CPU build
-# 2.13.0 in the same pip command), then runs ruff (lint + format check), mypy over the typed
-# package, pytest (tests, doctests, browser tests) and the notebooks (nbmake, quick mode).
+# makes .venv (or $SHIPLAB_VENV), installs shiplab with every extra at the exact versions of
+# requirements/lock.txt (torch pinned to the CPU build 2.13.0 in the same pip command), then runs
+# ruff (lint + format check), mypy over the typed package, pytest (tests, doctests, browser tests)
+# and the notebooks (nbmake, quick mode).
+#
+#   bash scripts/test.sh                 # the pinned versions (what CI runs)
+#   bash scripts/test.sh --latest        # the newest releases in .venv-latest (not part of CI)
+#   bash scripts/test.sh --install-only  # make and fill the venv, run nothing
+#   bash scripts/test.sh tests/sim -x    # pytest's arguments select tests (then no notebooks)
+# Refresh the pins with: bash scripts/lock.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
-VENV="${SHIPLAB_VENV:-.venv}"
+LOCK=(-c requirements/lock.txt)
+if [ "${1:-}" = "--latest" ]; then
+  shift
+  LOCK=(--upgrade --upgrade-strategy eager)
+  VENV="${SHIPLAB_VENV:-.venv-latest}"
+else
+  VENV="${SHIPLAB_VENV:-.venv}"
+fi
+INSTALL_ONLY=0
+if [ "${1:-}" = "--install-only" ]; then shift; INSTALL_ONLY=1; fi
 PY="${PYTHON:-python3}"
 if ! command -v chromium >/dev/null 2>&1; then
   SUDO=""; [ "$(id -u)" = 0 ] || SUDO="sudo"
   $SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq chromium chromium-driver >/dev/null
 fi
 [ -x "$VENV/bin/python" ] || "$PY" -m venv "$VENV"
-"$VENV/bin/python" -m pip install -q --upgrade pip
-"$VENV/bin/python" -m pip install -q -e ".[all,dev]" "torch==2.13.0"
+"$VENV/bin/python" -m pip install -q "${LOCK[@]}" pip
+"$VENV/bin/python" -m pip install -q "${LOCK[@]}" -e ".[all,geo,dev]" "torch==2.13.0"
+[ "$INSTALL_ONLY" = 0 ] || exit 0
 echo "== ruff"
 "$VENV/bin/ruff" check .
 "$VENV/bin/ruff" format --check .
@@ -24,5 +41,7 @@ echo "== pytest"
 export SHIPLAB_QUICK=1 MPLBACKEND=Agg
 export SHIPLAB_ARTEFACTS="${SHIPLAB_ARTEFACTS:-$PWD/test-artefacts}"
 "$VENV/bin/python" -m pytest -q -p no:cacheprovider "$@"
-echo "== notebooks"
-"$VENV/bin/python" -m pytest -q -p no:cacheprovider --nbmake --nbmake-timeout=600 notebooks/
+if [ "$#" -eq 0 ]; then
+  echo "== notebooks"
+  "$VENV/bin/python" -m pytest -q -p no:cacheprovider --nbmake --nbmake-timeout=600 notebooks/
+fi

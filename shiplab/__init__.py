@@ -20,6 +20,11 @@ import sys
 from types import ModuleType
 from typing import TYPE_CHECKING, Any
 
+from shiplab.core.cache import configure_numba
+
+configure_numba()  # first: numba's cache folder is fixed when a kernel is defined
+
+# isort: split
 from shiplab import agents, analysis, presets, sensors, world
 from shiplab.analysis.records import load_records, save_records
 from shiplab.analysis.trajectory import Trajectory

@@ -43,11 +43,11 @@ def test_presets_ship_inside_the_package_as_data_files():
     assert card, "the tanker preset keeps its pilot-card figures beside the ship fields"
 
 
-def test_repository_encounters_link_to_the_package_data():
-    """The four thesis encounters live once, as package data (``shiplab/envs/scenarios``, what the
-    environments load when installed); ``scenarios/`` holds relative links to them, so
-    ``shiplab run scenarios/head_on.yaml`` works from a checkout and the copies cannot drift."""
-    import os
+def test_repository_encounters_are_real_copies_of_the_package_data():
+    """The four thesis encounters are package data (``shiplab/envs/scenarios``, what the
+    environments load when installed); ``scenarios/`` holds plain copies (not links, which a
+    ``cp -r`` or a zip download turns into dangling files), so ``shiplab run
+    scenarios/head_on.yaml`` works from any copy of a checkout; this test keeps them identical."""
     from pathlib import Path
 
     root = Path(__file__).resolve().parents[1]
@@ -57,7 +57,6 @@ def test_repository_encounters_link_to_the_package_data():
     ]  # fmt: skip
     for p in packaged:
         assert p.is_file() and not p.is_symlink(), p.name  # the canonical copy
-        link = root / "scenarios" / p.name
-        assert link.is_symlink(), p.name
-        assert os.readlink(link) == f"../shiplab/envs/scenarios/{p.name}"  # relative
-        assert link.resolve() == p.resolve()
+        copy = root / "scenarios" / p.name
+        assert copy.is_file() and not copy.is_symlink(), p.name
+        assert copy.read_bytes() == p.read_bytes(), f"scenarios/{p.name} drifted from the package's"

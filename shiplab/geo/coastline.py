@@ -21,7 +21,6 @@ from __future__ import annotations
 import gzip
 import hashlib
 import json
-import os
 from dataclasses import dataclass
 from functools import cache
 from importlib import resources
@@ -30,6 +29,8 @@ from typing import Any, Literal
 
 import numpy as np
 import shapely
+
+from shiplab.core.cache import cache_root
 
 __all__ = [
     "ATTRIBUTION",
@@ -145,16 +146,8 @@ def region(name: str) -> tuple[Any, ...]:
 
 
 def cache_dir() -> Path:
-    """Where cut coastlines are kept: ``SHIPLAB_CACHE`` or the user cache folder, ``/coast``."""
-    root = os.environ.get("SHIPLAB_CACHE")
-    if root is None:
-        try:
-            import platformdirs
-
-            root = platformdirs.user_cache_dir("shiplab")
-        except ImportError:  # not a dependency of its own: the XDG default then
-            root = os.path.join(os.path.expanduser("~"), ".cache", "shiplab")
-    out = Path(root) / "coast"
+    """Where cut coastlines are kept: ``<shiplab.core.cache.cache_root()>/coast``."""
+    out = cache_root() / "coast"
     out.mkdir(parents=True, exist_ok=True)
     return out
 

@@ -9,8 +9,8 @@ the step; neither input is written):
 1. :func:`_advance_routes`: headings to [0, 2 pi); a ship within its arrival radius of a route
    point moves on to the next one (or arrives at the last); an intermediate point also counts
    as passed once the ship is beyond the line through it square to its leg.
-2. :func:`_collide_hulls`: a uniform grid over each scenario finds the pairs whose pivots are
-   close enough to meet (its cost grows with the number of ships); a pair of hull
+2. :func:`_collide_hulls`: a uniform grid over each scenario (or, in small fleets, a direct
+   test of every pair) finds the pairs whose pivots are close enough to meet; a pair of hull
    rectangles that touched, or came within the scenario's collision distance
    (``C.COLLISION_DISTANCE``), at any moment of the step (both moving on straight lines between
    their poses, :func:`first_contact`) collides, and both ships are put back to where they
@@ -250,15 +250,25 @@ def first_contact(
 
 
 @njit(cache=True)
-def end_step(d: np.ndarray, tb: np.ndarray, route: np.ndarray, prev: np.ndarray) -> None:
+def end_step(
+    d: np.ndarray,
+    tb: np.ndarray,
+    route: np.ndarray,
+    prev: np.ndarray,
+    hulls: object = True,
+    grid: object = True,
+) -> None:
     """Wrap headings, advance routes, mark arrivals and collisions, and freeze stopped ships.
 
     Collisions are hull to hull.  Works in place on the step's fresh array ``d`` (``prev``: the
-    array before the step; see the module docstring).
+    array before the step; see the module docstring).  ``hulls=None`` leaves the collision test
+    out of the compiled function (numba prunes the branch on the argument's type): for batches
+    in which no scenario has two ships, so that their first step does not compile it;
+    ``grid=None`` leaves out the grid of large fleets (:func:`_collide_hulls`).
     """
     _advance_routes(d, tb, route)
-    if d.shape[1] > 1:
-        _collide_hulls(d, tb, prev)
+    if hulls is not None and d.shape[1] > 1:
+        _collide_hulls(d, tb, prev, grid)
     _freeze_stopped(d)
 
 
@@ -292,7 +302,7 @@ def _advance_routes(d: np.ndarray, tb: np.ndarray, route: np.ndarray) -> None:
 
 
 # Cell keys of the broad phase are int64 (scenario block, row, column); a layout that would
-# need more cells than this falls back to sweep and prune along x (the same pairs, found slower).
+# need more cells than this falls back to the direct pairs of :func:`_near_pairs` (the same pairs).
 MAX_CELL_KEYS = 2**62
 
 
@@ -327,8 +337,11 @@ def _test_pair(
     """Mark ships ``i`` and ``j`` (of one scenario) collided if their hulls touched in the step.
 
     ``contact`` keeps each ship's earliest contact, as a fraction of the step.  The result does
-    not depend on the order in which pairs are tested.
+    not depend on the order in which pairs are tested, nor on which of the two comes first (the
+    pair is taken lower index first, so every broad phase gives the same bits).
     """
+    if i > j:
+        i, j = j, i
     if d[F.STATUS, i] == ShipStatus.ARRIVED or d[F.STATUS, j] == ShipStatus.ARRIVED:
         return
     if tb[C.MODEL_KIND, i] == track.KIND and tb[C.MODEL_KIND, j] == track.KIND:
@@ -443,7 +456,7 @@ def _grid_pairs(
 
 
 @njit(cache=True)
-def _sweep_pairs(
+def _near_pairs(
     d: np.ndarray,
     tb: np.ndarray,
     prev: np.ndarray,
@@ -451,26 +464,29 @@ def _sweep_pairs(
     reach: float,
     contact: np.ndarray,
 ) -> None:
-    """Test every pair of one scenario within ``reach`` [m] along x: sweep and prune along x.
+    """Test every pair of one scenario whose pivots lie within ``reach`` [m] along both axes.
 
-    The fallback of :func:`_grid_pairs` (positions that are not finite, or a layout too wide
-    for int64 cell keys).
+    Directly, pair by pair (no grid, nothing to sort): the broad phase of small fleets (up to
+    :data:`GRID_MIN_SHIPS` ships, where it is as quick as the grid and compiles in a fraction of
+    its time) and the fallback of :func:`_grid_pairs` (positions that are not finite, or a
+    layout too wide for int64 cell keys).  The pairs that can touch are the grid's.
     """
     n_ships = d.shape[1]
-    cx = d[F.X].copy()
-    order = np.argsort(cx)
-    order = order[np.argsort(tb[C.SCENARIO][order], kind="mergesort")]
-    for a in range(n_ships):
-        i = order[a]
-        for b in range(a + 1, n_ships):
-            j = order[b]
-            if tb[C.SCENARIO, j] != tb[C.SCENARIO, i] or cx[j] - cx[i] > reach:
-                break
+    for i in range(n_ships):
+        for j in range(i + 1, n_ships):
+            if tb[C.SCENARIO, j] != tb[C.SCENARIO, i]:
+                continue
+            if abs(d[F.X, j] - d[F.X, i]) > reach or abs(d[F.Y, j] - d[F.Y, i]) > reach:
+                continue
             _test_pair(d, tb, prev, i, j, radius, contact)
 
 
+GRID_MIN_SHIPS = 256
+"""From this many ships in a batch the broad phase is the grid (:func:`_grid_pairs`)."""
+
+
 @njit(cache=True)
-def _collide_hulls(d: np.ndarray, tb: np.ndarray, prev: np.ndarray) -> None:
+def _collide_hulls(d: np.ndarray, tb: np.ndarray, prev: np.ndarray, grid: object = True) -> None:
     """Mark the pairs of hulls that touched during the step as collided, at their first contact.
 
     Pairs are of one scenario; touching includes coming within the collision distance.  Each
@@ -478,13 +494,17 @@ def _collide_hulls(d: np.ndarray, tb: np.ndarray, prev: np.ndarray) -> None:
 
     The broad phase is a uniform grid over each scenario (:func:`_grid_pairs`, cells as wide as
     the farthest two pivots can be apart and still meet); only the pairs whose circumscribed
-    circles can meet reach the exact test (:func:`first_contact`).
+    circles can meet reach the exact test (:func:`first_contact`); below
+    :data:`GRID_MIN_SHIPS` ships, or with ``grid=None`` (then the grid is not compiled), pairs
+    are taken directly (:func:`_near_pairs`).  Both give the same bits.
     """
     n_ships = d.shape[1]
     radius, reach = _pair_radius(d, tb, prev)
     contact = np.full(n_ships, NO_CONTACT)  # first contact of each ship, as a fraction of the step
-    if not _grid_pairs(d, tb, prev, radius, reach, contact):
-        _sweep_pairs(d, tb, prev, radius, reach, contact)
+    if grid is None or n_ships < GRID_MIN_SHIPS:
+        _near_pairs(d, tb, prev, radius, reach, contact)
+    elif not _grid_pairs(d, tb, prev, radius, reach, contact):
+        _near_pairs(d, tb, prev, radius, reach, contact)
     for i in range(n_ships):
         if contact[i] <= 1.0 and prev[F.STATUS, i] == ShipStatus.SAILING:  # back to first contact
             x, y, psi = _pose_xy(prev, d, i, contact[i])

@@ -11,19 +11,43 @@ this file or delete ``__pycache__`` so the fused kernel is recompiled.
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from numba import njit, prange
 
 from shiplab.core.layout import C, F, ShipStatus
+from shiplab.physics import contact
 from shiplab.physics.bridge import begin_step
 from shiplab.physics.contact import end_step
 from shiplab.physics.models import mmg, nomoto, thesis, track
 from shiplab.physics.shallow import ground
 
-__all__ = ["advance_compiled", "advance_compiled_parallel", "first_non_finite", "step_kernel"]
+__all__ = [
+    "SWITCHES",
+    "advance_compiled",
+    "advance_compiled_parallel",
+    "compiled_kernels",
+    "first_non_finite",
+    "step_kernel",
+]
+
+SWITCHES = ("thesis", "mmg", "nomoto", "track", "sea", "ground", "hulls", "grid")
+"""The switches of the compiled step, in the order the kernels take them (``None`` or ``True``).
+
+``(thesis, mmg, nomoto, track, sea, ground, hulls, grid)``: a ship of the thesis, MMG, Nomoto
+or ``track`` model; a ship in current, wind or waves (``C.ENV``); shallow water (the bottom may
+stop a keel); a scenario of two or more ships (hull collisions); a fleet large enough for the
+collisions' grid (:data:`shiplab.physics.contact.GRID_MIN_SHIPS`).  A switch that is ``None``
+removes its branch from the compiled function (numba prunes ``if x is not None`` on the
+argument's type before typing the branch), so a scenario compiles only the models and features
+it uses, and numba's disk cache keeps one machine-code version per combination.  A ``True``
+switch only allows its branch: the ships' table rows still choose, so that the result of a step
+never depends on the switches (bit-identical to the step with all of them ``True``).
+"""
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _advance_ship(
     d: np.ndarray,
     tb: np.ndarray,
@@ -33,23 +57,28 @@ def _advance_ship(
     t: float,
     dt: float,
     i: int,
+    thesis_on: object,
+    mmg_on: object,
+    nomoto_on: object,
+    track_on: object,
+    sea_on: object,
 ) -> None:
     """Advance sailing ship ``i`` by its model's branch (the one dispatch of both loops)."""
     kind = tb[C.MODEL_KIND, i]
-    if kind == track.KIND:  # a prescribed track: no dynamics, no environment
+    if track_on is not None and kind == track.KIND:  # a prescribed track: no dynamics, no sea
         track.advance_ship(d, tb, trk, i, t, dt)
-    elif tb[C.ENV, i] > 0.0:
-        if kind == thesis.KIND:
+    elif sea_on is not None and tb[C.ENV, i] > 0.0:
+        if thesis_on is not None and kind == thesis.KIND:
             thesis.advance_ship_env(d, tb, et, g, t, i, dt)
-        elif kind == mmg.KIND:
+        elif mmg_on is not None and kind == mmg.KIND:
             mmg.advance_ship_env(d, tb, et, g, t, i, dt)
-        elif kind == nomoto.KIND:
+        elif nomoto_on is not None and kind == nomoto.KIND:
             nomoto.advance_ship_env(d, tb, et, g, t, i, dt)
-    elif kind == thesis.KIND:
+    elif thesis_on is not None and kind == thesis.KIND:
         thesis.advance_ship(d, tb, i, dt)
-    elif kind == mmg.KIND:
+    elif mmg_on is not None and kind == mmg.KIND:
         mmg.advance_ship(d, tb, i, dt)
-    elif kind == nomoto.KIND:
+    elif nomoto_on is not None and kind == nomoto.KIND:
         nomoto.advance_ship(d, tb, i, dt)
 
 
@@ -62,17 +91,25 @@ def advance_compiled(
     trk: np.ndarray,
     t: float,
     dt: float,
+    thesis_on: object = True,
+    mmg_on: object = True,
+    nomoto_on: object = True,
+    track_on: object = True,
+    sea_on: object = True,
 ) -> None:
     """Advance every sailing ship of a built-in model (in place on the fresh array ``d``).
 
     ``et`` and ``g`` are ``ShipParams.env`` and ``env_grid`` (read only for ships with
     ``C.ENV`` set: current, wind, waves; :mod:`shiplab.physics.environment`); ``t`` [s] is the
     time at the step's start (for gusts, and tracks); ``trk`` is ``ShipParams.track`` (the
-    fixes of ``track`` ships, :mod:`shiplab.physics.models.track`).
+    fixes of ``track`` ships, :mod:`shiplab.physics.models.track`).  The switches are the first
+    five of :data:`SWITCHES` (default: every branch compiled).
     """
     for i in range(d.shape[1]):
         if d[F.STATUS, i] == ShipStatus.SAILING:
-            _advance_ship(d, tb, et, g, trk, t, dt, i)
+            _advance_ship(
+                d, tb, et, g, trk, t, dt, i, thesis_on, mmg_on, nomoto_on, track_on, sea_on
+            )
 
 
 @njit(cache=True, parallel=True)
@@ -84,6 +121,11 @@ def advance_compiled_parallel(
     trk: np.ndarray,
     t: float,
     dt: float,
+    thesis_on: object = True,
+    mmg_on: object = True,
+    nomoto_on: object = True,
+    track_on: object = True,
+    sea_on: object = True,
 ) -> None:
     """:func:`advance_compiled` with the ships spread over the CPU cores (for large fleets).
 
@@ -92,7 +134,9 @@ def advance_compiled_parallel(
     """
     for i in prange(d.shape[1]):
         if d[F.STATUS, i] == ShipStatus.SAILING:
-            _advance_ship(d, tb, et, g, trk, t, dt, i)
+            _advance_ship(
+                d, tb, et, g, trk, t, dt, i, thesis_on, mmg_on, nomoto_on, track_on, sea_on
+            )
 
 
 @njit(cache=True)
@@ -106,11 +150,19 @@ def step_kernel(
     trk: np.ndarray,
     t: float,
     dt: float,
+    thesis_on: object = True,
+    mmg_on: object = True,
+    nomoto_on: object = True,
+    track_on: object = True,
+    sea_on: object = True,
+    ground_on: object = True,
+    hulls_on: object = True,
+    grid_on: object = True,
 ) -> tuple[np.ndarray, int]:
     """The new state array one step of ``dt`` seconds after ``data`` (inputs are not written).
 
     ``et``, ``g``: the environment, ``trk``: the tracks (:func:`advance_compiled`); ``t``: the
-    time of ``data`` [s].
+    time of ``data`` [s]; then the switches of :data:`SWITCHES` (default: all on).
 
     Returns:
         The new array and :func:`first_non_finite` of it (checked here, in the same call, so
@@ -118,10 +170,43 @@ def step_kernel(
     """
     d = data.copy()
     begin_step(d, controls, tb, route)
-    advance_compiled(d, tb, et, g, trk, t, dt)
-    ground(d, tb, data)  # keels on the bottom (shallow water only)
-    end_step(d, tb, route, data)
+    advance_compiled(d, tb, et, g, trk, t, dt, thesis_on, mmg_on, nomoto_on, track_on, sea_on)
+    if ground_on is not None:
+        ground(d, tb, data)  # keels on the bottom (shallow water only)
+    end_step(d, tb, route, data, hulls_on, grid_on)
     return d, first_non_finite(d)
+
+
+def compiled_kernels(on: tuple[object, ...], path: str) -> tuple[Any, ...]:
+    """The compiled functions that a step with the switches ``on`` (of :data:`SWITCHES`) runs.
+
+    ``path`` is ``"fused"`` (:func:`step_kernel`), ``"split"`` or ``"parallel"`` (the stages
+    called one by one, :func:`advance_compiled` or :func:`advance_compiled_parallel`).  The main
+    kernels only (each compiles its helpers): what a first step may have to compile, for its
+    progress line.
+    """
+    thesis_on, mmg_on, nomoto_on, track_on, sea_on, ground_on, hulls_on, grid_on = on
+    kernels: list[Any] = [begin_step]
+    for model, model_on in ((thesis, thesis_on), (mmg, mmg_on), (nomoto, nomoto_on)):
+        if model_on is not None:
+            kernels.append(model.advance_ship)
+            if sea_on is not None:
+                kernels.append(model.advance_ship_env)
+    if track_on is not None:
+        kernels.append(track.advance_ship)
+    if ground_on is not None:
+        kernels.append(ground)
+    if hulls_on is not None:
+        kernels += [contact.first_contact, contact._collide_hulls]
+        if grid_on is not None:
+            kernels.append(contact._grid_pairs)
+    kernels += [end_step, first_non_finite, _advance_ship]
+    kernels += {
+        "fused": [advance_compiled, step_kernel],
+        "split": [advance_compiled],
+        "parallel": [advance_compiled_parallel],
+    }[path]
+    return tuple(kernels)
 
 
 N_CHECKED = int(F.R) + 1

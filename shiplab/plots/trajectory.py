@@ -6,7 +6,7 @@ Screen convention, in this one place: east (y) to the right, north (x) up.
 from __future__ import annotations
 
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 
@@ -44,7 +44,7 @@ def plot_trajectory(
     from matplotlib.patches import Patch
 
     ax = new_axes(ax, (9.0, 7.0))
-    fig: Figure = ax.figure  # type: ignore[assignment]
+    fig = cast("Figure", ax.figure)  # a Figure on every matplotlib (typed so from 3.11)
     ax.set_facecolor(WATER_COLOUR)
     stack = traj.stack
     p = traj.params

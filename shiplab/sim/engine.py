@@ -29,15 +29,17 @@ from shiplab.core.controls import Controls
 from shiplab.core.layout import C, K
 from shiplab.core.state import ShipParams, SimState
 from shiplab.physics.bridge import begin_step
-from shiplab.physics.contact import end_step
+from shiplab.physics.contact import GRID_MIN_SHIPS, end_step
 from shiplab.physics.environment import E, sample_depth
 from shiplab.physics.kernel import (
+    SWITCHES,
     advance_compiled,
     advance_compiled_parallel,
+    compiled_kernels,
     first_non_finite,
     step_kernel,
 )
-from shiplab.physics.models import DynamicsModel, get_model, track
+from shiplab.physics.models import DynamicsModel, get_model, mmg, nomoto, thesis, track
 from shiplab.physics.shallow import ground
 from shiplab.world import _land
 from shiplab.world.world import PARALLEL_MIN_HULLS
@@ -101,8 +103,37 @@ def _environment(params: ShipParams) -> tuple[np.ndarray, np.ndarray, bool]:
     return cached
 
 
+def _switches(params: ShipParams) -> tuple[bool | None, ...]:
+    """The switches of the compiled step (:data:`shiplab.physics.kernel.N_FEATURES`) for ``params``.
+
+    ``True`` where a ship needs the branch, ``None`` where none does (the branch is then not
+    compiled); cached on the params.
+    """
+    cached = params.__dict__.get("_switches")
+    if cached is None:
+        tb = params.table
+        kinds = set(tb[C.MODEL_KIND].tolist())
+        depth_grid = _environment(params)[2]
+        depth = tb[C.DEPTH]
+        shallow = depth_grid or bool(np.any((depth < np.inf) & (depth > 0.0)))
+        scenarios = np.unique(tb[C.SCENARIO]).size if params.n_ships else 0
+        on = (
+            thesis.KIND in kinds,
+            mmg.KIND in kinds,
+            nomoto.KIND in kinds,
+            track.KIND in kinds,
+            bool(np.any(tb[C.ENV] > 0.0)),
+            shallow,
+            scenarios < params.n_ships,  # a scenario with two ships or more: hull collisions
+            params.n_ships >= GRID_MIN_SHIPS,
+        )
+        cached = tuple(True if b else None for b in on)
+        params.__dict__["_switches"] = cached
+    return cached
+
+
 COMPILE_NOTICE = "shiplab: compiling the simulation kernels (first run only)..."
-"""Printed on stderr before a step that has to compile kernels numba's disk cache does not hold."""
+"""Printed on stderr when a step starts compiling kernels that numba's disk cache does not hold."""
 
 _checked_paths: set[str] = set()  # step paths whose kernels this process has checked
 
@@ -122,12 +153,77 @@ def _cached(kernel: Any) -> bool:
         return True
 
 
+def _progress_listener(kernels: tuple[Any, ...]) -> Any:
+    """A numba event listener showing the compiling of ``kernels`` (:class:`_CompileProgress`)."""
+    from numba.core import event
+
+    class Listener(_CompileProgress, event.Listener):
+        pass
+
+    return Listener(kernels)
+
+
+class _CompileProgress:
+    """numba's compile events of the step's kernels, shown as "kernel k of n" (stderr).
+
+    A line in a shell, a progress widget in a notebook (``tqdm.auto``).  Nothing is shown
+    unless a kernel of ``kernels`` really compiles (kernels loaded from numba's disk cache send
+    no event).  ``n`` counts the kernels that are neither compiled in this process nor on disk.
+    """
+
+    def __init__(self, kernels: tuple[Any, ...]) -> None:
+        self.names = {id(k): k.py_func.__name__ for k in kernels}
+        self.expected = sum(not _cached(k) for k in kernels)
+        self.done = 0
+        self.bar: Any = None
+        self.t0 = 0.0
+
+    def on_start(self, event: Any) -> None:
+        if self.bar is None and id(event.data["dispatcher"]) in self.names:
+            from tqdm.auto import tqdm
+
+            tqdm.write(COMPILE_NOTICE, file=sys.stderr)
+            self.t0 = time.perf_counter()
+            self.bar = tqdm(
+                total=max(self.expected, 1),
+                desc="shiplab: compiling",
+                bar_format="{desc}: kernel {n_fmt} of {total_fmt} [{elapsed}]{postfix}",
+                file=sys.stderr,
+                leave=False,
+            )
+
+    def on_end(self, event: Any) -> None:
+        name = self.names.get(id(event.data["dispatcher"]))
+        if name is None or self.bar is None:
+            return
+        self.done += 1
+        if self.done > self.bar.total:
+            self.bar.total = self.done
+        self.bar.set_postfix_str(name, refresh=False)
+        self.bar.update(1)
+
+    def close(self) -> None:
+        if self.bar is None:
+            return
+        self.bar.close()
+        from tqdm.auto import tqdm
+
+        seconds = time.perf_counter() - self.t0
+        tqdm.write(
+            f"shiplab: compiling done in {seconds:.0f} s ({self.done} kernels, cached for the "
+            "next run)",
+            file=sys.stderr,
+        )
+
+
 @contextmanager
 def compile_notice(path: str, kernels: tuple[Any, ...]) -> Iterator[None]:
-    """Say on stderr that ``kernels`` are being compiled, and when that is done.
+    """Show the compiling of ``kernels`` (the first step of a ``path``) as it happens.
 
-    Checked once per process for each ``path`` name (say ``"step"``): silent when every kernel
-    is loaded already or in numba's disk cache.  A notebook shows the lines too (stderr).
+    Checked once per process for each ``path`` name (say ``"fused"``): silent when no kernel of
+    ``kernels`` compiles (all loaded already, or in numba's disk cache); else
+    :data:`COMPILE_NOTICE`, then "kernel k of n" as each kernel is compiled, then the time it
+    took, on stderr (a notebook shows a progress widget).
     """
     if path in _checked_paths:
         yield
@@ -136,25 +232,31 @@ def compile_notice(path: str, kernels: tuple[Any, ...]) -> Iterator[None]:
     if all(_cached(k) for k in kernels):
         yield
         return
-    from tqdm import tqdm  # its write() keeps a running progress bar (simulate's) intact
+    from numba.core import event
 
-    tqdm.write(COMPILE_NOTICE, file=sys.stderr)
-    t0 = time.perf_counter()
-    yield
-    tqdm.write(f"shiplab: compiling done in {time.perf_counter() - t0:.0f} s", file=sys.stderr)
+    progress = _progress_listener(kernels)
+    try:
+        with event.install_listener("numba:compile", progress):
+            yield
+    finally:
+        progress.close()
 
 
 def _step_kernels(p: ShipParams, fused: bool) -> tuple[str, tuple[Any, ...]]:
-    """The name of the step path that ``p`` takes and the compiled kernels it calls."""
-    kernels: tuple[Any, ...]
+    """The name of the step path that ``p`` takes and the compiled kernels it may compile.
+
+    The name holds the switches (:func:`_switches`): each combination is a machine-code version
+    of its own.  The kernels are the step's own and those of the models and features it uses.
+    """
+    on = _switches(p)
     if fused:
-        path, kernels = "fused", (step_kernel,)
+        path = "fused"
     elif p.n_ships >= PARALLEL_MIN_SHIPS:
         path = "parallel"
-        kernels = (begin_step, advance_compiled_parallel, ground, end_step, first_non_finite)
     else:
         path = "split"
-        kernels = (begin_step, advance_compiled, ground, end_step, first_non_finite)
+    kernels = compiled_kernels(on, path)
+    path += "[" + ",".join(n for n, s in zip(SWITCHES, on, strict=True) if s is not None) + "]"
     env = p.world
     if env is not None and getattr(env, "active", False):
         big = any(index.size >= PARALLEL_MIN_HULLS for _, index in env.groups)
@@ -249,19 +351,21 @@ def _advance(
     trk = _tracks(p)
     table = sample_depth(p.table, et, grid, state.data) if depth_grid else p.table
     t0 = state.t
+    on = _switches(p)
     if fused:
-        d, bad = step_kernel(state.data, packed, table, p.route, et, grid, trk, t0, h)
+        d, bad = step_kernel(state.data, packed, table, p.route, et, grid, trk, t0, h, *on)
     else:
         d = state.data.copy()
         begin_step(d, packed, table, p.route)
         if p.n_ships >= PARALLEL_MIN_SHIPS:
-            advance_compiled_parallel(d, table, et, grid, trk, t0, h)
+            advance_compiled_parallel(d, table, et, grid, trk, t0, h, *on[:5])
         else:
-            advance_compiled(d, table, et, grid, trk, t0, h)
+            advance_compiled(d, table, et, grid, trk, t0, h, *on[:5])
         for model, index in slow:
             model.advance(d, table, index, h)
-        ground(d, table, state.data)  # keels on the bottom (shallow water only)
-        end_step(d, table, p.route, state.data)
+        if on[5] is not None:
+            ground(d, table, state.data)  # keels on the bottom (shallow water only)
+        end_step(d, table, p.route, state.data, on[6], on[7])
         bad = first_non_finite(d)
     env = p.world
     if env is not None and getattr(env, "active", False):  # land (shiplab.world)

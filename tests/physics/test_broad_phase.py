@@ -1,4 +1,5 @@
-"""The collision broad phase (a uniform grid per scenario) finds exactly the pairs that collide.
+"""The collision broad phases (direct pairs, a uniform grid per scenario) find exactly the pairs
+that collide.
 
 The reference is the plain definition: every pair of ships of one scenario goes through the
 exact narrow phase (:func:`shiplab.physics.contact.first_contact`), in Python, with no broad
@@ -65,7 +66,13 @@ def _reference(prev: np.ndarray, d: np.ndarray, tb: np.ndarray) -> np.ndarray:
 
 @pytest.mark.parametrize(
     ("n", "n_scen", "spread_m", "far"),
-    [(40, 1, 2000.0, False), (120, 3, 3000.0, False), (60, 2, 1500.0, True), (2, 1, 300.0, False)],
+    [
+        (40, 1, 2000.0, False),  # below contact.GRID_MIN_SHIPS: direct pairs
+        (120, 3, 3000.0, False),
+        (60, 2, 1500.0, True),
+        (2, 1, 300.0, False),
+        (300, 3, 6000.0, False),  # the grid
+    ],
 )
 def test_grid_broad_phase_finds_the_same_collisions_as_every_pair(
     n: int, n_scen: int, spread_m: float, far: bool
@@ -84,20 +91,22 @@ def test_grid_broad_phase_finds_the_same_collisions_as_every_pair(
         assert n_collided > 0  # the layouts are dense enough to test collisions at all
 
 
-def test_sweep_fallback_agrees_with_the_grid() -> None:
-    # the fallback (sweep and prune along x) runs where grid keys cannot be formed; on ordinary
-    # layouts both find the same collisions
+@pytest.mark.parametrize("n", [80, 300])
+def test_direct_pairs_and_the_grid_give_the_same_bits(n: int) -> None:
+    # the direct pairs (small fleets, and the fallback where grid keys cannot be formed) and the
+    # grid find the same collisions at the same first contacts, to the bit
     rng = np.random.default_rng(3)
-    prev, d, tb = _fleet(rng, 80, 2, 2000.0, False)
+    prev, d, tb = _fleet(rng, n, 2, 2000.0 * math.sqrt(n / 80), False)
     radius, reach = contact._pair_radius(d, tb, prev)
-    by_grid, by_sweep = d.copy(), d.copy()
-    c_grid = np.full(80, contact.NO_CONTACT)
-    c_sweep = np.full(80, contact.NO_CONTACT)
+    by_grid, by_pairs = d.copy(), d.copy()
+    c_grid = np.full(n, contact.NO_CONTACT)
+    c_pairs = np.full(n, contact.NO_CONTACT)
     assert contact._grid_pairs(by_grid, tb, prev, radius, reach, c_grid)
-    contact._sweep_pairs(by_sweep, tb, prev, radius, reach, c_sweep)
-    assert np.array_equal(by_grid[F.STATUS], by_sweep[F.STATUS])
-    assert np.array_equal(c_grid, c_sweep)
+    contact._near_pairs(by_pairs, tb, prev, radius, reach, c_pairs)
+    assert np.array_equal(by_grid[F.STATUS], by_pairs[F.STATUS])
+    assert np.array_equal(c_grid, c_pairs)
     assert (c_grid <= 1.0).any()
+    assert contact.GRID_MIN_SHIPS <= 300  # both sizes take their own path in _collide_hulls
 
 
 def test_grid_keys_refuse_layouts_they_cannot_hold() -> None:

@@ -9,6 +9,7 @@ test forced to "not cached".
 from __future__ import annotations
 
 import importlib.util
+import re
 import subprocess
 import sys
 import textwrap
@@ -77,13 +78,75 @@ def test_notice_only_when_compiling(tmp_path: Path, capsys: pytest.CaptureFixtur
 def test_first_step_of_a_path_announces(
     monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ) -> None:
+    shiplab.step(one_ship("lifeboat", speed_kn=4.0))  # compiled (or loaded) in this process
     monkeypatch.setattr(engine, "_checked_paths", set())
     monkeypatch.setattr(engine, "_cached", lambda kernel: False)  # as with an empty cache
     state = one_ship("lifeboat", speed_kn=5.0)
     s1 = shiplab.step(state)
-    err = capsys.readouterr().err
-    assert err.count(engine.COMPILE_NOTICE) == 1 and "compiling done in" in err
+    capsys.readouterr()  # a notice only where numba really compiles: test_progress_counts_...
     shiplab.step(s1)
     shiplab.step(one_ship("lifeboat", speed_kn=6.0))  # new params, same kind of step
     assert capsys.readouterr().err == ""
-    assert engine._checked_paths == {"fused"}
+    assert engine._checked_paths == {"fused[thesis]"}  # one thesis ship: no hulls, no sea
+
+
+def test_path_names_hold_the_switches() -> None:
+    from shiplab.physics import kernel
+
+    one = one_ship("lifeboat", speed_kn=5.0).params
+    assert engine._switches(one) == (True, None, None, None, None, None, None, None)
+    path, kernels = engine._step_kernels(one, fused=True)
+    assert path == "fused[thesis]"
+    assert kernel.step_kernel in kernels and begin_step_of(kernels)
+    sc = (
+        shiplab.ScenarioBuilder("two")
+        .ship("a", preset="lifeboat", position=(0, 0), speed_kn=5)
+        .ship("b", preset="kvlcc2", position=(2000, 0), speed_kn=5)
+        .build()
+    )
+    two = shiplab.make_state(sc).params
+    path, kernels = engine._step_kernels(two, fused=True)
+    assert path.startswith("fused[") and "hulls" in path and "grid" not in path
+    from shiplab.physics.contact import _collide_hulls, _grid_pairs
+
+    assert _collide_hulls in kernels and _grid_pairs not in kernels
+
+
+def begin_step_of(kernels: tuple[object, ...]) -> bool:
+    from shiplab.physics.bridge import begin_step
+
+    return kernels[0] is begin_step
+
+
+PROGRESS_PROBE = r"""
+import shiplab
+sc = shiplab.ScenarioBuilder("one").ship("a", preset="lifeboat", position=(0, 0), speed_kn=5).build()
+s = shiplab.step(shiplab.make_state(sc), None)
+s = shiplab.step(s, None)
+print("stepped", s.step_index)
+"""
+
+
+@pytest.mark.slow
+def test_progress_counts_real_compiles(tmp_path: Path) -> None:
+    """With an empty cache the first step says "kernel k of n" up to its last kernel; with the
+    cache filled, another process prints nothing."""
+    import os
+
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "nc"))
+    cold = subprocess.run(
+        [sys.executable, "-c", PROGRESS_PROBE], env=env, capture_output=True, text=True, check=True
+    )
+    assert cold.stdout.strip() == "stepped 2"
+    assert cold.stderr.count(engine.COMPILE_NOTICE) == 1
+    counts = [
+        (int(k), int(n)) for k, n in re.findall(r"kernel (\d+) of (\d+)", cold.stderr)
+    ]
+    assert counts and counts[-1][0] == counts[-1][1] >= 3  # it ends at its last kernel
+    assert [k for k, _ in counts] == sorted(k for k, _ in counts)  # counting up
+    assert "begin_step" in cold.stderr and "step_kernel" in cold.stderr
+    assert re.search(r"compiling done in \d+ s \(\d+ kernels", cold.stderr)
+    warm = subprocess.run(
+        [sys.executable, "-c", PROGRESS_PROBE], env=env, capture_output=True, text=True, check=True
+    )
+    assert warm.stderr == "" and warm.stdout.strip() == "stepped 2"
