@@ -144,8 +144,6 @@ def simulate(
     bar = None
     if progress:
         from tqdm.auto import tqdm
-
-        bar = tqdm(total=limit, unit="step")  # stays after the run (leave=True)
     for _ in range(limit):
         if state.done:
             break
@@ -153,6 +151,10 @@ def simulate(
         states.append(state)
         if bar is not None:
             bar.update(1)
+        elif progress:  # from the end of the first step, so its compiling is not in the rate
+            bar = tqdm(total=limit, unit="step", initial=1)  # stays after the run (leave=True)
+    if progress and bar is None:  # nothing to step
+        bar = tqdm(total=limit, unit="step")
     if bar is not None:
         bar.total = bar.n  # a run that ended early (all arrived) reads 100 %, not 46 %
         if hasattr(bar, "container"):  # tqdm.notebook: its bar widget keeps its own maximum

@@ -175,12 +175,41 @@ def _nearest_steps(x: np.ndarray, y: np.ndarray, group: np.ndarray, n_groups: in
     return out
 
 
+# Up to this many ships the nearest ship is found by numpy over every pair (nothing to compile).
+NEAREST_DIRECT_MAX_SHIPS = 64
+
+
+def _nearest_direct(x: np.ndarray, y: np.ndarray, group: np.ndarray) -> np.ndarray:
+    """:func:`_nearest_steps` by numpy over every pair of a group: the same indices.
+
+    The same distance (``hypot`` of the differences, ``x[j] - x[i]``) and the same ties (the
+    lowest index: ``argmin``'s first).  For small fleets, whose records then compile nothing.
+    """
+    n_t, n = x.shape
+    other = (group[:, None] == group[None, :]) & ~np.eye(n, dtype=bool)  # [i, j]
+    alone = ~other.any(axis=1)
+    out = np.empty((n_t, n), dtype=np.int64)
+    chunk = max(1, 2**20 // max(n * n, 1))
+    for t0 in range(0, n_t, chunk):
+        xs = x[t0 : t0 + chunk]
+        ys = y[t0 : t0 + chunk]
+        dist = np.hypot(xs[:, None, :] - xs[:, :, None], ys[:, None, :] - ys[:, :, None])
+        dist[:, ~other] = np.inf
+        dist[np.isnan(dist)] = np.inf  # (never in a state; as the grid, which skips them)
+        out[t0 : t0 + chunk] = np.argmin(dist, axis=2)
+    out[:, alone] = -1
+    return out
+
+
 def _closest(stack: np.ndarray, scenario: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Distance [m], bearing [rad] and index of the closest ship of the same scenario, per step."""
     _, group = np.unique(scenario, return_inverse=True)
     x = np.ascontiguousarray(stack[:, F.X])
     y = np.ascontiguousarray(stack[:, F.Y])
-    index = _nearest_steps(x, y, group.astype(np.int64), int(group.max()) + 1)
+    if x.shape[1] <= NEAREST_DIRECT_MAX_SHIPS:
+        index = _nearest_direct(x, y, group.astype(np.int64))
+    else:
+        index = _nearest_steps(x, y, group.astype(np.int64), int(group.max()) + 1)
     has = index >= 0
     t_idx = np.nonzero(has)[0]
     s_idx = np.nonzero(has)[1]

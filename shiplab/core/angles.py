@@ -1,13 +1,13 @@
 """Angle wrapping, written once: every layer (compiled kernels included) calls these.
 
-Each is a numba ufunc: it takes a float or an array in Python and a float inside compiled code,
-and gives the same bits either way (``(a + pi) % 2 pi - pi`` with Python's float modulo); NaN
-stays NaN.  Over an array, numpy may report an 'invalid value' for NaN entries (the compiled
-loop is vectorised, so the NaN test does not stop the modulo): wrap arrays that hold NaN under
-``np.errstate(invalid="ignore")``.  A ufunc
-call on one Python float costs a few microseconds; :func:`wrap_pi_float` and
-:func:`wrap_2pi_float` are the same definitions as plain Python functions for code that wraps one
-float at a time.
+Each takes a float or an array in Python (numpy, element by element) and a float (or an array)
+inside compiled code (numba's ``overload`` of the same name, the float definition compiled), and
+gives the same bits either way (``(a + pi) % 2 pi - pi`` with Python's float modulo, which is
+numpy's ``remainder``); NaN stays NaN.  A scalar gives a numpy float64, as a ufunc would.  They
+are plain Python functions, not numba ufuncs, so that importing them compiles and loads nothing
+(four cached ufuncs took half a second of ``import shiplab``).  :func:`wrap_pi_float` and
+:func:`wrap_2pi_float` are the float definitions as plain Python functions, for code that wraps
+one float at a time.
 
 Examples:
     >>> import math
@@ -22,8 +22,11 @@ Examples:
 from __future__ import annotations
 
 import math
+from typing import Any
 
-from numba import vectorize
+import numpy as np
+from numba import njit, types
+from numba.extending import overload
 
 __all__ = [
     "TWO_PI",
@@ -56,25 +59,98 @@ def wrap_2pi_float(a: float) -> float:
     return 0.0 if r >= TWO_PI else r  # a tiny negative ``a`` rounds up to 2 pi
 
 
-wrap_pi = vectorize(["float64(float64)"], cache=True)(wrap_pi_float)
-"""Angle [rad] wrapped to [-pi, pi) (ufunc; callable in compiled code)."""
-wrap_2pi = vectorize(["float64(float64)"], cache=True)(wrap_2pi_float)
-"""Angle [rad] wrapped to [0, 2 pi) (ufunc; callable in compiled code)."""
-
-
-@vectorize(["float64(float64)"], cache=True)
-def wrap_deg(deg: float) -> float:  # pragma: no cover - compiled
-    """Angle [deg] wrapped to [0, 360)."""
+def _wrap_deg_float(deg: float) -> float:
+    """Angle [deg] wrapped to [0, 360) (one Python float)."""
     if math.isnan(deg):
         return deg
     r = deg % 360.0
     return 0.0 if r >= 360.0 else r
 
 
-@vectorize(["float64(float64)"], cache=True)
-def heading_deg(psi: float) -> float:  # pragma: no cover - compiled
-    """Heading [rad] as compass degrees in [0, 360)."""
+def _heading_deg_float(psi: float) -> float:
+    """Heading [rad] as compass degrees in [0, 360) (one Python float)."""
     if math.isnan(psi):
         return psi
     r = math.degrees(psi) % 360.0
     return 0.0 if r >= 360.0 else r
+
+
+def _on_arrays(a: Any, shift: float, period: float, scale: float | None) -> Any:
+    """``(scale * a + shift) % period`` (Python's float modulo, as numpy's), half-open, ``-shift``.
+
+    The same operations as the float definitions, element by element, so the same bits; a
+    scalar in gives a numpy float64 out (as a ufunc would).
+    """
+    x = np.asarray(a, dtype=np.float64)
+    if scale is not None:
+        x = np.degrees(x)
+    r = np.remainder(x + shift if shift else x, period)
+    r = np.where(r >= period, 0.0, r)
+    if shift:
+        r = r - shift
+    return r[()] if r.ndim == 0 else r
+
+
+def wrap_pi(a: Any) -> Any:
+    """Angle [rad] wrapped to [-pi, pi): a float or an array; callable in compiled code."""
+    if isinstance(a, float):
+        return np.float64(wrap_pi_float(a))
+    return _on_arrays(a, math.pi, TWO_PI, None)
+
+
+def wrap_2pi(a: Any) -> Any:
+    """Angle [rad] wrapped to [0, 2 pi): a float or an array; callable in compiled code."""
+    if isinstance(a, float):
+        return np.float64(wrap_2pi_float(a))
+    return _on_arrays(a, 0.0, TWO_PI, None)
+
+
+def wrap_deg(deg: Any) -> Any:
+    """Angle [deg] wrapped to [0, 360): a float or an array; callable in compiled code."""
+    if isinstance(deg, float):
+        return np.float64(_wrap_deg_float(deg))
+    return _on_arrays(deg, 0.0, 360.0, None)
+
+
+def heading_deg(psi: Any) -> Any:
+    """Heading [rad] as compass degrees in [0, 360): a float or an array; also compiled."""
+    if isinstance(psi, float):
+        return np.float64(_heading_deg_float(psi))
+    return _on_arrays(psi, 0.0, 360.0, 1.0)
+
+
+# In compiled code each name is its float definition, compiled (numba's overload); an array
+# argument is wrapped element by element.
+_COMPILED = {
+    wrap_pi: njit(cache=True)(wrap_pi_float),
+    wrap_2pi: njit(cache=True)(wrap_2pi_float),
+    wrap_deg: njit(cache=True)(_wrap_deg_float),
+    heading_deg: njit(cache=True)(_heading_deg_float),
+}
+
+
+def _register(python_function: Any, scalar: Any) -> None:
+    """Let compiled code call ``python_function``: ``scalar`` on numbers, looped over arrays."""
+
+    @overload(python_function, jit_options={"cache": True})
+    def _compiled(a: Any) -> Any:
+        if isinstance(a, (types.Float, types.Integer)):
+
+            def one(a: Any) -> Any:  # (annotated as _compiled: numba compares the two)
+                return scalar(float(a))
+
+            return one
+        if isinstance(a, types.Array):
+
+            def loop(a: Any) -> Any:
+                out = np.empty(a.shape)
+                for index in np.ndindex(a.shape):
+                    out[index] = scalar(float(a[index]))
+                return out
+
+            return loop
+        return None
+
+
+for _python, _scalar in _COMPILED.items():
+    _register(_python, _scalar)

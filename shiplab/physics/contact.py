@@ -201,6 +201,14 @@ def _circles_meet(
 
 
 @njit(cache=True)
+def _touch_at(
+    prev: np.ndarray, d: np.ndarray, tb: np.ndarray, i: int, j: int, lam: float, gap: float
+) -> bool:
+    """Whether the hulls of ships ``i`` and ``j`` touch (within ``gap``) at fraction ``lam``."""
+    return _rects_within(_pose(prev, d, tb, i, lam), _pose(prev, d, tb, j, lam), tb, i, j, gap)
+
+
+@njit(cache=True)
 def first_contact(
     prev: np.ndarray,
     d: np.ndarray,
@@ -231,16 +239,14 @@ def first_contact(
     last = -1.0
     for k in range(n_try + 1):
         lam = lo + (hi - lo) * k / n_try
-        if _rects_within(_pose(prev, d, tb, i, lam), _pose(prev, d, tb, j, lam), tb, i, j, gap):
+        if _touch_at(prev, d, tb, i, j, lam, gap):
             if last < 0.0:
                 return lam
             n_half = math.ceil(math.log2(max(travel * (lam - last) / PAIR_CONTACT_TOL_M, 1.0)))
             top = lam
             for _ in range(n_half):
                 mid = 0.5 * (last + top)
-                if _rects_within(
-                    _pose(prev, d, tb, i, mid), _pose(prev, d, tb, j, mid), tb, i, j, gap
-                ):
+                if _touch_at(prev, d, tb, i, j, mid, gap):
                     top = mid
                 else:
                     last = mid
@@ -317,11 +323,15 @@ def _pair_radius(d: np.ndarray, tb: np.ndarray, prev: np.ndarray) -> tuple[np.nd
     n_ships = d.shape[1]
     radius = np.empty(n_ships)
     shift = 0.0  # the farthest a pivot moved along x or y in the step [m]
+    widest = -math.inf  # the largest radius [m]
+    gap = -math.inf  # the largest collision distance [m]
     for i in range(n_ships):
         shift = max(shift, abs(d[F.X, i] - prev[F.X, i]), abs(d[F.Y, i] - prev[F.Y, i]))
         ahead = max(tb[C.BOW, i], tb[C.LENGTH, i] - tb[C.BOW, i])
         radius[i] = math.hypot(ahead, 0.5 * tb[C.WIDTH, i])
-    return radius, 2.0 * radius.max() + 2.0 * shift + tb[C.COLLISION_DISTANCE].max()
+        widest = max(widest, radius[i])  # (loops, not ndarray.max(): quicker to compile)
+        gap = max(gap, tb[C.COLLISION_DISTANCE, i])
+    return radius, 2.0 * widest + 2.0 * shift + gap
 
 
 @njit(cache=True)

@@ -179,11 +179,14 @@ class _CompileProgress:
         self.t0 = 0.0
 
     def on_start(self, event: Any) -> None:
-        if self.bar is None and id(event.data["dispatcher"]) in self.names:
-            from tqdm.auto import tqdm
+        if self.t0 or id(event.data["dispatcher"]) not in self.names:
+            return
+        from tqdm.auto import tqdm
 
-            tqdm.write(COMPILE_NOTICE, file=sys.stderr)
-            self.t0 = time.perf_counter()
+        tqdm.write(COMPILE_NOTICE, file=sys.stderr)
+        self.t0 = time.perf_counter()
+        notebook = any(c.__module__ == "tqdm.notebook" for c in tqdm.__mro__)
+        if notebook or sys.stderr.isatty():  # a notebook's widget, a terminal's line
             self.bar = tqdm(
                 total=max(self.expected, 1),
                 desc="shiplab: compiling",
@@ -194,18 +197,26 @@ class _CompileProgress:
 
     def on_end(self, event: Any) -> None:
         name = self.names.get(id(event.data["dispatcher"]))
-        if name is None or self.bar is None:
+        if name is None or not self.t0:
             return
         self.done += 1
-        if self.done > self.bar.total:
-            self.bar.total = self.done
+        total = max(self.expected, self.done)
+        if self.bar is None:  # a log or a pipe: one line a kernel
+            seconds = time.perf_counter() - self.t0
+            print(
+                f"shiplab: compiling: kernel {self.done} of {total} [{seconds:.0f} s], {name}",
+                file=sys.stderr,
+            )
+            return
+        self.bar.total = total
         self.bar.set_postfix_str(name, refresh=False)
         self.bar.update(1)
 
     def close(self) -> None:
-        if self.bar is None:
+        if not self.t0:
             return
-        self.bar.close()
+        if self.bar is not None:
+            self.bar.close()
         from tqdm.auto import tqdm
 
         seconds = time.perf_counter() - self.t0

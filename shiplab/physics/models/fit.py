@@ -30,7 +30,6 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from scipy.optimize import least_squares
 
 from shiplab.core.layout import C, F
 
@@ -193,6 +192,8 @@ def fit_nomoto(
             speed_exponents=speed_exponents,
         )
         return (sim - rr) / scale_r
+
+    from scipy.optimize import least_squares  # (scipy.optimize takes 0.2 s to import)
 
     sol = least_squares(
         residual,
