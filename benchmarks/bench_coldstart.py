@@ -115,7 +115,9 @@ def main() -> None:
     for name in runs[0]:
         value = statistics.median(r[name] for r in runs)
         target = TARGETS_S.get(name)
-        verdict = "" if target is None else f"(<= {target:g} s: {'ok' if value <= target else 'MISSED'})"
+        verdict = (
+            "" if target is None else f"(<= {target:g} s: {'ok' if value <= target else 'MISSED'})"
+        )
         print(f"  {name:28s} {value:7.2f} s  {verdict}")
 
 

@@ -139,9 +139,7 @@ def test_progress_counts_real_compiles(tmp_path: Path) -> None:
     )
     assert cold.stdout.strip() == "stepped 2"
     assert cold.stderr.count(engine.COMPILE_NOTICE) == 1
-    counts = [
-        (int(k), int(n)) for k, n in re.findall(r"kernel (\d+) of (\d+)", cold.stderr)
-    ]
+    counts = [(int(k), int(n)) for k, n in re.findall(r"kernel (\d+) of (\d+)", cold.stderr)]
     assert counts and counts[-1][0] == counts[-1][1] >= 3  # it ends at its last kernel
     assert [k for k, _ in counts] == sorted(k for k, _ in counts)  # counting up
     assert "begin_step" in cold.stderr and "step_kernel" in cold.stderr
