@@ -97,7 +97,6 @@ def test_without_the_extra_the_error_says_what_to_install(
         geo.coast((1.0, 0.0, 0.0, 1.0))
 
 
-@pytest.mark.skipif(os.environ.get("SHIPLAB_QUICK") == "1", reason="reads 85 MB of GSHHG")
 def test_gshhg_full_reads_with_numpy(
     tmp_path: os.PathLike[str], monkeypatch: pytest.MonkeyPatch
 ) -> None:
