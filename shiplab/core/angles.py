@@ -129,10 +129,13 @@ _COMPILED = {
 }
 
 
+_CACHED: Any = {"cache": True}  # numba's jit options (its typed dict has no "cache" key)
+
+
 def _register(python_function: Any, scalar: Any) -> None:
     """Let compiled code call ``python_function``: ``scalar`` on numbers, looped over arrays."""
 
-    @overload(python_function, jit_options={"cache": True})
+    @overload(python_function, jit_options=_CACHED)
     def _compiled(a: Any) -> Any:
         if isinstance(a, (types.Float, types.Integer)):
 

@@ -27,6 +27,7 @@ from __future__ import annotations
 import os
 import tempfile
 from pathlib import Path
+from typing import Any
 
 __all__ = ["cache_root", "configure_numba", "numba_cache_dir"]
 
@@ -75,5 +76,6 @@ def configure_numba() -> str:
     os.environ.setdefault("NUMBA_CACHE_DIR", path)
     from numba.core import config
 
-    config.CACHE_DIR = path  # read when a cache=True function is decorated
+    config_any: Any = config
+    config_any.CACHE_DIR = path  # read when a cache=True function is decorated
     return path

@@ -201,11 +201,12 @@ def compiled_kernels(on: tuple[object, ...], path: str) -> tuple[Any, ...]:
         if grid_on is not None:
             kernels.append(contact._grid_pairs)
     kernels += [end_step, first_non_finite, _advance_ship]
-    kernels += {
+    by_path: dict[str, list[Any]] = {
         "fused": [advance_compiled, step_kernel],
         "split": [advance_compiled],
         "parallel": [advance_compiled_parallel],
-    }[path]
+    }
+    kernels += by_path[path]
     return tuple(kernels)
 
 
