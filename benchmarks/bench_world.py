@@ -40,7 +40,7 @@ from shiplab.core.hull import hull_corners
 from shiplab.core.state import C, F, ShipStatus
 from shiplab.scenario.schema import MapSpec, Scenario, ShipSpec
 from shiplab.sensors import lidar
-from shiplab.world import _land
+from shiplab.world import land_kernels
 from shiplab.world.build import build_world
 from shiplab.world.world import PARALLEL_MIN_HULLS, World
 
@@ -221,7 +221,7 @@ def bench_checks(min_time: float) -> None:
             d0: np.ndarray = d0, tb: np.ndarray = tb, index: np.ndarray = index,
             thr: np.ndarray = thr, limit: np.ndarray = limit, prev: np.ndarray = prev,
         ) -> None:  # fmt: skip
-            _land.land_check(d0.copy(), prev, tb, index, thr, limit, grid)
+            land_kernels.land_check(d0.copy(), prev, tb, index, thr, limit, grid)
 
         polys_ref = shapely.polygons(corners())
 

@@ -2,7 +2,9 @@
 
 Every import counts, at module level or inside a function; only ``if TYPE_CHECKING:`` imports
 are free.  The order is README.md's "How the code is laid out"; parts on one line are siblings
-and must not import each other.
+and must not import each other.  Within a part, no two modules import each other (directly or
+round a longer cycle; a package's ``__init__`` counts as a module), and no part imports another
+part's private (``_name``) module or name.
 """
 
 from __future__ import annotations
@@ -54,8 +56,15 @@ def _module_name(path: Path, package: Path = PACKAGE) -> str:
     return ".".join(parts)
 
 
-def _imports(path: Path, package: Path = PACKAGE) -> list[tuple[int, str]]:
-    """``(line, imported shiplab module)`` of every import in ``path`` outside TYPE_CHECKING."""
+def _modules(package: Path = PACKAGE) -> dict[str, Path]:
+    return {_module_name(p, package): p for p in sorted(package.rglob("*.py"))}
+
+
+def _named_imports(path: Path, package: Path = PACKAGE) -> list[tuple[int, str]]:
+    """``(line, name)`` of every shiplab name ``path`` imports outside TYPE_CHECKING.
+
+    ``from shiplab.a import b`` gives ``shiplab.a.b`` (a module or a name of ``shiplab.a``).
+    """
     tree = ast.parse(path.read_text(encoding="utf-8"))
     free: set[int] = set()
     for node in ast.walk(tree):
@@ -77,11 +86,68 @@ def _imports(path: Path, package: Path = PACKAGE) -> list[tuple[int, str]]:
                 target = ".".join([*base, *([node.module] if node.module else [])])
             else:
                 target = node.module or ""
-            if target == "shiplab":  # from shiplab import presets, ...
-                out += [(node.lineno, f"shiplab.{a.name}") for a in node.names]
-            elif target.startswith("shiplab."):
-                out.append((node.lineno, target))
+            if target == "shiplab" or target.startswith("shiplab."):
+                out += [(node.lineno, f"{target}.{a.name}") for a in node.names]
     return out
+
+
+def _module_graph(package: Path = PACKAGE) -> dict[str, dict[str, int]]:
+    """module -> {imported module: line}, each name resolved to the module that defines it."""
+    mods = _modules(package)
+    graph: dict[str, dict[str, int]] = {m: {} for m in mods}
+    for me, path in mods.items():
+        for line, name in _named_imports(path, package):
+            while name not in mods and "." in name:
+                name = name.rsplit(".", 1)[0]
+            if name in mods and name != me:
+                graph[me].setdefault(name, line)
+    return graph
+
+
+def _cycles(graph: dict[str, dict[str, int]]) -> list[list[str]]:
+    """The strongly connected groups of more than one module (Tarjan), each sorted."""
+    index: dict[str, int] = {}
+    low: dict[str, int] = {}
+    stack: list[str] = []
+    on: set[str] = set()
+    found: list[list[str]] = []
+
+    def visit(v: str) -> None:
+        index[v] = low[v] = len(index)
+        stack.append(v)
+        on.add(v)
+        for w in graph[v]:
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in on:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            group = []
+            while True:
+                w = stack.pop()
+                on.discard(w)
+                group.append(w)
+                if w == v:
+                    break
+            if len(group) > 1:
+                found.append(sorted(group))
+
+    for v in sorted(graph):
+        if v not in index:
+            visit(v)
+    return found
+
+
+def _private_imports(package: Path = PACKAGE) -> list[str]:
+    bad = []
+    for me, path in _modules(package).items():
+        for line, name in _named_imports(path, package):
+            if _part(name) == _part(me):
+                continue
+            if any(p.startswith("_") and not p.startswith("__") for p in name.split(".")):
+                bad.append(f"{path.relative_to(package.parent)}:{line}: imports {name}")
+    return bad
 
 
 def _violations(package: Path = PACKAGE) -> list[str]:
@@ -91,7 +157,7 @@ def _violations(package: Path = PACKAGE) -> list[str]:
         if src in TOP:
             continue
         assert src in LEVEL, f"{path}: top-level part {src!r} is in no layer of LAYERS"
-        for line, target in _imports(path, package):
+        for line, target in _named_imports(path, package):
             dst = _part(target)
             if dst == src or (dst in TOP and target == "shiplab"):
                 continue
@@ -128,6 +194,45 @@ def test_the_check_sees_function_level_and_relative_imports(tmp_path: Path) -> N
     bad = _violations(tmp_path / "shiplab")
     assert len(bad) == 2, bad
     assert "shiplab.run" in bad[0] and "shiplab.agents" in bad[1]
+
+
+def test_no_modules_import_each_other() -> None:
+    graph = _module_graph()
+    lines = [
+        " -> ".join(f"{m} (line {graph[m].get(g[(k + 1) % len(g)], '?')})" for k, m in enumerate(g))
+        for g in _cycles(graph)
+    ]
+    assert not lines, "import cycles:\n" + "\n".join(lines)
+
+
+def test_no_part_imports_another_parts_private_module_or_name() -> None:
+    bad = _private_imports()
+    assert not bad, "private imports across parts:\n" + "\n".join(bad)
+
+
+def test_the_cycle_and_privacy_checks_see_what_they_must(tmp_path: Path) -> None:
+    """The checkers themselves: a cycle through a function-level import and a package face."""
+    root = tmp_path / "shiplab"
+    (root / "core").mkdir(parents=True)
+    (root / "sim").mkdir()
+    (root / "__init__.py").write_text("")
+    (root / "core" / "__init__.py").write_text("from shiplab.core.a import f\n")
+    (root / "core" / "a.py").write_text("def f():\n    from shiplab.core import b\n")
+    (root / "core" / "b.py").write_text("from shiplab.core import f\n")  # b -> face -> a -> b
+    (root / "core" / "_hidden.py").write_text("x = 1\n")
+    (root / "core" / "c.py").write_text(
+        "from typing import TYPE_CHECKING\nif TYPE_CHECKING:\n    from shiplab.core import a\n"
+    )
+    (root / "sim" / "__init__.py").write_text("")
+    (root / "sim" / "d.py").write_text(
+        "from shiplab.core import _hidden\nfrom shiplab.core.a import _g\nimport shiplab.core.c\n"
+    )
+    assert _cycles(_module_graph(root)) == [["shiplab.core", "shiplab.core.a", "shiplab.core.b"]]
+    bad = _private_imports(root)
+    assert [b.split(": ")[-1] for b in bad] == [
+        "imports shiplab.core._hidden",
+        "imports shiplab.core.a._g",
+    ], bad
 
 
 @pytest.mark.parametrize("call", ["make_state", "step", "simulate"])

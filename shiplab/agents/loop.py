@@ -6,7 +6,7 @@ One agent object per (name, weights file) drives all its ships; each ship has it
 their own ``agent.observe(state, index)`` where they have one, else the vector of
 ``shiplab.observation.vector.observe(state, index)``, and their numeric actions become orders
 through ``agent.to_controls(action, state, index)`` (packed ``(K.COUNT,)``) where they have it,
-else ``shiplab.observation.vector.decode_action(action, state, index)`` (imported only then).
+else ``shiplab.observation.spaces.decode_action(action, state, index)`` (imported only then).
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from shiplab.agents import make_agent
+from shiplab.agents.factory import make_agent
 from shiplab.agents.protocol import Action, AgentObservation, as_action
 from shiplab.core.controls import telegraph_revolutions
 from shiplab.core.layout import C, K
@@ -153,7 +153,7 @@ def orders_of(agent: Any, raw: Any, state: SimState, i: int) -> np.ndarray | Non
     elif callable(getattr(agent, "to_controls", None)):
         return np.asarray(agent.to_controls(raw, state, i), dtype=np.float64)
     else:
-        from shiplab.observation.vector import decode_action
+        from shiplab.observation.spaces import decode_action
 
         action = as_action(decode_action(raw, state, i))
     if action is None or action.empty:

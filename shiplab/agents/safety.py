@@ -95,7 +95,7 @@ class SafetyFilter:
             if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
                 raise ValueError(f"safety_filter: field {field!r} must be a positive number")
         if isinstance(agent, str):
-            from shiplab.agents import make_agent
+            from shiplab.agents.factory import make_agent
 
             try:
                 agent = make_agent(agent)

@@ -33,7 +33,7 @@ from shiplab.physics.bridge import OMEGA_PER_U_L
 from shiplab.physics.environment import current_field
 from shiplab.physics.models import nomoto
 from shiplab.sim.environment import world_of
-from shiplab.world import _land
+from shiplab.world import land_kernels
 
 __all__ = [
     "SPEED_LOSS",
@@ -167,7 +167,7 @@ class Scene:
             self.length * one, self.width * one, self.bow * one,
         )  # fmt: skip
         # the serial kernel: an agent's few thousand hulls a decision gain nothing from threads
-        dist, _ = _land.hull_land_distance(
+        dist, _ = land_kernels.hull_land_distance(
             np.ascontiguousarray(corners), np.full(n, float(cap)), self.world.kernel_land
         )
         return np.where(np.isfinite(dist), dist, cap).reshape(shape)

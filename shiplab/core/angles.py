@@ -30,6 +30,7 @@ from numba.extending import overload
 
 __all__ = [
     "TWO_PI",
+    "compass_unit",
     "heading_deg",
     "wrap_2pi",
     "wrap_2pi_float",
@@ -157,3 +158,15 @@ def _register(python_function: Any, scalar: Any) -> None:
 
 for _python, _scalar in _COMPILED.items():
     _register(_python, _scalar)
+
+
+def compass_unit(direction_deg: float) -> tuple[float, float]:
+    """``(north, east)`` of a compass direction [deg], exact at the quarter turns.
+
+    A wind from dead ahead then has no sideways part at all: a symmetric run stays symmetric.
+    """
+    quarter = direction_deg / 90.0
+    if quarter == round(quarter):
+        return ((1.0, 0.0), (0.0, 1.0), (-1.0, 0.0), (0.0, -1.0))[round(quarter) % 4]
+    a = math.radians(direction_deg)
+    return math.cos(a), math.sin(a)

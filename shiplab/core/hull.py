@@ -14,11 +14,15 @@ Examples:
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 import shapely
 
 from shiplab.core.layout import C
-from shiplab.core.state import SimState
+
+if TYPE_CHECKING:
+    from shiplab.core.state import SimState
 
 __all__ = ["hull_corners", "hull_polygons", "state_hull_corners"]
 

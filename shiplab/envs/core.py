@@ -35,7 +35,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from shiplab.core.angles import wrap_2pi
+from shiplab.core.angles import compass_unit, wrap_2pi
 from shiplab.core.controls import merge_orders
 from shiplab.core.layout import C, F, K
 from shiplab.core.state import ShipParams, ShipStatus, SimState
@@ -46,7 +46,7 @@ from shiplab.observation.sea import N_SEA, sea_slots
 from shiplab.observation.sensing import SlotSensing
 from shiplab.observation.vector import obs_size
 from shiplab.physics.environment import E
-from shiplab.scenario.compile import _unit, make_params
+from shiplab.scenario.compile import make_params
 from shiplab.scenario.schema import CurrentSpec, Scenario, WindSpec
 from shiplab.sim.engine import step
 
@@ -597,13 +597,13 @@ class BatchSim:
         cols = slice(s * self.templates.m, (s + 1) * self.templates.m)
         if rand.current_kn is not None:
             speed = float(rng.uniform(*rand.current_kn))
-            north, east = _unit(float(rng.uniform(*rand.current_dir_deg)))
+            north, east = compass_unit(float(rng.uniform(*rand.current_dir_deg)))
             env[E.CUR_N, cols] = speed * KNOT * north
             env[E.CUR_E, cols] = speed * KNOT * east
             env[E.CUR_GRID, cols] = -1.0
         if rand.wind_kn is not None:
             speed = float(rng.uniform(*rand.wind_kn))
-            north, east = _unit(float(rng.uniform(*rand.wind_dir_deg)) + 180.0)  # FROM -> to
+            north, east = compass_unit(float(rng.uniform(*rand.wind_dir_deg)) + 180.0)  # FROM -> to
             env[E.WIND_N, cols] = speed * KNOT * north
             env[E.WIND_E, cols] = speed * KNOT * east
             env[E.GUST, cols] = -1.0

@@ -15,7 +15,7 @@ truth and there are no lidar slots.  Otherwise :class:`SlotSensing` overwrites, 
   AIS (unlimited, exact, every step) keeps the ground truth, which is what that AIS reports.
 
 The lidar slots of every learner of the batch are cast at once, in one compiled call against the
-hulls of each slot (``shiplab.world._land.ray_hull_cast_spans``) and one per distinct world
+hulls of each slot (``shiplab.world.land_kernels.ray_hull_cast_spans``) and one per distinct world
 against its land, with the arithmetic of :func:`shiplab.sensors.lidar`: the readings are the
 bits that lidar gives on each slot's own state (tests/observation/test_sensing.py checks it).
 The AIS is read on each slot's own state (the slot's columns, its episode clock).  Noise comes
@@ -254,13 +254,13 @@ class SlotSensing:
         """The lidar slots of the learners ``rows``: every beam of every slot cast at once.
 
         One compiled call against the other hulls of each learner's slot
-        (:func:`shiplab.world._land.ray_hull_cast_spans`, each slot a block of columns) and one per
-        distinct world against its land (:meth:`World.ray_distance`), with the same arithmetic
-        as :func:`shiplab.sensors.lidar` on each slot's own state, so the readings are the same
-        bits as reading the slots one by one.
+        (:func:`shiplab.world.land_kernels.ray_hull_cast_spans`, each slot a block of columns) and
+        one per distinct world against its land (:meth:`World.ray_distance`), with the same
+        arithmetic as :func:`shiplab.sensors.lidar` on each slot's own state, so the readings are
+        the same bits as reading the slots one by one.
         """
         from shiplab.core.hull import hull_corners
-        from shiplab.world import _land
+        from shiplab.world import land_kernels
 
         nb, m = self.beams, self.m
         slots = slot_of[rows]
@@ -277,7 +277,7 @@ class SlotSensing:
             data[F.X], data[F.Y], data[F.PSI], table[C.LENGTH], table[C.WIDTH], table[C.BOW]
         )
         span = np.stack([slots * m, (slots + 1) * m], axis=1).astype(np.int64)
-        best, _ = _land.ray_hull_cast_spans(
+        best, _ = land_kernels.ray_hull_cast_spans(
             x, y, ang, rng_m, col, span, np.ascontiguousarray(corners)
         )
         for w, cands in self.world_groups:

@@ -54,8 +54,6 @@ Examples:
 
 from __future__ import annotations
 
-from typing import Any
-
 import numpy as np
 
 from shiplab.core.layout import C
@@ -68,7 +66,6 @@ from shiplab.sensors.params import SensorParams
 
 __all__ = [
     "ais_source",
-    "decode_action",
     "obs_size",
     "observation_names",
     "observe",
@@ -183,7 +180,7 @@ def _lidar_slots(state: SimState, idx: np.ndarray, beams: int) -> np.ndarray:
     from dataclasses import replace
 
     from shiplab.sensors import lidar
-    from shiplab.sensors._common import environment, specs_of
+    from shiplab.sensors.common import environment, specs_of
 
     env = environment(state)
     chosen = set(idx.tolist())
@@ -213,15 +210,3 @@ def scenario_spans(state: SimState, indices: np.ndarray) -> np.ndarray:
         else:
             out[k] = (0, len(sc))
     return out
-
-
-def decode_action(
-    action: Any, state: SimState, index: int, config: EnvConfig | None = None
-) -> dict[str, float]:
-    """Named orders of an environment ``action``, for agent loops that feed models with ``observe``.
-
-    See :func:`shiplab.observation.spaces.decode_action` and :func:`observe`.
-    """
-    from shiplab.observation.spaces import decode_action as decode
-
-    return decode(action, state, index, config)

@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from shiplab.core.angles import wrap_2pi_float
+from shiplab.core.angles import compass_unit, wrap_2pi_float
 from shiplab.core.layout import C, F
 from shiplab.core.state import ShipParams, SimState
 from shiplab.core.units import KNOT, TONNE
@@ -347,18 +347,6 @@ def _windage(f: Mapping[str, Any], length: float, width: float) -> tuple[float, 
     )
 
 
-def _unit(direction_deg: float) -> tuple[float, float]:
-    """``(north, east)`` of a direction [deg], exact at the quarter turns.
-
-    A wind from dead ahead then has no sideways part at all: a symmetric run stays symmetric.
-    """
-    quarter = direction_deg / 90.0
-    if quarter == round(quarter):
-        return ((1.0, 0.0), (0.0, 1.0), (-1.0, 0.0), (0.0, -1.0))[round(quarter) % 4]
-    a = math.radians(direction_deg)
-    return math.cos(a), math.sin(a)
-
-
 def _grid_block(
     blocks: list[np.ndarray], cache: dict[tuple[str, str], int], path: str, kind: str
 ) -> int:
@@ -406,12 +394,12 @@ def compile_environment(
         if cur is not None and cur.file is not None:
             et[E.CUR_GRID, idx] = _grid_block(blocks, cache, cur.file, "current")
         elif cur is not None:
-            north, east = _unit(cur.direction_deg)
+            north, east = compass_unit(cur.direction_deg)
             et[E.CUR_N, idx] = cur.speed_kn * KNOT * north
             et[E.CUR_E, idx] = cur.speed_kn * KNOT * east
         wind = spec.wind
         if wind is not None and wind.speed_kn > 0.0:
-            north, east = _unit(wind.direction_deg + 180.0)  # FROM -> the way it blows
+            north, east = compass_unit(wind.direction_deg + 180.0)  # FROM -> the way it blows
             speed = wind.speed_kn * KNOT
             et[E.WIND_N, idx] = speed * north
             et[E.WIND_E, idx] = speed * east

@@ -2,12 +2,35 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from shiplab.scenario.errors import ScenarioError, locate
-from shiplab.scenario.schema import MANDATORY_PHYSICS, TRACK_EXCLUDES, ShipSpec
 
-__all__ = ["DEFAULTS", "resolve_ship"]
+if TYPE_CHECKING:
+    from shiplab.scenario.schema import ShipSpec
+
+__all__ = ["DEFAULTS", "MANDATORY_PHYSICS", "TRACK_EXCLUDES", "resolve_ship"]
+
+# Fields the thesis makes mandatory for the physics (4.2, 4.3.1); a preset can supply them.
+MANDATORY_PHYSICS: tuple[str, ...] = (
+    "length_m",
+    "width_m",
+    "mass_t",
+    "speed_max_kn",
+    "rudder_area_m2",
+    "rudder_coef",
+    "rudder_hard_over_s",
+    "prop_coef",
+    "prop_diameter_m",
+    "rpm_max",
+    "rpm_min",
+)
+
+#: Fields a ``model: track`` ship may not have: it follows its track, not orders.
+TRACK_EXCLUDES: tuple[str, ...] = (
+    "agent", "autopilot", "destination", "waypoints", "orders", "target_speed_kn", "rudder_deg",
+    "rpm",
+)  # fmt: skip
 
 # Defaults of optional fields (thesis 4.2 where it gives one).
 DEFAULTS: dict[str, Any] = {

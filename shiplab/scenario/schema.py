@@ -33,8 +33,10 @@ from pydantic import (
 from pydantic_core import PydanticKnownError
 
 from shiplab.core.registry import AGENTS
+from shiplab.scenario import resolve as resolution
 from shiplab.scenario.errors import ScenarioError, _unit, problem, problems, short
 from shiplab.scenario.limits import Limits, get_limits, read_regular_file
+from shiplab.scenario.resolve import MANDATORY_PHYSICS, TRACK_EXCLUDES
 from shiplab.sensors.params import DEFAULT as _SENSORS
 
 __all__ = [
@@ -131,22 +133,6 @@ def clean_id(value: Any) -> str | None:
     except ValueError:
         return None
     return text if isinstance(text, str) and text else None
-
-
-# Fields the thesis makes mandatory for the physics (4.2, 4.3.1); a preset can supply them.
-MANDATORY_PHYSICS: tuple[str, ...] = (
-    "length_m",
-    "width_m",
-    "mass_t",
-    "speed_max_kn",
-    "rudder_area_m2",
-    "rudder_coef",
-    "rudder_hard_over_s",
-    "prop_coef",
-    "prop_diameter_m",
-    "rpm_max",
-    "rpm_min",
-)
 
 
 def _limits(info: ValidationInfo | None) -> Limits:
@@ -430,13 +416,6 @@ class TrackSpec(_Strict):
         return found[key]
 
 
-#: Fields a ``model: track`` ship may not have: it follows its track, not orders.
-TRACK_EXCLUDES: tuple[str, ...] = (
-    "agent", "autopilot", "destination", "waypoints", "orders", "target_speed_kn", "rudder_deg",
-    "rpm",
-)  # fmt: skip
-
-
 class ShipSpec(_Strict):
     """One ship of a scenario, as written in the file (before its preset is applied).
 
@@ -608,9 +587,7 @@ class ShipSpec(_Strict):
         """A copy; with ``update`` its fields are resolved again (a changed ship may not hold)."""
         copy = super().model_copy(update=update, deep=deep)
         if update:
-            from shiplab.scenario.resolve import resolve_ship
-
-            copy._resolved = resolve_ship(copy)
+            copy._resolved = resolution.resolve_ship(copy)
         return copy
 
 
@@ -669,10 +646,8 @@ def _track_start(data: Mapping[str, Any], info: ValidationInfo) -> Mapping[str, 
 
 def _resolve(ship: ShipSpec) -> dict[str, Any]:
     """:func:`~shiplab.scenario.resolve.resolve_ship` of a ship, problems located at its field."""
-    from shiplab.scenario.resolve import resolve_ship
-
     try:
-        return resolve_ship(ship)
+        return resolution.resolve_ship(ship)
     except ScenarioError as exc:
         at = (exc.field,) if exc.field else ()
         raise problems([(at, exc.detail, getattr(ship, exc.field or "id", None))]) from None

@@ -27,7 +27,7 @@ import numpy as np
 from shiplab.core.angles import heading_deg, wrap_deg
 from shiplab.core.state import SimState
 from shiplab.core.units import KNOT
-from shiplab.sensors._common import STREAM_AIS, rng_for, same_scenario, sensor_specs
+from shiplab.sensors.common import STREAM_AIS, rng_for, same_scenario, sensor_specs
 
 __all__ = ["AisReading", "ais"]
 

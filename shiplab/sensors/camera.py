@@ -25,7 +25,7 @@ import numpy as np
 
 from shiplab.core.angles import wrap_pi
 from shiplab.core.state import SimState
-from shiplab.sensors._common import environment, hulls, specs_of
+from shiplab.sensors.common import environment, hulls, specs_of
 
 if TYPE_CHECKING:
     from shiplab.sim.environment import Environment

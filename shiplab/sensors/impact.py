@@ -18,7 +18,7 @@ import shapely
 
 from shiplab.core.layout import C
 from shiplab.core.state import ShipStatus, SimState
-from shiplab.sensors._common import environment, hulls, sensor_specs
+from shiplab.sensors.common import environment, hulls, sensor_specs
 
 __all__ = ["contacts", "impact"]
 

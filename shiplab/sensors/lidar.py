@@ -22,8 +22,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from shiplab.core.state import SimState
-from shiplab.sensors._common import STREAM_LIDAR, environment, hulls, rng_for, specs_of
-from shiplab.world import _land
+from shiplab.sensors.common import STREAM_LIDAR, environment, hulls, rng_for, specs_of
+from shiplab.world import land_kernels
 
 __all__ = ["LidarReading", "lidar"]
 
@@ -82,7 +82,7 @@ def lidar(state: SimState, rng: np.random.Generator | None = None) -> LidarReadi
     bearing = np.where(valid, 2.0 * np.pi * col[None, :] / beams[:, None], np.nan)
     ang = np.ascontiguousarray(psi[:, None] + np.where(valid, bearing, 0.0))
     # other hulls of the same scenario, then the land of each world
-    best, hit = _land.ray_hull_cast(
+    best, hit = land_kernels.ray_hull_cast(
         x, y, ang, rng_m, on, scen[on].astype(np.int64), np.ascontiguousarray(hulls(state)),
         scen.astype(np.int64),
     )  # fmt: skip

@@ -20,7 +20,7 @@ import shapely
 
 from shiplab.core.angles import heading_deg
 from shiplab.core.state import SimState
-from shiplab.sensors._common import hulls, same_scenario
+from shiplab.sensors.common import hulls, same_scenario
 
 __all__ = ["PairGeometry", "pair_geometry"]
 

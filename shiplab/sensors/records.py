@@ -22,7 +22,7 @@ from shiplab.core.angles import wrap_deg
 from shiplab.core.hull import hull_corners
 from shiplab.core.layout import C, F
 from shiplab.core.state import ShipParams, ShipStatus, SimState
-from shiplab.sensors._common import specs_of
+from shiplab.sensors.common import specs_of
 from shiplab.sim.environment import Environment
 
 __all__ = ["STRING_COLUMNS", "sensor_columns"]

@@ -41,7 +41,7 @@ from shiplab.physics.kernel import (
 )
 from shiplab.physics.models import DynamicsModel, get_model, mmg, nomoto, thesis, track
 from shiplab.physics.shallow import ground
-from shiplab.world import _land
+from shiplab.world import land_kernels
 from shiplab.world.world import PARALLEL_MIN_HULLS
 
 __all__ = ["COMPILE_NOTICE", "NonFiniteStateError", "compile_notice", "step"]
@@ -272,7 +272,7 @@ def _step_kernels(p: ShipParams, fused: bool) -> tuple[str, tuple[Any, ...]]:
     if env is not None and getattr(env, "active", False):
         big = any(index.size >= PARALLEL_MIN_HULLS for _, index in env.groups)
         path += "+land-parallel" if big else "+land"
-        kernels += (_land.land_check_parallel if big else _land.land_check,)
+        kernels += (land_kernels.land_check_parallel if big else land_kernels.land_check,)
     return path, kernels
 
 

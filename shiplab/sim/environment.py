@@ -15,7 +15,7 @@ import numpy as np
 
 from shiplab.core.layout import C
 from shiplab.physics.models import track
-from shiplab.world import _land
+from shiplab.world import land_kernels
 from shiplab.world.world import PARALLEL_MIN_HULLS, World
 
 if TYPE_CHECKING:
@@ -105,7 +105,9 @@ class Environment:
             if not moving.all():
                 index, no_range = index[moving], no_range[moving]
             kernel = (
-                _land.land_check_parallel if index.size >= PARALLEL_MIN_HULLS else _land.land_check
+                land_kernels.land_check_parallel
+                if index.size >= PARALLEL_MIN_HULLS
+                else land_kernels.land_check
             )
             kernel(d, prev, table, index, table[C.COLLISION_DISTANCE], no_range, w.kernel_land)
 

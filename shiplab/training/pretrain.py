@@ -34,7 +34,7 @@ from typing import Any
 
 import numpy as np
 
-from shiplab.agents import make_agent
+from shiplab.agents.factory import make_agent
 from shiplab.agents.protocol import Action, AgentObservation
 from shiplab.agents.scene import route_heading
 from shiplab.core.angles import wrap_pi

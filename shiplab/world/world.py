@@ -8,7 +8,8 @@ state.  It holds
   ``"coast.geojson #2"``) and one shapely ``STRtree`` over them, for exact queries by geometry;
 * the boundary of their union as straight segments registered on a coarse grid, with a lower-bound
   distance field and an on-land flag per cell, for the compiled kernels of the step and the
-  sensors (:mod:`shiplab.world._land`).  The grid only prunes: every distance it gives is exact.
+  sensors (:mod:`shiplab.world.land_kernels`).  The grid only prunes: every distance it gives
+  is exact.
 
 Frames: x north, y east [m].
 
@@ -35,7 +36,7 @@ import shapely
 from shapely import STRtree
 
 from shiplab.core.layout import C, F
-from shiplab.world import _land
+from shiplab.world import land_kernels
 
 __all__ = ["World"]
 
@@ -98,7 +99,7 @@ class World:
     lower_bound: np.ndarray = field(init=False, repr=False)
     inside: np.ndarray = field(init=False, repr=False)
     bvh: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] = field(init=False, repr=False)
-    _kernel_args: _land.Land = field(init=False, repr=False)
+    _kernel_args: land_kernels.Land = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         polys = np.array([_as_polygon(p) for p in self.polygons] or [], dtype=object)
@@ -145,7 +146,9 @@ class World:
         setattr_(self, "segs", np.ascontiguousarray(segs[keep]))
         setattr_(self, "seg_owner", np.ascontiguousarray(owner[keep]))
         self._grid()
-        setattr_(self, "bvh", _land.build_bvh(segs if len(segs) else np.zeros((0, 4)), BVH_LEAF))
+        setattr_(
+            self, "bvh", land_kernels.build_bvh(segs if len(segs) else np.zeros((0, 4)), BVH_LEAF)
+        )
         for name in ("polygons", "segs", "seg_owner", "origin", "cell_start", "cell_seg"):
             getattr(self, name).setflags(write=False)
         self.lower_bound.setflags(write=False)
@@ -153,7 +156,7 @@ class World:
         setattr_(
             self,
             "_kernel_args",
-            _land.Land(
+            land_kernels.Land(
                 float(self.origin[0]), float(self.origin[1]), self.cell, self.cell_start,
                 self.cell_seg, self.segs, self.lower_bound, self.inside, *self.bvh,
             ),
@@ -247,8 +250,8 @@ class World:
             lower = np.maximum(cells - math.sqrt(2.0), 0.0) * h
         else:
             lower = np.full((nx, ny), np.inf)
-        cx = x0 + (np.arange(nx) + _land.REF_X) * h
-        cy = y0 + (np.arange(ny) + _land.REF_Y) * h
+        cx = x0 + (np.arange(nx) + land_kernels.REF_X) * h
+        cy = y0 + (np.arange(ny) + land_kernels.REF_Y) * h
         gx, gy = np.meshgrid(cx, cy, indexing="ij")
         if len(segs):
             inside = np.asarray(shapely.contains_xy(self.union, gx, gy), dtype=np.bool_)
@@ -274,8 +277,8 @@ class World:
         return len(self.segs) == 0
 
     @property
-    def kernel_land(self) -> _land.Land:
-        """The land as the compiled kernels of :mod:`shiplab.world._land` take it.
+    def kernel_land(self) -> land_kernels.Land:
+        """The land as the compiled kernels of :mod:`shiplab.world.land_kernels` take it.
 
         One named tuple, built once.
         """
@@ -306,9 +309,9 @@ class World:
             return np.full(n, np.nan), np.full(n, -1, dtype=np.int64)
         limit = np.broadcast_to(np.asarray(max_distance, dtype=np.float64), (n,)).copy()
         kernel = (
-            _land.hull_land_distance_parallel
+            land_kernels.hull_land_distance_parallel
             if n >= PARALLEL_MIN_HULLS
-            else _land.hull_land_distance
+            else land_kernels.hull_land_distance
         )
         dist, seg = kernel(q, limit, self._kernel_args)
         return self._answers(dist, seg, lambda on_land: q[on_land].mean(axis=1))
@@ -358,7 +361,9 @@ class World:
         if self.empty or m == 0:
             return np.full(m, np.nan), np.full(m, -1, dtype=np.int64)
         limit = np.broadcast_to(np.asarray(max_distance, dtype=np.float64), (m,)).copy()
-        kernel = _land.land_check_parallel if m >= PARALLEL_MIN_HULLS else _land.land_check
+        kernel = (
+            land_kernels.land_check_parallel if m >= PARALLEL_MIN_HULLS else land_kernels.land_check
+        )
         before = d if prev is None else np.ascontiguousarray(prev, dtype=np.float64)
         dist, seg = kernel(d, before, table, index, threshold, limit, self._kernel_args)
 
@@ -413,7 +418,7 @@ class World:
         oy = np.ascontiguousarray(y, dtype=np.float64).reshape(-1)
         ang = np.ascontiguousarray(np.asarray(angle, dtype=np.float64).reshape(ox.size, -1))
         rng = np.broadcast_to(np.asarray(max_range, dtype=np.float64), ox.shape).copy()
-        out, seg = _land.ray_cast(ox, oy, ang, rng, self._kernel_args)
+        out, seg = land_kernels.ray_cast(ox, oy, ang, rng, self._kernel_args)
         owner = np.where(seg >= 0, self.seg_owner[np.maximum(seg, 0)], -1)
         return np.where(np.isfinite(out), out, np.nan), owner
 

@@ -263,8 +263,8 @@ def _camera_before_issue_17(state: shiplab.SimState) -> tuple:
     """The camera as it was on 8c114cd (a Python loop over ships): the reference of the
     vectorised one."""
     from shiplab.core.angles import wrap_pi
-    from shiplab.sensors._common import environment, hulls, specs_of
     from shiplab.sensors.camera import RAY_SPACING_DEG, CameraObject
+    from shiplab.sensors.common import environment, hulls, specs_of
 
     env = environment(state)
     specs = specs_of(env, state.n_ships)

@@ -371,15 +371,15 @@ def test_land_check_measures_and_marks_collisions_in_one_pass() -> None:
 
 def test_parallel_land_kernels_are_bit_identical_to_serial() -> None:
     from shiplab.core.state import C, F, ShipStatus
-    from shiplab.world import _land
+    from shiplab.world import land_kernels
 
     w, d, tb = _fleet_near_land(1000, seed=4)
     q = np.ascontiguousarray(
         hull_corners(d[F.X], d[F.Y], d[F.PSI], tb[C.LENGTH], tb[C.WIDTH], tb[C.BOW])
     )
     limit = np.full(1000, 250.0)
-    a = _land.hull_land_distance(q, limit, w.kernel_land)
-    b = _land.hull_land_distance_parallel(q, limit, w.kernel_land)
+    a = land_kernels.hull_land_distance(q, limit, w.kernel_land)
+    b = land_kernels.hull_land_distance_parallel(q, limit, w.kernel_land)
     assert np.array_equal(a[0], b[0]) and np.array_equal(a[1], b[1])
     index = np.arange(1000, dtype=np.int64)
     thr = np.full(1000, 2.0)
@@ -387,8 +387,8 @@ def test_parallel_land_kernels_are_bit_identical_to_serial() -> None:
     prev[F.X] -= 12.0 * np.cos(d[F.PSI])
     prev[F.Y] -= 12.0 * np.sin(d[F.PSI])
     d1, d2 = d.copy(), d.copy()
-    c = _land.land_check(d1, prev, tb, index, thr, limit, w.kernel_land)
-    e = _land.land_check_parallel(d2, prev, tb, index, thr, limit, w.kernel_land)
+    c = land_kernels.land_check(d1, prev, tb, index, thr, limit, w.kernel_land)
+    e = land_kernels.land_check_parallel(d2, prev, tb, index, thr, limit, w.kernel_land)
     assert np.array_equal(c[0], e[0]) and np.array_equal(c[1], e[1])
     assert np.array_equal(d1, d2, equal_nan=True)
     # the fused check measures what the distance query does, but for the ships that it put

@@ -88,7 +88,7 @@ def draw_turning_circle(r: TurningCircleResult, ax: Any = None) -> Any:
     """Track, hulls, advance, transfer, tactical and steady diameter, IMO limits."""
     from matplotlib.lines import Line2D
 
-    from shiplab.analysis.manoeuvres.turning import _circle, _crossing, _steady_window
+    from shiplab.analysis.manoeuvres.geometry import circle, crossing, steady_window
 
     ax = new_axes(ax, (8.0, 6.5))
     s = 1.0 if r.side == "starboard" else -1.0
@@ -102,7 +102,7 @@ def draw_turning_circle(r: TurningCircleResult, ax: Any = None) -> Any:
     span = max(np.ptp(sx), np.ptp(sy), 1.0)
     m = 0.09 * span
     labels = []
-    (y180,) = _crossing(math.pi, r.heading_change, r.along)
+    (y180,) = crossing(math.pi, r.heading_change, r.along)
     x180 = s * r.tactical_diameter
     ymax, ymin = float(np.max(sy)), float(np.min(sy))
     if math.isfinite(r.advance):
@@ -152,8 +152,8 @@ def draw_turning_circle(r: TurningCircleResult, ax: Any = None) -> Any:
             )
         )
         ys += [yd - 1.2 * m]
-    window = _steady_window(r.heading_change)
-    cx, cy, d = _circle(r.along[window], s * r.lateral[window])
+    window = steady_window(r.heading_change)
+    cx, cy, d = circle(r.along[window], s * r.lateral[window])
     if math.isfinite(d):
         a = np.linspace(0.0, 2.0 * math.pi, 181)
         ax.plot(
@@ -178,7 +178,7 @@ def draw_turning_circle(r: TurningCircleResult, ax: Any = None) -> Any:
         )
     handles = ax.get_legend_handles_labels()[0]
     if math.isfinite(L):
-        from shiplab.analysis.manoeuvres.imo import IMO_ADVANCE_L, IMO_TACTICAL_L
+        from shiplab.analysis.manoeuvres.criteria import IMO_ADVANCE_L, IMO_TACTICAL_L
 
         adv_lim, td_lim = IMO_ADVANCE_L * L, IMO_TACTICAL_L * L
         ax.axhline(adv_lim, color=LIMIT_COLOUR, ls="--", lw=1.0, zorder=1)
@@ -242,7 +242,10 @@ def draw_zigzag(r: ZigzagResult, ax: Any = None) -> Any:
     limits: tuple[float, float] = (math.nan, math.nan)
     lv = math.nan
     if math.isfinite(r.length_m) and r.approach_speed_kn > 0:
-        from shiplab.analysis.manoeuvres.imo import IMO_ZIGZAG20_FIRST_DEG, imo_overshoot_limits
+        from shiplab.analysis.manoeuvres.criteria import (
+            IMO_ZIGZAG20_FIRST_DEG,
+            imo_overshoot_limits,
+        )
 
         lv = r.length_m / (r.approach_speed_kn * KNOT)
         if abs(r.rudder_deg - 10.0) < 1e-9 and abs(r.check_deg - 10.0) < 1e-9:
@@ -366,7 +369,7 @@ def draw_crash_stop(r: CrashStopResult, ax: Any = None) -> Any:
                 va="bottom",
             )
         )
-        from shiplab.analysis.manoeuvres.imo import IMO_TRACK_REACH_L
+        from shiplab.analysis.manoeuvres.criteria import IMO_TRACK_REACH_L
 
         limit = f"; IMO limit {IMO_TRACK_REACH_L:g} L" if math.isfinite(L) else ""
         handles.append(
@@ -392,7 +395,7 @@ def draw_crash_stop(r: CrashStopResult, ax: Any = None) -> Any:
 
 def draw_spiral(r: SpiralResult, ax: Any = None) -> Any:
     """Steady yaw rate against rudder, both branches, and the loop width marked at zero rate."""
-    from shiplab.analysis.manoeuvres.spiral import _zero_crossing
+    from shiplab.analysis.manoeuvres.geometry import zero_crossing
 
     ax = new_axes(ax, (8.0, 5.0))
     br = np.asarray(r.branch)
@@ -403,7 +406,7 @@ def draw_spiral(r: SpiralResult, ax: Any = None) -> Any:
         sel = br == name
         if np.any(sel):
             ax.plot(r.rudder_deg[sel], r.yaw_rate_deg_s[sel], style, color=CYCLE[k], label=words_)
-            crossings.append(_zero_crossing(r.rudder_deg[sel], r.yaw_rate_deg_s[sel]))
+            crossings.append(zero_crossing(r.rudder_deg[sel], r.yaw_rate_deg_s[sel]))
     ax.axhline(0.0, color="0.5", lw=0.8)
     ax.axvline(0.0, color="0.5", lw=0.8)
     labels = []

@@ -16,6 +16,7 @@ from shiplab.analysis.manoeuvres.common import (
     frozen,
     trial_spec,
 )
+from shiplab.analysis.manoeuvres.geometry import zero_crossing
 from shiplab.core.controls import Controls
 from shiplab.core.units import KNOT
 
@@ -83,25 +84,14 @@ class SpiralResult:
         return draw_spiral(self, ax)
 
 
-def _zero_crossing(rudder: np.ndarray, rate: np.ndarray) -> float:
-    """Rudder angle [deg] where a branch's yaw rate first changes sign (interpolated)."""
-    for k in range(rate.size - 1):
-        a, b = rate[k], rate[k + 1]
-        if a == 0.0:
-            return float(rudder[k])
-        if a * b < 0.0 or b == 0.0:
-            return float(rudder[k] + (rudder[k + 1] - rudder[k]) * a / (a - b))
-    return math.nan
-
-
 def _loop_width(rudder: np.ndarray, rate: np.ndarray, branch: tuple[str, ...]) -> float:
     """Distance [deg] between the rudder angles where the down and up branch cross zero yaw rate.
 
     NaN without both branches.
     """
     br = np.asarray(branch)
-    down = _zero_crossing(rudder[br == "down"], rate[br == "down"])
-    up = _zero_crossing(rudder[br == "up"], rate[br == "up"])
+    down = zero_crossing(rudder[br == "down"], rate[br == "down"])
+    up = zero_crossing(rudder[br == "up"], rate[br == "up"])
     return abs(down - up)
 
 

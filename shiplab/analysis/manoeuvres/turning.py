@@ -24,13 +24,11 @@ from shiplab.analysis.manoeuvres.common import (
     track_frame,
     trial_spec,
 )
+from shiplab.analysis.manoeuvres.geometry import STEADY_DEG, crossing, fit_circle, steady_window
 from shiplab.core.controls import Controls
 from shiplab.core.units import KNOT
 
 __all__ = ["TurningCircleResult", "turning_circle"]
-
-_STEADY_DEG = (360.0, 540.0)  # heading-change window of the steady-turn circle fit
-_MIN_ARC_DEG = 30.0  # a shorter arc past 360 deg gives no steady-turn fit
 
 
 @dataclass(frozen=True, eq=False)
@@ -112,48 +110,6 @@ class TurningCircleResult:
         return draw_turning_circle(self, ax)
 
 
-def _crossing(level: float, series: np.ndarray, *others: np.ndarray) -> list[float]:
-    """``others`` where ``series`` first reaches ``level`` from below (linear interpolation)."""
-    hit = np.flatnonzero(series >= level)
-    if hit.size == 0:
-        return [math.nan] * len(others)
-    k = int(hit[0])
-    if k == 0:
-        return [float(o[0]) for o in others]
-    w = (level - series[k - 1]) / (series[k] - series[k - 1])
-    return [float(o[k - 1] + w * (o[k] - o[k - 1])) for o in others]
-
-
-def _fit_circle(x: np.ndarray, y: np.ndarray) -> float:
-    """Diameter of the least-squares (Kasa) circle through the points; NaN for under 3."""
-    return _circle(x, y)[2]
-
-
-def _circle(x: np.ndarray, y: np.ndarray) -> tuple[float, float, float]:
-    """Centre ``(x, y)`` and diameter of the least-squares (Kasa) circle; NaN for under 3."""
-    if x.size < 3:
-        return math.nan, math.nan, math.nan
-    xm, ym = x.mean(), y.mean()
-    xc, yc = x - xm, y - ym
-    a = np.column_stack([xc, yc, np.ones_like(xc)])
-    b = -(xc**2 + yc**2)
-    (d, e, f), *_ = np.linalg.lstsq(a, b, rcond=None)
-    diameter = float(2.0 * math.sqrt(max(0.25 * (d * d + e * e) - f, 0.0)))
-    return float(xm - 0.5 * d), float(ym - 0.5 * e), diameter
-
-
-def _steady_window(change: np.ndarray) -> np.ndarray:
-    """``(k,)`` the samples of the steady-turn fit: heading change 360 to 540 deg.
-
-    None when the arc past 360 deg is under 30 deg.
-    """
-    lo, hi = np.radians(_STEADY_DEG)
-    window = (change >= lo) & (change <= hi)
-    if np.count_nonzero(window) and change[window][-1] - lo < math.radians(_MIN_ARC_DEG):
-        window[:] = False  # too short an arc for a meaningful fit
-    return window
-
-
 def _turning_figures(
     t: np.ndarray,
     along: np.ndarray,
@@ -167,18 +123,18 @@ def _turning_figures(
     ``speed`` [m/s] and ``rate`` [rad/s] give the final speed and rate of turn (NaN without).
     """
     half = 0.5 * math.pi
-    advance, transfer, t90 = _crossing(half, change, along, lateral, t)
-    tactical, t180 = _crossing(math.pi, change, lateral, t)
+    advance, transfer, t90 = crossing(half, change, along, lateral, t)
+    tactical, t180 = crossing(math.pi, change, lateral, t)
     nan = np.full_like(t, np.nan)
-    t360, u360, r360 = _crossing(
+    t360, u360, r360 = crossing(
         2.0 * math.pi, change, t, nan if speed is None else speed, nan if rate is None else rate
     )
-    window = _steady_window(change)
+    window = steady_window(change)
     return {
         "advance": advance,
         "transfer": transfer,
         "tactical_diameter": tactical,
-        "steady_turning_diameter": _fit_circle(along[window], lateral[window]),
+        "steady_turning_diameter": fit_circle(along[window], lateral[window]),
         "time_to_90_s": t90,
         "time_to_180_s": t180,
         "time_to_360_s": t360,
@@ -224,7 +180,7 @@ def turning_circle(
     """
     sign = side_sign(side)
     spec = trial_spec(ship, speed_kn)
-    stop_at = math.radians(_STEADY_DEG[1])
+    stop_at = math.radians(STEADY_DEG[1])
 
     def event(t: float, change: float, u: float) -> float:
         return sign * change - stop_at
