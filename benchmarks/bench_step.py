@@ -26,6 +26,10 @@ Usage::
     python benchmarks/bench_step.py            # full run (about a minute)
     python benchmarks/bench_step.py --quick    # short run
     python benchmarks/bench_step.py --environment-only   # current and wind against calm only
+    python benchmarks/bench_step.py --rollout-only       # shiplab.rollout against step calls
+
+``shiplab.rollout(state, n)`` (issue 30) runs the same steps in one compiled call; its rows time
+it against ``step`` called n times, in the same run, from the same turning state.
 """
 
 from __future__ import annotations
@@ -76,6 +80,9 @@ ENVIRONMENT = {
 }
 TARGET_ENV_SLOWDOWN = 1.3
 ENV_SIZES = (1, 10000)
+# issue 30: shiplab.rollout(state, n) runs n steps in one compiled call, for planners and RL
+TARGET_ROLLOUT_ONE_SHIP_STEPS_PER_S = 2_000_000.0
+ROLLOUT_SIZES = (1, 100)
 
 
 # --- fleets and timing --------------------------------------------------------------------------
@@ -354,6 +361,41 @@ def one_scenario_section(preset: str, sizes: list[int], min_time: float, repeats
     return missed
 
 
+def rollout_section(presets: tuple[str, ...], min_time: float, repeats: int) -> list[str]:
+    """``shiplab.rollout`` against ``step`` in a Python loop; the misses of its target."""
+    print(f"\nshiplab.rollout(state, n): n steps in one compiled call (dt = {DT:g} s)")
+    print(f"{'preset':>12} {'ships':>6} | {'step loop':>12} {'rollout':>12} | ratio")
+    missed = []
+    for preset in presets:
+        for n in ROLLOUT_SIZES:
+            state, _ = make_fleet(preset, n)
+            state = shiplab.step(state, shiplab.Controls(rudder=math.radians(TURN_RUDDER_DEG)))
+            shiplab.rollout(state, 2)  # compile (or load) the kernels first
+            shiplab.step(state, None)
+            box = [state]
+
+            def by_step(k: int, box: list[SimState] = box) -> None:
+                s = box[0]
+                for _ in range(k):
+                    s = shiplab.step(s, None)
+                box[0] = s
+
+            def by_rollout(k: int, start: SimState = state) -> None:
+                shiplab.rollout(start, k)
+
+            loop = _time_loop(by_step, min_time, repeats)
+            roll = _time_loop(by_rollout, min_time, repeats)
+            print(f"{preset:>12} {n:>6} | {_fmt(loop):>12} {_fmt(roll):>12} | {roll / loop:.1f}x")
+            if n == 1:
+                ok = roll >= TARGET_ROLLOUT_ONE_SHIP_STEPS_PER_S
+                print(
+                    f"target rollout, 1 ship >= {TARGET_ROLLOUT_ONE_SHIP_STEPS_PER_S:,.0f} "
+                    f"steps/s: {roll:,.0f} -> {'MET' if ok else 'MISSED'}"
+                )
+                missed += [] if ok else [f"{preset}: rollout 1 ship"]
+    return missed
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--quick", action="store_true", help="short timings (a few seconds in all)")
@@ -375,9 +417,15 @@ def main(argv: list[str] | None = None) -> int:
         action="store_true",
         help="only the current-and-wind comparison (at 1 and 10 000 ships, or --sizes)",
     )
+    ap.add_argument("--rollout-only", action="store_true", help="only the rollout rows")
     args = ap.parse_args(argv)
     min_time, base_time, repeats = (0.1, 0.1, 1) if args.quick else (0.5, 0.5, 3)
     presets = PRESETS if args.preset == "all" else (args.preset,)
+    if args.rollout_only:
+        missed = rollout_section(presets, min_time, repeats)
+        if missed:
+            print("missed targets: " + ", ".join(missed))
+        return 1 if (missed and args.strict) else 0
     if args.environment_only:
         sizes = [n for n in args.sizes if n in ENV_SIZES] or args.sizes
         missed = environment_section(presets, sizes, min_time, max(repeats, 3))
@@ -420,6 +468,7 @@ def main(argv: list[str] | None = None) -> int:
         missed += environment_section(presets, env_sizes, min_time, repeats)
     if args.one_scenario:
         missed += one_scenario_section("oil_tanker", args.one_scenario, min_time, repeats)
+    missed += rollout_section(presets, min_time, repeats)
     if missed:
         print("missed targets: " + ", ".join(missed))
     return 1 if (missed and args.strict) else 0

@@ -1,8 +1,9 @@
 """shiplab: simulate ships, train and compare autonomous-navigation agents, teach manoeuvring.
 
 The core is functional: :func:`make_state` builds an immutable :class:`SimState` of all ships
-(struct-of-arrays), :func:`step` advances it purely, :func:`simulate` runs a scenario to the end
-and returns a :class:`Trajectory` whose records are a pandas DataFrame.
+(struct-of-arrays), :func:`step` advances it purely, :func:`rollout` runs n steps in one
+compiled call, :func:`simulate` runs a scenario to the end; both return a :class:`Trajectory`
+whose records are a pandas DataFrame.
 
 Frames and units: x north, y east [m]; headings clockwise from north; SI inside, degrees and
 knots only in scenario files, records and user interfaces (and then the name says so).
@@ -32,7 +33,7 @@ from shiplab.core.controls import Controls
 from shiplab.core.state import ShipParams, ShipStatus, SimState
 from shiplab.physics import models
 from shiplab.physics.models.fit import fit_nomoto
-from shiplab.run import simulate
+from shiplab.run import rollout, simulate
 from shiplab.scenario import MapSpec, Scenario, ScenarioError, ScenarioWarning, ShipSpec
 from shiplab.scenario.builder import ScenarioBuilder
 from shiplab.scenario.compile import make_state
@@ -123,6 +124,7 @@ __all__ = [
     "parse_scenarios",
     "pilot_cards",
     "presets",
+    "rollout",
     "save_records",
     "sensors",
     "simulate",

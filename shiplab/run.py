@@ -19,15 +19,15 @@ import numpy as np
 
 from shiplab.agents.loop import AgentLoop
 from shiplab.agents.schedule import OrderSchedule
-from shiplab.analysis.trajectory import Trajectory
+from shiplab.analysis.trajectory import StackedStates, Trajectory
 from shiplab.core.controls import Controls, merge_orders
 from shiplab.core.layout import C
 from shiplab.core.state import SimState
 from shiplab.scenario.compile import make_state
 from shiplab.scenario.schema import Scenario
-from shiplab.sim.engine import step
+from shiplab.sim.engine import run_steps, step
 
-__all__ = ["Policy", "RunOrders", "Trajectory", "packed_orders", "simulate"]
+__all__ = ["Policy", "RunOrders", "Trajectory", "packed_orders", "rollout", "simulate"]
 
 Policy = Callable[[SimState], "Controls | np.ndarray | None"]
 
@@ -161,3 +161,40 @@ def simulate(
             bar.container.children[1].max = max(bar.n, 1)
         bar.close()
     return Trajectory(states=tuple(states), scenarios=tuple(items))
+
+
+def rollout(
+    state: SimState, n_steps: int, controls: Controls | np.ndarray | None = None
+) -> Trajectory:
+    """``n_steps`` steps from ``state`` in one compiled call, for planners and learners.
+
+    The same states, bit for bit, as ``n_steps`` calls of :func:`shiplab.step` (so the same
+    records), without a Python call per step; the steps run on even when every ship has
+    arrived, as ``step`` does.  ``controls``: None keeps the standing orders (autopilots
+    included); a :class:`Controls` or a packed ``(K.COUNT, n_ships)`` array is given at the
+    first step and then stands (``step(state, c)`` followed by ``step(state)``); a
+    ``(n_steps, K.COUNT, n_ships)`` array gives ``controls[k]`` at step ``k`` (NaN: no new
+    order).  Agents and schedules are :func:`simulate`'s: a rollout runs the orders it is given.
+
+    Returns:
+        A :class:`Trajectory` of ``n_steps + 1`` states, ``state`` first (the states are made
+        from one array when asked for).
+
+    Raises:
+        ValueError: a negative ``n_steps`` or controls of the wrong shape.
+        NonFiniteStateError: as :func:`shiplab.step`.
+
+    Examples:
+        >>> import shiplab
+        >>> sc = shiplab.ScenarioBuilder("r").ship("a", preset="lifeboat", position=(0, 0),
+        ...                                        speed_kn=10).build()
+        >>> s0 = shiplab.make_state(sc)
+        >>> traj = shiplab.rollout(s0, 50, shiplab.Controls(rudder=0.2))
+        >>> s = shiplab.step(s0, shiplab.Controls(rudder=0.2))
+        >>> for _ in range(49):
+        ...     s = shiplab.step(s)
+        >>> len(traj), traj.final.data.tobytes() == s.data.tobytes(), traj.final.t == s.t
+        (51, True, True)
+    """
+    stack, times = run_steps(state, n_steps, controls)
+    return Trajectory(states=StackedStates(stack, times, state.step_index, state.params))

@@ -26,6 +26,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from shiplab.core.angles import wrap_2pi_float, wrap_pi
+from shiplab.core.derived import derived
 from shiplab.core.hull import hull_corners
 from shiplab.core.layout import C, F
 from shiplab.core.state import ShipParams, ShipStatus, SimState
@@ -56,15 +57,15 @@ SPEED_LAG_LENGTHS = 2.0
 
 
 def _mates(params: ShipParams) -> list[np.ndarray]:
-    """Per ship, the indices of the other ships of its scenario (cached on the params object)."""
-    cached = params.__dict__.get("_agent_mates")
-    if cached is None:
-        scen = params.scenario
-        cached = [
-            np.nonzero((scen == scen[i]) & (np.arange(scen.size) != i))[0] for i in range(scen.size)
-        ]
-        params.__dict__["_agent_mates"] = cached
-    return cached
+    """Per ship, the indices of the other ships of its scenario (derived once per params)."""
+    return derived(params, "agent_mates", _find_mates)
+
+
+def _find_mates(params: ShipParams) -> list[np.ndarray]:
+    scen = params.scenario
+    return [
+        np.nonzero((scen == scen[i]) & (np.arange(scen.size) != i))[0] for i in range(scen.size)
+    ]
 
 
 class Scene:

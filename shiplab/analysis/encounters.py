@@ -132,7 +132,7 @@ def encounters(
     g = pair_arrays(stack, own, target, sectors)
     n_pairs = own.size
     ids = np.array(p.ids, dtype=object)
-    steps = np.array([trajectory.states[i].step_index for i in k])
+    steps = np.array([trajectory.states[int(i)].step_index for i in k])
     scen = np.array(p.scenario_names, dtype=object)[p.scenario[own]]
     return pd.DataFrame(
         {

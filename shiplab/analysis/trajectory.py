@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
@@ -17,7 +17,52 @@ from shiplab.core.state import ShipParams, ShipStatus, SimState
 from shiplab.physics.shallow import SEABED, aground
 from shiplab.scenario.schema import Scenario
 
-__all__ = ["Trajectory"]
+__all__ = ["StackedStates", "Trajectory"]
+
+
+class StackedStates(Sequence[SimState]):
+    """The states of a run held as one array: each :class:`SimState` is made when asked for.
+
+    What :func:`shiplab.rollout` hands a :class:`Trajectory`: a run of a million steps keeps
+    one ``(n, F.COUNT, n_ships)`` array, not a million objects.
+
+    Attributes:
+        stack: ``(n, F.COUNT, n_ships)`` the state arrays (read-only).
+        times: ``(n,)`` their times [s].
+        first_step: the step index of ``stack[0]``.
+        params: the ships' static parameters.
+    """
+
+    def __init__(
+        self, stack: np.ndarray, times: np.ndarray, first_step: int, params: ShipParams
+    ) -> None:
+        if stack.ndim != 3 or stack.shape[0] != times.shape[0]:
+            raise ValueError(
+                f"stack {stack.shape} and times {times.shape} must hold the same states"
+            )
+        stack.setflags(write=False)
+        self.stack = stack
+        self.times = times
+        self.first_step = int(first_step)
+        self.params = params
+
+    def __len__(self) -> int:
+        return self.stack.shape[0]
+
+    @overload
+    def __getitem__(self, k: int) -> SimState: ...
+    @overload
+    def __getitem__(self, k: slice) -> tuple[SimState, ...]: ...
+    def __getitem__(self, k: int | slice) -> SimState | tuple[SimState, ...]:
+        if isinstance(k, slice):
+            return tuple(self[j] for j in range(*k.indices(len(self))))
+        j = range(len(self))[k]  # negative indices, and IndexError past the end
+        return SimState._trusted(
+            self.stack[j], float(self.times[j]), self.first_step + j, self.params
+        )
+
+    def __iter__(self) -> Iterator[SimState]:
+        return (self[j] for j in range(len(self)))
 
 
 @dataclass(frozen=True, eq=False)
@@ -25,11 +70,12 @@ class Trajectory:
     """The states of a run, step by step; ``traj[k]`` is the :class:`SimState` after ``k`` steps.
 
     Attributes:
-        states: the states, from the initial one to the last.
+        states: the states, from the initial one to the last (a tuple, or
+            :class:`StackedStates`).
         scenarios: the scenarios that were run (one, or the batch).
     """
 
-    states: tuple[SimState, ...]
+    states: Sequence[SimState]
     scenarios: tuple[Scenario, ...] = ()
 
     def __len__(self) -> int:
@@ -40,6 +86,8 @@ class Trajectory:
     @overload
     def __getitem__(self, k: slice) -> tuple[SimState, ...]: ...
     def __getitem__(self, k: int | slice) -> SimState | tuple[SimState, ...]:
+        if isinstance(k, slice):
+            return tuple(self.states[k])
         return self.states[k]
 
     def __iter__(self) -> Iterator[SimState]:
@@ -63,11 +111,15 @@ class Trajectory:
     @cached_property
     def times(self) -> np.ndarray:
         """``(n_steps,)`` simulated time of each state [s]."""
+        if isinstance(self.states, StackedStates):
+            return self.states.times
         return np.array([s.t for s in self.states])
 
     @cached_property
     def stack(self) -> np.ndarray:
         """``(n_steps, F.COUNT, n_ships)`` all state arrays stacked (read-only)."""
+        if isinstance(self.states, StackedStates):
+            return self.states.stack
         out = np.stack([s.data for s in self.states])
         out.setflags(write=False)
         return out
@@ -80,7 +132,11 @@ class Trajectory:
     @cached_property
     def _records(self) -> pd.DataFrame:
         """The records, built once (sensors make that slow); never handed out, only copies."""
-        steps = np.array([s.step_index for s in self.states])
+        steps = (
+            self.states.first_step + np.arange(len(self.states))
+            if isinstance(self.states, StackedStates)
+            else np.array([s.step_index for s in self.states])
+        )
         where = {s.name: (o.lat, o.lon) for s in self.scenarios if (o := s.earth_origin)}
         origins = [where.get(name) for name in self.params.scenario_names]
         return records_frame(self.stack, self.times, steps, self.params, origins)

@@ -29,6 +29,8 @@ __all__ = [
     "advance_compiled_parallel",
     "compiled_kernels",
     "first_non_finite",
+    "rollout_kernel",
+    "step_into",
     "step_kernel",
 ]
 
@@ -169,18 +171,105 @@ def step_kernel(
         that the check costs no second dispatch).
     """
     d = data.copy()
+    step_into(
+        d, data, controls, tb, route, et, g, trk, t, dt,
+        thesis_on, mmg_on, nomoto_on, track_on, sea_on, ground_on, hulls_on, grid_on,
+    )  # fmt: skip
+    return d, first_non_finite(d)
+
+
+@njit(cache=True)
+def step_into(
+    d: np.ndarray,
+    data: np.ndarray,
+    controls: np.ndarray,
+    tb: np.ndarray,
+    route: np.ndarray,
+    et: np.ndarray,
+    g: np.ndarray,
+    trk: np.ndarray,
+    t: float,
+    dt: float,
+    thesis_on: object,
+    mmg_on: object,
+    nomoto_on: object,
+    track_on: object,
+    sea_on: object,
+    ground_on: object,
+    hulls_on: object,
+    grid_on: object,
+) -> None:
+    """The step's sequence, once: ``d`` (a copy of ``data``) becomes the state ``dt`` later.
+
+    Orders and guidance (:func:`~shiplab.physics.bridge.begin_step`), each ship's model
+    (:func:`advance_compiled`), the bottom, then arrival and hull collisions
+    (:func:`~shiplab.physics.contact.end_step`).  :func:`step_kernel` runs it once,
+    :func:`rollout_kernel` once a step.
+    """
     begin_step(d, controls, tb, route)
     advance_compiled(d, tb, et, g, trk, t, dt, thesis_on, mmg_on, nomoto_on, track_on, sea_on)
     if ground_on is not None:
         ground(d, tb, data)  # keels on the bottom (shallow water only)
     end_step(d, tb, route, data, hulls_on, grid_on)
-    return d, first_non_finite(d)
+
+
+@njit(cache=True)
+def rollout_kernel(
+    out: np.ndarray,
+    times: np.ndarray,
+    controls: np.ndarray,
+    tb: np.ndarray,
+    route: np.ndarray,
+    et: np.ndarray,
+    g: np.ndarray,
+    trk: np.ndarray,
+    dt: float,
+    thesis_on: object = True,
+    mmg_on: object = True,
+    nomoto_on: object = True,
+    track_on: object = True,
+    sea_on: object = True,
+    ground_on: object = True,
+    hulls_on: object = True,
+    grid_on: object = True,
+) -> tuple[int, int]:
+    """``out.shape[0] - 1`` steps in one call: ``out[k + 1]`` is the state a step after ``out[k]``.
+
+    ``out[0]`` and ``times[0]`` hold the start; each step is :func:`step_into` on a copy, the
+    time summed step by step as :func:`shiplab.sim.engine.step` sums it, so every state is the
+    same bits as the one ``k`` calls of ``step`` give.  ``controls`` is ``(m, K.COUNT, n)``:
+    with ``m == 1`` its orders are given at the first step only (then they stand, as
+    ``step(state, c)`` followed by ``step(state)``), else ``controls[k]`` at step ``k``; an
+    ``n`` of 0 gives no orders at all.
+
+    Returns:
+        ``(k, ship)`` of the first state that went non-finite, or ``(-1, -1)``.
+    """
+    none = controls[0, :, :0]
+    per_step = controls.shape[0] > 1
+    t = times[0]
+    for k in range(out.shape[0] - 1):
+        prev = out[k]
+        d = out[k + 1]
+        d[:, :] = prev
+        c = controls[k] if per_step else (controls[0] if k == 0 else none)
+        step_into(
+            d, prev, c, tb, route, et, g, trk, t, dt,
+            thesis_on, mmg_on, nomoto_on, track_on, sea_on, ground_on, hulls_on, grid_on,
+        )  # fmt: skip
+        t = t + dt
+        times[k + 1] = t
+        bad = first_non_finite(d)
+        if bad >= 0:
+            return k + 1, bad
+    return -1, -1
 
 
 def compiled_kernels(on: tuple[object, ...], path: str) -> tuple[Any, ...]:
     """The compiled functions that a step with the switches ``on`` (of :data:`SWITCHES`) runs.
 
-    ``path`` is ``"fused"`` (:func:`step_kernel`), ``"split"`` or ``"parallel"`` (the stages
+    ``path`` is ``"fused"`` (:func:`step_kernel`), ``"rollout"`` (:func:`rollout_kernel`),
+    ``"split"`` or ``"parallel"`` (the stages
     called one by one, :func:`advance_compiled` or :func:`advance_compiled_parallel`).  The main
     kernels only (each compiles its helpers): what a first step may have to compile, for its
     progress line.
@@ -202,7 +291,8 @@ def compiled_kernels(on: tuple[object, ...], path: str) -> tuple[Any, ...]:
             kernels.append(contact._grid_pairs)
     kernels += [end_step, first_non_finite, _advance_ship]
     by_path: dict[str, list[Any]] = {
-        "fused": [advance_compiled, step_kernel],
+        "fused": [advance_compiled, step_into, step_kernel],
+        "rollout": [advance_compiled, step_into, rollout_kernel],
         "split": [advance_compiled],
         "parallel": [advance_compiled_parallel],
     }

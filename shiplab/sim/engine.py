@@ -26,6 +26,7 @@ from typing import Any
 import numpy as np
 
 from shiplab.core.controls import Controls
+from shiplab.core.derived import derived
 from shiplab.core.layout import C, K
 from shiplab.core.state import ShipParams, SimState
 from shiplab.physics.bridge import begin_step
@@ -37,6 +38,7 @@ from shiplab.physics.kernel import (
     advance_compiled_parallel,
     compiled_kernels,
     first_non_finite,
+    rollout_kernel,
     step_kernel,
 )
 from shiplab.physics.models import DynamicsModel, get_model, mmg, nomoto, thesis, track
@@ -44,12 +46,13 @@ from shiplab.physics.shallow import ground
 from shiplab.world import land_kernels
 from shiplab.world.world import PARALLEL_MIN_HULLS
 
-__all__ = ["COMPILE_NOTICE", "NonFiniteStateError", "compile_notice", "step"]
+__all__ = ["COMPILE_NOTICE", "NonFiniteStateError", "compile_notice", "run_steps", "step"]
 
 MAX_DT_S = 3600.0  # longest step [s]: the sub-step count grows with dt (a 1e10 s step hangs)
 PARALLEL_MIN_SHIPS = 4096  # from this fleet size the ships are advanced on all cores
+# Writable like packed orders (it has no element to write): numba compiles a kernel once per
+# argument type, and a read-only array is a type of its own, a second compile of the step.
 _NO_CONTROLS = np.empty((K.COUNT, 0))
-_NO_CONTROLS.setflags(write=False)
 _NO_ENV = np.zeros((E.COUNT, 0))
 _NO_ENV.setflags(write=False)
 
@@ -69,67 +72,67 @@ class NonFiniteStateError(ValueError):
 
 
 def _python_models(params: ShipParams) -> list[tuple[DynamicsModel, np.ndarray]]:
-    """Models without a compiled branch, with their ships (cached on the params object)."""
-    cached = params.__dict__.get("_python_models")
-    if cached is None:
-        names = sorted({m for m in params.models if get_model(m).kind < 0})
-        models = np.array(params.models)
-        cached = [(get_model(m), np.nonzero(models == m)[0]) for m in names]
-        params.__dict__["_python_models"] = cached
-    return cached
+    """Models without a compiled branch, with their ships (derived once per params)."""
+    return derived(params, "python_models", _find_python_models)
+
+
+def _find_python_models(params: ShipParams) -> list[tuple[DynamicsModel, np.ndarray]]:
+    names = sorted({m for m in params.models if get_model(m).kind < 0})
+    models = np.array(params.models)
+    return [(get_model(m), np.nonzero(models == m)[0]) for m in names]
 
 
 def _environment(params: ShipParams) -> tuple[np.ndarray, np.ndarray, bool]:
-    """``(env, env_grid, has a depth grid)`` of ``params`` (checked once, cached on them).
+    """``(env, env_grid, has a depth grid)`` of ``params`` (checked once per params).
 
     Raises:
         ValueError: a ship has ``C.ENV`` set but ``params.env`` has no column for it (parameters
             rebuilt from a table without their environment).
     """
-    cached = params.__dict__.get("_environment")
-    if cached is None:
-        et, grid = params.env, params.env_grid
-        on = params.table[C.ENV] > 0.0
-        if np.any(on) and et.shape != (E.COUNT, params.n_ships):
-            raise ValueError(
-                "ships have an environment (table row C.ENV) but ShipParams.env has shape "
-                f"{et.shape}, not {(int(E.COUNT), params.n_ships)}: pass env and env_grid on"
-            )
-        if not np.any(on):
-            et = _NO_ENV
-        depth = bool(np.any(on) and np.any(et[E.DEPTH_GRID][on] >= 0))
-        cached = (et, grid, depth)
-        params.__dict__["_environment"] = cached
-    return cached
+    return derived(params, "environment", _check_environment)
+
+
+def _check_environment(params: ShipParams) -> tuple[np.ndarray, np.ndarray, bool]:
+    et, grid = params.env, params.env_grid
+    on = params.table[C.ENV] > 0.0
+    if np.any(on) and et.shape != (E.COUNT, params.n_ships):
+        raise ValueError(
+            "ships have an environment (table row C.ENV) but ShipParams.env has shape "
+            f"{et.shape}, not {(int(E.COUNT), params.n_ships)}: pass env and env_grid on"
+        )
+    if not np.any(on):
+        et = _NO_ENV
+    depth = bool(np.any(on) and np.any(et[E.DEPTH_GRID][on] >= 0))
+    return et, grid, depth
 
 
 def _switches(params: ShipParams) -> tuple[bool | None, ...]:
-    """The switches of the compiled step (:data:`shiplab.physics.kernel.N_FEATURES`) for ``params``.
+    """The switches of the compiled step (:data:`shiplab.physics.kernel.SWITCHES`) for ``params``.
 
     ``True`` where a ship needs the branch, ``None`` where none does (the branch is then not
-    compiled); cached on the params.
+    compiled); derived once per params.
     """
-    cached = params.__dict__.get("_switches")
-    if cached is None:
-        tb = params.table
-        kinds = set(tb[C.MODEL_KIND].tolist())
-        depth_grid = _environment(params)[2]
-        depth = tb[C.DEPTH]
-        shallow = depth_grid or bool(np.any((depth < np.inf) & (depth > 0.0)))
-        scenarios = np.unique(tb[C.SCENARIO]).size if params.n_ships else 0
-        on = (
-            thesis.KIND in kinds,
-            mmg.KIND in kinds,
-            nomoto.KIND in kinds,
-            track.KIND in kinds,
-            bool(np.any(tb[C.ENV] > 0.0)),
-            shallow,
-            scenarios < params.n_ships,  # a scenario with two ships or more: hull collisions
-            params.n_ships >= GRID_MIN_SHIPS,
-        )
-        cached = tuple(True if b else None for b in on)
-        params.__dict__["_switches"] = cached
-    return cached
+    return derived(params, "switches", _find_switches)
+
+
+def _find_switches(params: ShipParams) -> tuple[bool | None, ...]:
+    tb = params.table
+    kinds = set(tb[C.MODEL_KIND].tolist())
+    depth_grid = _environment(params)[2]
+    depth = tb[C.DEPTH]
+    shallow = depth_grid or bool(np.any((depth < np.inf) & (depth > 0.0)))
+    scenarios = np.unique(tb[C.SCENARIO]).size if params.n_ships else 0
+    on = (
+        thesis.KIND in kinds,
+        mmg.KIND in kinds,
+        nomoto.KIND in kinds,
+        track.KIND in kinds,
+        bool(np.any(tb[C.ENV] > 0.0)),
+        shallow,
+        scenarios < params.n_ships,  # a scenario with two ships or more: hull collisions
+        params.n_ships >= GRID_MIN_SHIPS,
+    )
+    return tuple(True if b else None for b in on)
 
 
 COMPILE_NOTICE = "shiplab: compiling the simulation kernels (first run only)..."
@@ -277,30 +280,28 @@ def _step_kernels(p: ShipParams, fused: bool) -> tuple[str, tuple[Any, ...]]:
 
 
 def _tracks(params: ShipParams) -> np.ndarray:
-    """``params.track``, checked once (cached on them) against the ships of model ``track``.
+    """``params.track``, checked once per params against the ships of model ``track``.
 
     Raises:
         ValueError: a track ship's fixes are not in ``params.track`` (parameters rebuilt from a
             table without their tracks).
     """
-    cached = params.__dict__.get("_tracks")
-    if cached is None:
-        tb = params.table
-        on = np.nonzero(tb[C.MODEL_KIND] == track.KIND)[0]
-        first, count = tb[track.OFFSET, on], tb[track.N_FIXES, on]
-        if on.size and not (
-            np.all(first >= 0)
-            and np.all(count >= 1)
-            and np.all(first + count <= params.track.shape[1])
-        ):
-            raise ValueError(
-                f"ship {params.ids[on[0]]!r} sails a recorded track (model 'track') but "
-                f"ShipParams.track (shape {params.track.shape}) does not hold its fixes: pass "
-                "track on with the table"
-            )
-        cached = params.track
-        params.__dict__["_tracks"] = cached
-    return cached
+    return derived(params, "tracks", _check_tracks)
+
+
+def _check_tracks(params: ShipParams) -> np.ndarray:
+    tb = params.table
+    on = np.nonzero(tb[C.MODEL_KIND] == track.KIND)[0]
+    first, count = tb[track.OFFSET, on], tb[track.N_FIXES, on]
+    if on.size and not (
+        np.all(first >= 0) and np.all(count >= 1) and np.all(first + count <= params.track.shape[1])
+    ):
+        raise ValueError(
+            f"ship {params.ids[on[0]]!r} sails a recorded track (model 'track') but "
+            f"ShipParams.track (shape {params.track.shape}) does not hold its fixes: pass "
+            "track on with the table"
+        )
+    return params.track
 
 
 def step(
@@ -327,27 +328,12 @@ def step(
         (1.0, 1, True)
     """
     p = state.params
-    if controls is None:
-        packed = _NO_CONTROLS
-    elif isinstance(controls, Controls):
-        packed = controls.pack(p.n_ships, p.table[C.N_MAX], p.table[C.N_MIN])
-    else:
-        packed = np.asarray(controls, dtype=np.float64)
-        if packed.shape != (K.COUNT, p.n_ships):
-            raise ValueError(
-                f"packed controls must have shape {(K.COUNT, p.n_ships)}, got {packed.shape}"
-            )
-    h = p.dt if dt is None else float(dt)
-    if not (0.0 < h <= MAX_DT_S):
-        raise ValueError(
-            f"dt must be a positive number of seconds, at most {MAX_DT_S:g} s, got {h}"
-        )
+    packed = _packed(p, controls)
+    h = _step_length(p, dt)
     slow = _python_models(p)
     fused = not slow and p.n_ships < PARALLEL_MIN_SHIPS
-    path = p.__dict__.get("_step_path")
+    path, kernels = derived(p, "step_path", lambda p: _step_kernels(p, fused))
     if path not in _checked_paths:  # the first step of this kind: compiling kernels, maybe
-        path, kernels = _step_kernels(p, fused)
-        p.__dict__["_step_path"] = path
         with compile_notice(path, kernels):
             return _advance(state, packed, h, slow, fused)
     return _advance(state, packed, h, slow, fused)
@@ -383,13 +369,113 @@ def _advance(
         env.apply(d, p.table, state.data)
         bad = first_non_finite(d)
     if bad >= 0:
-        ship = str(p.ids[bad])
-        at_step = state.step_index + 1
-        raise NonFiniteStateError(
-            f"step {at_step} (t = {state.t + h:g} s): ship {ship!r} went non-finite (x, y, heading "
-            "or velocity is NaN or infinite); its parameters or orders are out of the model's "
-            "range",
-            ship=ship,
-            step_index=at_step,
-        )
+        raise _non_finite(p, bad, state.step_index + 1, state.t + h)
     return SimState._trusted(d, state.t + h, state.step_index + 1, p)
+
+
+def _non_finite(p: ShipParams, ship_index: int, at_step: int, t: float) -> NonFiniteStateError:
+    """The error of a step that made ship ``ship_index`` non-finite."""
+    ship = str(p.ids[ship_index])
+    return NonFiniteStateError(
+        f"step {at_step} (t = {t:g} s): ship {ship!r} went non-finite (x, y, heading "
+        "or velocity is NaN or infinite); its parameters or orders are out of the model's "
+        "range",
+        ship=ship,
+        step_index=at_step,
+    )
+
+
+def _packed(p: ShipParams, controls: Controls | np.ndarray | None) -> np.ndarray:
+    """``controls`` as the step kernel takes them: ``(K.COUNT, n_ships)``, or ``(K.COUNT, 0)``.
+
+    Raises:
+        ValueError: packed controls of the wrong shape.
+    """
+    if controls is None:
+        return _NO_CONTROLS
+    if isinstance(controls, Controls):
+        return controls.pack(p.n_ships, p.table[C.N_MAX], p.table[C.N_MIN])
+    packed = np.asarray(controls, dtype=np.float64)
+    if packed.shape != (K.COUNT, p.n_ships):
+        raise ValueError(
+            f"packed controls must have shape {(K.COUNT, p.n_ships)}, got {packed.shape}"
+        )
+    return packed
+
+
+def _step_length(p: ShipParams, dt: float | None) -> float:
+    """The step [s]: ``dt`` or the scenario's.
+
+    Raises:
+        ValueError: a dt that is not in (0, MAX_DT_S].
+    """
+    h = p.dt if dt is None else float(dt)
+    if not (0.0 < h <= MAX_DT_S):
+        raise ValueError(
+            f"dt must be a positive number of seconds, at most {MAX_DT_S:g} s, got {h}"
+        )
+    return h
+
+
+def run_steps(
+    state: SimState, n_steps: int, controls: Controls | np.ndarray | None = None
+) -> tuple[np.ndarray, np.ndarray]:
+    """``n_steps`` steps from ``state`` in one compiled call: every state and its time.
+
+    The states are the same bits as ``n_steps`` calls of :func:`step` give (the step's own
+    sequence, :func:`shiplab.physics.kernel.step_into`, run in one loop).  ``controls``: None
+    keeps the standing orders; a :class:`Controls` or a packed ``(K.COUNT, n_ships)`` array is
+    given at the first step (then the orders stand, as ``step(state, c)`` followed by
+    ``step(state)``); a ``(n_steps, K.COUNT, n_ships)`` array gives ``controls[k]`` at step
+    ``k`` (NaN: no new order).  Ships of Python models, fleets from
+    :data:`PARALLEL_MIN_SHIPS`, depth grids and land step one call at a time (same results).
+
+    Returns:
+        ``(stack, times)``: ``(n_steps + 1, F.COUNT, n_ships)`` states from ``state`` on
+        (read-only) and their ``(n_steps + 1,)`` times [s].
+
+    Raises:
+        ValueError: ``n_steps`` below 0, or controls of the wrong shape.
+        NonFiniteStateError: as :func:`step`, at the step that went non-finite.
+    """
+    p = state.params
+    n = int(n_steps)
+    if n != n_steps or n < 0:
+        raise ValueError(f"n_steps must be a whole number >= 0, got {n_steps!r}")
+    arr = None if controls is None or isinstance(controls, Controls) else np.asarray(controls)
+    if arr is not None and arr.ndim == 3:
+        if arr.shape != (n, K.COUNT, p.n_ships):
+            raise ValueError(
+                f"controls per step must have shape {(n, int(K.COUNT), p.n_ships)}, got {arr.shape}"
+            )
+        per_step = np.ascontiguousarray(arr, dtype=np.float64)
+    else:
+        per_step = _packed(p, controls)[None]
+    h = _step_length(p, None)
+    fused = not _python_models(p) and p.n_ships < PARALLEL_MIN_SHIPS
+    env = p.world
+    land = env is not None and getattr(env, "active", False)
+    if n == 0 or not fused or land or _environment(p)[2]:
+        states = [state]
+        for k in range(n):
+            c = per_step[k] if per_step.shape[0] > 1 else (per_step[0] if k == 0 else None)
+            states.append(step(states[-1], c if c is None or c.shape[1] else None))
+        out = np.stack([s.data for s in states])
+        times = np.array([s.t for s in states])
+    else:
+        out = np.empty((n + 1, *state.data.shape))
+        out[0] = state.data
+        times = np.empty(n + 1)
+        times[0] = state.t
+        et, grid, _ = _environment(p)
+        on = _switches(p)
+        path = "rollout[" + ",".join(nm for nm, s in zip(SWITCHES, on, strict=True) if s) + "]"
+        with compile_notice(path, compiled_kernels(on, "rollout")):
+            k, bad = rollout_kernel(
+                out, times, per_step, p.table, p.route, et, grid, _tracks(p), h, *on
+            )
+        if k >= 0:
+            raise _non_finite(p, bad, state.step_index + k, times[k])
+    out.setflags(write=False)
+    times.setflags(write=False)
+    return out, times
