@@ -1,4 +1,6 @@
-"""The simulation core: ``make_state`` builds the initial state, ``step`` advances it, purely.
+"""The simulation core: ``step`` advances a state purely, ``run_steps`` many steps at once.
+
+The initial state comes from :func:`shiplab.scenario.compile.make_state`.
 
 ``step(state, controls) -> state`` runs a fixed sequence of stages over all ships at once::
 
