@@ -23,7 +23,7 @@ import sys
 import time
 from collections.abc import Iterator
 from contextlib import contextmanager
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -332,43 +332,67 @@ def step(
     p = state.params
     packed = _packed(p, controls)
     h = _step_length(p, dt)
+    plan = _plan(p)
+    if plan.path not in _checked_paths:  # the first step of this kind: compiling kernels, maybe
+        with compile_notice(plan.path, plan.kernels):
+            return _advance(state, packed, h, plan)
+    return _advance(state, packed, h, plan)
+
+
+class _StepPlan(NamedTuple):
+    """What the step of a batch runs, derived once from its :class:`ShipParams`."""
+
+    slow: list[tuple[DynamicsModel, np.ndarray]]  # Python models and their ships
+    fused: bool  # one compiled call (no Python model, under PARALLEL_MIN_SHIPS)
+    env: np.ndarray  # ShipParams.env, or no columns in calm water
+    env_grid: np.ndarray
+    depth_grid: bool  # depths sampled from a grid each step
+    tracks: np.ndarray  # ShipParams.track, checked
+    switches: tuple[bool | None, ...]  # of physics.kernel.SWITCHES
+    land: bool  # the batch's world has land to apply
+    path: str  # the name of the step's machine-code version (compile notice)
+    kernels: tuple[Any, ...]  # the kernels it may compile
+
+
+def _plan(params: ShipParams) -> _StepPlan:
+    """The step plan of ``params`` (derived once; the checks raise at every step until met)."""
+    return derived(params, "step_plan", _make_plan)
+
+
+def _make_plan(p: ShipParams) -> _StepPlan:
     slow = _python_models(p)
     fused = not slow and p.n_ships < PARALLEL_MIN_SHIPS
-    path, kernels = derived(p, "step_path", lambda p: _step_kernels(p, fused))
-    if path not in _checked_paths:  # the first step of this kind: compiling kernels, maybe
-        with compile_notice(path, kernels):
-            return _advance(state, packed, h, slow, fused)
-    return _advance(state, packed, h, slow, fused)
-
-
-def _advance(
-    state: SimState, packed: np.ndarray, h: float, slow: list[Any], fused: bool
-) -> SimState:
-    """The body of :func:`step`, on checked inputs."""
-    p = state.params
     et, grid, depth_grid = _environment(p)
     trk = _tracks(p)
-    table = sample_depth(p.table, et, grid, state.data) if depth_grid else p.table
+    path, kernels = _step_kernels(p, fused)
+    env = p.world
+    land = env is not None and bool(getattr(env, "active", False))
+    return _StepPlan(slow, fused, et, grid, depth_grid, trk, _switches(p), land, path, kernels)
+
+
+def _advance(state: SimState, packed: np.ndarray, h: float, plan: _StepPlan) -> SimState:
+    """The body of :func:`step`, on checked inputs."""
+    p = state.params
+    et, grid, trk, on = plan.env, plan.env_grid, plan.tracks, plan.switches
+    table = sample_depth(p.table, et, grid, state.data) if plan.depth_grid else p.table
     t0 = state.t
-    on = _switches(p)
-    if fused:
+    if plan.fused:
         d, bad = step_kernel(state.data, packed, table, p.route, et, grid, trk, t0, h, *on)
-    else:
+    else:  # the stages one by one: Python models between them, or all cores
         d = state.data.copy()
         begin_step(d, packed, table, p.route)
         if p.n_ships >= PARALLEL_MIN_SHIPS:
             advance_compiled_parallel(d, table, et, grid, trk, t0, h, *on[:5])
         else:
             advance_compiled(d, table, et, grid, trk, t0, h, *on[:5])
-        for model, index in slow:
+        for model, index in plan.slow:
             model.advance(d, table, index, h)
         if on[5] is not None:
             ground(d, table, state.data)  # keels on the bottom (shallow water only)
         end_step(d, table, p.route, state.data, on[6], on[7])
         bad = first_non_finite(d)
-    env = p.world
-    if env is not None and getattr(env, "active", False):  # land (shiplab.world)
-        env.apply(d, p.table, state.data)
+    if plan.land:  # land (shiplab.world)
+        p.world.apply(d, p.table, state.data)
         bad = first_non_finite(d)
     if bad >= 0:
         raise _non_finite(p, bad, state.step_index + 1, state.t + h)
@@ -454,10 +478,8 @@ def run_steps(
     else:
         per_step = _packed(p, controls)[None]
     h = _step_length(p, None)
-    fused = not _python_models(p) and p.n_ships < PARALLEL_MIN_SHIPS
-    env = p.world
-    land = env is not None and getattr(env, "active", False)
-    if n == 0 or not fused or land or _environment(p)[2]:
+    plan = _plan(p)
+    if n == 0 or not plan.fused or plan.land or plan.depth_grid:
         states = [state]
         for k in range(n):
             c = per_step[k] if per_step.shape[0] > 1 else (per_step[0] if k == 0 else None)
@@ -469,13 +491,13 @@ def run_steps(
         out[0] = state.data
         times = np.empty(n + 1)
         times[0] = state.t
-        et, grid, _ = _environment(p)
-        on = _switches(p)
-        path = "rollout[" + ",".join(nm for nm, s in zip(SWITCHES, on, strict=True) if s) + "]"
+        on = plan.switches
+        path = "rollout" + plan.path[plan.path.index("[") :]
         with compile_notice(path, compiled_kernels(on, "rollout")):
             k, bad = rollout_kernel(
-                out, times, per_step, p.table, p.route, et, grid, _tracks(p), h, *on
-            )
+                out, times, per_step, p.table, p.route, plan.env, plan.env_grid, plan.tracks,
+                h, *on,
+            )  # fmt: skip
         if k >= 0:
             raise _non_finite(p, bad, state.step_index + k, times[k])
     out.setflags(write=False)
