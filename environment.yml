@@ -25,6 +25,7 @@ dependencies:
   - cloudpickle>=2.2
   - pyproj>=3.6
   - pyais>=2.6
+  - platformdirs>=3.0
   # notebook: widgets and the player
   - ipywidgets>=8.0
   - anywidget>=0.9
@@ -50,6 +51,7 @@ dependencies:
   - types-pyyaml
   - pandas-stubs
   - nbmake>=1.5
+  - uv>=0.4
   - pip
   - pip:
       # not taken from conda-forge: the viewer, and the browser tests' driver

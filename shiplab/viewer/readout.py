@@ -1,8 +1,9 @@
-"""The information readout of one ship at one frame: what the viewer's ship panel shows.
+"""The viewer's ship panel: one ship's readout at one frame, as markdown.
 
-The same quantities as the notebook player: speed, heading, position, the orders steering the ship
-(its agent's or the autopilot's action), distance to destination, closest ship and closest land,
-rudder, revolutions and status. Units at this edge: knots, degrees, rpm, metres.
+The values are :mod:`shiplab.replay.readout`'s, the same that the notebook player's panel shows
+(speed, heading, position, the orders steering the ship, distance to destination, closest ship
+and closest land, rudder, revolutions and status); this module only writes them, escaped, for
+viser's markdown.  Units at this edge: knots, degrees, rpm, metres.
 """
 
 from __future__ import annotations
@@ -10,74 +11,12 @@ from __future__ import annotations
 import math
 from typing import Any
 
-import numpy as np
-
-from shiplab.analysis.records import STATUS_NAMES
-from shiplab.core.angles import heading_deg
-from shiplab.core.layout import F
-from shiplab.core.units import KNOT
-from shiplab.replay.static import StaticInfo
+from shiplab.replay.readout import ship_readout
 
 __all__ = ["markdown_text", "readout_markdown", "sea_markdown", "ship_readout"]
 
 #: Characters of HTML and of markdown syntax, each written as an HTML character reference.
 _MARKUP = {c: f"&#{ord(c)};" for c in "<>&\"'/\\`*_[]#!|~="} | {"\n": " ", "\r": " "}
-
-
-def ship_readout(
-    static: StaticInfo, frame: np.ndarray, t: float, i: int, land: Any = None
-) -> dict[str, Any]:
-    """Readout of ship ``i`` in ``frame`` (``(F.COUNT, n_ships)``) at time ``t`` [s].
-
-    Args:
-        static: the ships' static info.
-        frame: the state array of the shown frame.
-        t: its time [s].
-        i: the ship's index.
-        land: the land geometry (``static.land_geometry``), or None: no land gap.
-
-    Returns:
-        A dict of named values (keys carry their units), NaN where a value does not apply.
-    """
-    x, y = frame[F.X], frame[F.Y]
-    same = np.nonzero((static.scenario == static.scenario[i]) & (np.arange(static.n_ships) != i))[0]
-    closest, d_ship = "", math.nan
-    if same.size:
-        d = np.hypot(x[same] - x[i], y[same] - y[i])
-        j = int(np.argmin(d))
-        closest, d_ship = static.ids[same[j]], float(d[j])
-    route = static.route[i, : int(static.n_route[i])]
-    d_dest = float(np.hypot(*(route[-1] - (x[i], y[i])))) if len(route) else math.nan
-    _, gap_ship, gap_land = static.gaps(frame, i)
-    if land is None:
-        gap_land = math.nan
-    return {
-        "ship": static.labels[i],
-        "t_s": float(t),
-        "status": STATUS_NAMES[int(frame[F.STATUS, i])],
-        "x_m": float(x[i]),
-        "y_m": float(y[i]),
-        "heading_deg": float(heading_deg(frame[F.PSI, i])),
-        "sog_kn": float(np.hypot(frame[F.U, i], frame[F.V, i]) / KNOT),
-        "rudder_deg": math.degrees(frame[F.DELTA, i]),
-        "rpm": float(frame[F.N, i] * 60.0),
-        "rudder_order_deg": math.degrees(frame[F.RUDDER_ORDER, i]),
-        "rpm_order": float(frame[F.N_ORDER, i] * 60.0),
-        "heading_order_deg": _compass(frame[F.HEADING_ORDER, i]),
-        "speed_order_kn": float(frame[F.SPEED_ORDER, i] / KNOT),
-        "autopilot": bool(frame[F.AUTOPILOT, i] != 0.0),
-        "waypoint": int(frame[F.WAYPOINT, i]),
-        "dist_destination_m": d_dest,
-        "closest_ship": closest,
-        "dist_closest_ship_m": d_ship,
-        "gap_closest_ship_m": gap_ship,
-        "dist_land_m": gap_land,
-    }
-
-
-def _compass(psi: float) -> float:
-    """A heading [rad] as compass degrees in [0, 360); NaN (no set-point) stays NaN."""
-    return math.nan if math.isnan(psi) else float(heading_deg(psi))
 
 
 def _f(v: float, fmt: str) -> str:

@@ -31,10 +31,11 @@ from typing import Any
 import ipywidgets as widgets
 import numpy as np
 
+from shiplab.replay.readout import ship_cpa, ship_readout
 from shiplab.replay.timeline import ENGINE_ORDERS, RUDDER_ORDERS, Agent, Source, Timeline
 from shiplab.scenario.schema import Scenario
 from shiplab.widgets.canvas import MapCanvas
-from shiplab.widgets.panel import cpa_html, info_html, ship_cpa, ship_info
+from shiplab.widgets.panel import cpa_html, info_html
 from shiplab.widgets.scene import scene_payload
 from shiplab.widgets.view import MapView
 
@@ -483,7 +484,7 @@ class Player:
         if float(self.jump.value) != round(t, 6):
             self._set_quietly(self.jump, round(t, 6))
         pending = tl.pending if tl.live and k == tl.n_frames - 1 else None
-        info = ship_info(
+        info = ship_readout(
             tl.static, frame, t, i, land=self._land, action=tl.action(k), pending=pending
         )
         self.info.value = info_html(info)

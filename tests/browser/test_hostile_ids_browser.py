@@ -19,9 +19,10 @@ from playwright.sync_api import sync_playwright
 
 import shiplab
 from shiplab.analysis.trajectory import Trajectory
+from shiplab.replay.readout import ship_readout
 from shiplab.replay.static import StaticInfo
 from shiplab.viewer import serve
-from shiplab.widgets.panel import info_html, ship_info
+from shiplab.widgets.panel import info_html
 from tests.helpers import in_own_thread
 
 HOSTILE_IDS = (
@@ -83,7 +84,7 @@ def test_svg_reprs_show_hostile_ids_as_text(hostile, chromium):
 def test_player_panel_shows_hostile_ids_as_text(hostile, chromium):
     static = StaticInfo.from_params(hostile.params, hostile.scenarios)
     state = hostile.final
-    html = info_html(ship_info(static, state.data, state.t, 0))
+    html = info_html(ship_readout(static, state.data, state.t, 0))
 
     def use(page: Any) -> None:
         page.set_content(f"<html><body>{html}</body></html>")

@@ -15,7 +15,7 @@ from shiplab.analysis.records import hull_gaps
 from shiplab.core.hull import state_hull_corners
 from shiplab.core.layout import F
 from shiplab.replay import Timeline
-from shiplab.viewer.readout import ship_readout
+from shiplab.replay.readout import ship_readout
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -66,9 +66,9 @@ def test_aground_ship_has_no_land_gap_in_panel_viewer_and_records() -> None:
     land = shapely.Polygon([(5, -50), (60, -50), (60, 50), (5, 50)])
     assert gap_land == pytest.approx(hull.distance(land), abs=1e-12)
     r = ship_readout(tl.static, frame, 0.0, 0, land=tl.static.land_geometry)
-    assert r["dist_land_m"] == pytest.approx(gap_land, abs=1e-12)
+    assert r.dist_land_m == pytest.approx(gap_land, abs=1e-12)
     assert frame[F.X, 0] + tl.static.bow[0] > 5.0  # the bow is on the land: no gap
-    assert r["dist_land_m"] == 0.0
+    assert r.dist_land_m == 0.0
     df = shiplab.simulate(sc, steps=1).to_dataframe()
     assert df["dist_land"].iloc[0] == pytest.approx(0.0, abs=1e-9)
     assert shiplab.simulate(sc, steps=1).summary()["min_gap_land_m"].iloc[0] == 0.0

@@ -23,8 +23,8 @@ from shiplab.core.layout import F
 from shiplab.core.units import KNOT
 from shiplab.plots import cpa, plot_cpa, plot_distances, plot_series, plot_tracks
 from shiplab.replay import Timeline
+from shiplab.replay.readout import ship_readout
 from shiplab.widgets import Player
-from shiplab.widgets.panel import ship_info
 from shiplab.widgets.view import MapView, _nice_length
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -106,14 +106,14 @@ def test_slider_value_shows_that_steps_state_in_the_panel(traj: shiplab.Trajecto
 def test_panel_distance_to_land_by_hand(scenario: shiplab.Scenario) -> None:
     s0 = shiplab.make_state(scenario)
     tl = Timeline.from_source(scenario)
-    info = ship_info(tl.static, s0.data, 0.0, 0, land=tl.static.land_geometry)
+    info = ship_readout(tl.static, s0.data, 0.0, 0, land=tl.static.land_geometry)
     # ship a at the origin heading north, breadth B = lifeboat width; land square starts at
     # y = 200 m and x = 300 m: the nearest land corner (300, 200) from the hull's bow-starboard
     # corner (L/3, B/2)
     length, width = tl.static.length[0], tl.static.width[0]
     expect = math.hypot(300 - length / 3, 200 - width / 2)
     assert info.dist_land_m == pytest.approx(expect, rel=1e-9)
-    assert info.status == "sailing" and info.speed_kn == pytest.approx(10.0, rel=1e-12)
+    assert info.status == "sailing" and info.sog_kn == pytest.approx(10.0, rel=1e-12)
 
 
 def test_reset_returns_to_step_zero(traj: shiplab.Trajectory) -> None:
