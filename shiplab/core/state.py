@@ -27,11 +27,19 @@ __all__ = ["C", "F", "ShipParams", "ShipStatus", "SimState"]
 
 
 def _frozen(a: Any, dtype: Any) -> np.ndarray:
-    """A read-only array of ``dtype``; copies when the input could still be written by its owner."""
+    """A read-only C-ordered array of ``dtype``, copied where needed.
+
+    Copied when the input could still be written by its owner, or is laid out otherwise (the
+    compiled step takes one array type).
+    """
     arr = np.asarray(a, dtype=dtype)
     base = arr.base
-    if arr.flags.writeable or (isinstance(base, np.ndarray) and base.flags.writeable):
-        arr = np.array(arr, dtype=dtype, copy=True)
+    if (
+        arr.flags.writeable
+        or (isinstance(base, np.ndarray) and base.flags.writeable)
+        or not arr.flags.c_contiguous
+    ):
+        arr = np.array(arr, dtype=dtype, copy=True, order="C")
         arr.setflags(write=False)
     return arr
 

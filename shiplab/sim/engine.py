@@ -330,13 +330,30 @@ def step(
         (1.0, 1, True)
     """
     p = state.params
-    packed = _packed(p, controls)
-    h = _step_length(p, dt)
-    plan = _plan(p)
+    last = _LAST_PLAN
+    plan = last[1] if last[0] is p else _remember_plan(p)
+    packed = _NO_CONTROLS if controls is None else _packed(p, controls)
+    h = p.dt if dt is None else _step_length(p, dt)
+    if plan.fast:  # the batch's machine code, straight (see _fast_step)
+        d, bad = plan.fast[0](state.data, packed, state.t, h)
+        if bad >= 0:
+            raise _non_finite(p, bad, state.step_index + 1, state.t + h)
+        return SimState._trusted(d, state.t + h, state.step_index + 1, p)
     if plan.path not in _checked_paths:  # the first step of this kind: compiling kernels, maybe
         with compile_notice(plan.path, plan.kernels):
             return _advance(state, packed, h, plan)
     return _advance(state, packed, h, plan)
+
+
+_LAST_PLAN: tuple[Any, Any] = (None, None)  # (params, plan) of the last step: one check a step
+
+
+def _remember_plan(p: ShipParams) -> _StepPlan:
+    """The plan of ``p``, remembered as the last one (swapped whole: safe across threads)."""
+    global _LAST_PLAN
+    plan = _plan(p)
+    _LAST_PLAN = (p, plan)
+    return plan
 
 
 class _StepPlan(NamedTuple):
@@ -352,6 +369,7 @@ class _StepPlan(NamedTuple):
     land: bool  # the batch's world has land to apply
     path: str  # the name of the step's machine-code version (compile notice)
     kernels: tuple[Any, ...]  # the kernels it may compile
+    fast: list[Any]  # the fused kernel's machine code for this batch, once it has run
 
 
 def _plan(params: ShipParams) -> _StepPlan:
@@ -360,6 +378,7 @@ def _plan(params: ShipParams) -> _StepPlan:
 
 
 def _make_plan(p: ShipParams) -> _StepPlan:
+    _step_length(p, None)  # the batch's own step is checked once
     slow = _python_models(p)
     fused = not slow and p.n_ships < PARALLEL_MIN_SHIPS
     et, grid, depth_grid = _environment(p)
@@ -367,7 +386,8 @@ def _make_plan(p: ShipParams) -> _StepPlan:
     path, kernels = _step_kernels(p, fused)
     env = p.world
     land = env is not None and bool(getattr(env, "active", False))
-    return _StepPlan(slow, fused, et, grid, depth_grid, trk, _switches(p), land, path, kernels)
+    on = _switches(p)
+    return _StepPlan(slow, fused, et, grid, depth_grid, trk, on, land, path, kernels, [])
 
 
 def _advance(state: SimState, packed: np.ndarray, h: float, plan: _StepPlan) -> SimState:
@@ -377,7 +397,10 @@ def _advance(state: SimState, packed: np.ndarray, h: float, plan: _StepPlan) -> 
     table = sample_depth(p.table, et, grid, state.data) if plan.depth_grid else p.table
     t0 = state.t
     if plan.fused:
-        d, bad = step_kernel(state.data, packed, table, p.route, et, grid, trk, t0, h, *on)
+        args: tuple[Any, ...] = (state.data, packed, table, p.route, et, grid, trk, t0, h, *on)
+        d, bad = step_kernel(*args)
+        if not plan.depth_grid and not plan.fast:  # every argument's type is then fixed
+            plan.fast.append(_fast_step(_machine_code(step_kernel, args), p, plan))
     else:  # the stages one by one: Python models between them, or all cores
         d = state.data.copy()
         begin_step(d, packed, table, p.route)
@@ -397,6 +420,40 @@ def _advance(state: SimState, packed: np.ndarray, h: float, plan: _StepPlan) -> 
     if bad >= 0:
         raise _non_finite(p, bad, state.step_index + 1, state.t + h)
     return SimState._trusted(d, state.t + h, state.step_index + 1, p)
+
+
+def _machine_code(kernel: Any, args: tuple[Any, ...]) -> Any:
+    """The compiled version of ``kernel`` that numba chose for ``args``, callable directly.
+
+    A step's arguments always have the same types within a batch (read-only C arrays of the
+    state and the parameters, writable C orders: :class:`SimState`, :func:`_packed`), so the
+    step calls this version without numba's type dispatch, which costs as much as the step of
+    one ship.
+    """
+    types = tuple(kernel.typeof_pyval(a) for a in args)
+    return kernel.overloads[types].entry_point
+
+
+def _fast_step(code: Any, p: ShipParams, plan: _StepPlan) -> Any:
+    """The step of the batch ``p`` as one closure over its fixed arguments: ``(d, bad)``.
+
+    ``code`` is the fused kernel's machine code for the batch (:func:`_machine_code`); land,
+    when there is some, is applied after it, as :func:`_advance` does.
+    """
+    table, route, et, grid, trk = p.table, p.route, plan.env, plan.env_grid, plan.tracks
+    s0, s1, s2, s3, s4, s5, s6, s7 = plan.switches
+    world = p.world if plan.land else None
+
+    def run(data: np.ndarray, packed: np.ndarray, t0: float, h: float) -> tuple[np.ndarray, int]:
+        d, bad = code(
+            data, packed, table, route, et, grid, trk, t0, h, s0, s1, s2, s3, s4, s5, s6, s7
+        )
+        if world is not None:
+            world.apply(d, table, data)
+            bad = first_non_finite(d)
+        return d, bad
+
+    return run
 
 
 def _non_finite(p: ShipParams, ship_index: int, at_step: int, t: float) -> NonFiniteStateError:
@@ -426,6 +483,8 @@ def _packed(p: ShipParams, controls: Controls | np.ndarray | None) -> np.ndarray
         raise ValueError(
             f"packed controls must have shape {(K.COUNT, p.n_ships)}, got {packed.shape}"
         )
+    if not (packed.flags.c_contiguous and packed.flags.writeable):  # one argument type
+        packed = np.array(packed, order="C")
     return packed
 
 

@@ -12,6 +12,7 @@ import pytest
 import shiplab
 from shiplab import presets
 from shiplab.core.angles import wrap_pi
+from shiplab.core.layout import K
 from shiplab.core.state import C, F, ShipStatus, SimState
 from shiplab.core.units import KNOT
 from shiplab.scenario.schema import ShipSpec
@@ -360,3 +361,41 @@ def test_step_refuses_a_step_longer_than_an_hour():
     sc = shiplab.ScenarioBuilder("b").ship("a", preset="lifeboat", position=(0, 0)).build()
     with pytest.raises(ValueError, match="at most 3600 s"):
         shiplab.step(shiplab.make_state(sc), None, dt=1e10)
+
+
+def test_orders_of_any_array_layout_give_the_same_step() -> None:
+    """Packed orders in C, Fortran or read-only arrays, and states from any layout, step alike.
+
+    From the second step on, a batch calls its compiled step without numba's type dispatch; the
+    step makes every argument the one type that code takes (C-ordered, the orders writable).
+    """
+    s0 = _mixed_fleet()
+    s1 = shiplab.step(s0)
+    n = s1.n_ships
+    orders = np.full((K.COUNT, n), np.nan)
+    orders[K.RUDDER] = np.radians(np.linspace(-20.0, 20.0, n))
+    fortran = np.asfortranarray(orders)
+    frozen = orders.copy()
+    frozen.setflags(write=False)
+    want = shiplab.step(s1, orders)
+    for given in (fortran, frozen, orders[:, ::1]):
+        assert shiplab.step(s1, given).data.tobytes() == want.data.tobytes()
+    again = SimState(data=np.asfortranarray(s1.data), t=s1.t, step_index=1, params=s1.params)
+    assert again.data.flags.c_contiguous
+    assert shiplab.step(again, orders).data.tobytes() == want.data.tobytes()
+
+
+def test_a_later_step_that_goes_non_finite_is_refused_too() -> None:
+    """The non-finite check holds on the fast path (steps after the first) as on the first."""
+    from shiplab.scenario import parse_scenarios
+    from shiplab.scenario.limits import Limits
+    from shiplab.sim.engine import NonFiniteStateError
+
+    still = {"id": "wild", "preset": "lifeboat", "position": [0, 0], "mass_t": 1e-300}
+    data = {"scenarios": {"s": [{**still, "speed_kn": 0, "rpm": 0}]}}
+    sc = parse_scenarios(data, limits=Limits(unchecked_ranges=True))["s"]
+    s = shiplab.step(shiplab.step(shiplab.make_state(sc)))  # at rest: no force, finite
+    assert np.isfinite(s.data[: F.R + 1]).all()
+    with pytest.raises(NonFiniteStateError, match=r"step 3 .*ship 'wild'") as info:
+        shiplab.step(s, shiplab.Controls(engine=1.0))  # thrust on a weightless hull
+    assert info.value.step_index == 3

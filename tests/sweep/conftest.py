@@ -4,9 +4,8 @@
 every backend import it the way they would import a user's module.
 
 The cluster runs (``cluster_driver.py ray|dask``, each in its own loopback-only network
-namespace) take a while, so both start together in the background: at the end of collection
-when only this folder's tests run (they then overlap the in-process tests), else when the first
-cluster test asks for one (so they never load the machine under other folders' timed tests).
+namespace) take a while, so both start together in the background at the end of collection
+when any cluster test is selected, and overlap the other tests.
 """
 
 from __future__ import annotations
@@ -64,11 +63,12 @@ def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item
 
 
 def pytest_collection_finish(session: pytest.Session) -> None:
-    """Start the cluster runs early when this folder's tests are all that run."""
-    items = session.items
-    if any(i.get_closest_marker("cluster") for i in items) and all(
-        Path(str(i.path)).is_relative_to(HERE) for i in items
-    ):
+    """Start the cluster runs at once when cluster tests are selected.
+
+    They run in the background while the other tests do (which wait on conditions, never on
+    the clock), so their minute or two of start-up is not waited for at the end.
+    """
+    if any(i.get_closest_marker("cluster") for i in session.items):
         _launch()
 
 
