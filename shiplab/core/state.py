@@ -16,12 +16,16 @@ constructors (``__reduce__``), so the copies are read-only too.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from shiplab.core.angles import wrap_2pi
 from shiplab.core.layout import C, F, ShipStatus
+
+if TYPE_CHECKING:  # the layers above that fill ShipParams.world
+    from shiplab.sim.environment import Environment
+    from shiplab.world.world import World
 
 __all__ = ["C", "F", "ShipParams", "ShipStatus", "SimState"]
 
@@ -67,7 +71,9 @@ class ShipParams:
         route: ``(n_ships, max_points, 2)`` float64 waypoints then destination, x north / y east
             [m].
         models: the dynamics-model name of each ship.
-        world: the static world (land, obstacles) or ``None`` for open water.
+        world: the batch's static surroundings (:class:`shiplab.sim.environment.Environment`:
+            land, land ranges, seeds, sensors), a bare :class:`shiplab.world.World`, or
+            ``None`` for open water.
         dt: default step length [s].
         env: ``(E.COUNT, n_ships)`` float64 current, wind and waves of each ship (rows in
             :class:`shiplab.physics.environment.E`), or ``(0, 0)`` when every ship is in calm
@@ -84,7 +90,7 @@ class ShipParams:
     table: np.ndarray
     route: np.ndarray
     models: tuple[str, ...]
-    world: Any = None
+    world: Environment | World | None = None
     dt: float = 1.0
     env: np.ndarray = field(default_factory=lambda: _NO_ENV)
     env_grid: np.ndarray = field(default_factory=lambda: _NO_GRID)

@@ -49,6 +49,8 @@ from shiplab.physics.environment import E
 from shiplab.scenario.compile import make_params
 from shiplab.scenario.schema import CurrentSpec, Scenario, WindSpec
 from shiplab.sim.engine import step
+from shiplab.sim.environment import Environment
+from shiplab.world.world import World
 
 __all__ = [
     "BatchSim",
@@ -390,7 +392,7 @@ class BatchTable:
             self.models[s * m + k] = own.models[min(k, n - 1)]
         self.names[s] = name
 
-    def params(self, world: object, dt: float) -> ShipParams:
+    def params(self, world: Environment | World | None, dt: float) -> ShipParams:
         """The :class:`ShipParams` of the batch as it stands."""
         return ShipParams(
             ids=tuple(self.ids),
@@ -635,16 +637,17 @@ class BatchSim:
             return SimState(data=data, t=t, step_index=k, params=self.params)
         return self.state.replace(data=data)
 
-    def _environment(self) -> object:
+    def _environment(self) -> Environment | None:
         """The batch's world environment (land, collision thresholds, sensors), one world per slot.
 
-        An environment of :mod:`shiplab.world`; ``None`` when no candidate has any.
+        ``None`` when no candidate has any.
         """
-        tmpl_worlds: list[Any] = [p.world for p in self.templates.params]
-        if not any(getattr(w, "active", False) for w in tmpl_worlds):
+        worlds = [p.world for p in self.templates.params]
+        if not any(isinstance(w, Environment) and w.active for w in worlds):
             return None
-        from shiplab.sim.environment import Environment
-
+        tmpl_worlds = [w for w in worlds if isinstance(w, Environment)]
+        if len(tmpl_worlds) != len(worlds):  # make_params gives every candidate one
+            raise TypeError("every candidate's ShipParams.world must be an Environment")
         m = self.templates.m
         cands = [int(c) for c in self.slots.candidate]
         sensors = []

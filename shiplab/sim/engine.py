@@ -45,6 +45,7 @@ from shiplab.physics.kernel import (
 )
 from shiplab.physics.models import DynamicsModel, get_model, mmg, nomoto, thesis, track
 from shiplab.physics.shallow import ground
+from shiplab.sim.environment import Environment
 from shiplab.world import land_kernels
 from shiplab.world.world import PARALLEL_MIN_HULLS
 
@@ -273,8 +274,8 @@ def _step_kernels(p: ShipParams, fused: bool) -> tuple[str, tuple[Any, ...]]:
         path = "split"
     kernels = compiled_kernels(on, path)
     path += "[" + ",".join(n for n, s in zip(SWITCHES, on, strict=True) if s is not None) + "]"
-    env = p.world
-    if env is not None and getattr(env, "active", False):
+    env = _land_of(p)
+    if env is not None:
         big = any(index.size >= PARALLEL_MIN_HULLS for _, index in env.groups)
         path += "+land-parallel" if big else "+land"
         kernels += (land_kernels.land_check_parallel if big else land_kernels.land_check,)
@@ -366,7 +367,7 @@ class _StepPlan(NamedTuple):
     depth_grid: bool  # depths sampled from a grid each step
     tracks: np.ndarray  # ShipParams.track, checked
     switches: tuple[bool | None, ...]  # of physics.kernel.SWITCHES
-    land: bool  # the batch's world has land to apply
+    land: Environment | None  # the batch's environment when it has land to apply
     path: str  # the name of the step's machine-code version (compile notice)
     kernels: tuple[Any, ...]  # the kernels it may compile
     fast: list[Any]  # the fused kernel's machine code for this batch, once it has run
@@ -384,10 +385,15 @@ def _make_plan(p: ShipParams) -> _StepPlan:
     et, grid, depth_grid = _environment(p)
     trk = _tracks(p)
     path, kernels = _step_kernels(p, fused)
-    env = p.world
-    land = env is not None and bool(getattr(env, "active", False))
     on = _switches(p)
+    land = _land_of(p)
     return _StepPlan(slow, fused, et, grid, depth_grid, trk, on, land, path, kernels, [])
+
+
+def _land_of(p: ShipParams) -> Environment | None:
+    """The batch's environment when it has land to apply after each step, else None."""
+    env = p.world
+    return env if isinstance(env, Environment) and env.active else None
 
 
 def _advance(state: SimState, packed: np.ndarray, h: float, plan: _StepPlan) -> SimState:
@@ -414,8 +420,8 @@ def _advance(state: SimState, packed: np.ndarray, h: float, plan: _StepPlan) -> 
             ground(d, table, state.data)  # keels on the bottom (shallow water only)
         end_step(d, table, p.route, state.data, on[6], on[7])
         bad = first_non_finite(d)
-    if plan.land:  # land (shiplab.world)
-        p.world.apply(d, p.table, state.data)
+    if plan.land is not None:  # land (shiplab.world)
+        plan.land.apply(d, p.table, state.data)
         bad = first_non_finite(d)
     if bad >= 0:
         raise _non_finite(p, bad, state.step_index + 1, state.t + h)
@@ -442,7 +448,7 @@ def _fast_step(code: Any, p: ShipParams, plan: _StepPlan) -> Any:
     """
     table, route, et, grid, trk = p.table, p.route, plan.env, plan.env_grid, plan.tracks
     s0, s1, s2, s3, s4, s5, s6, s7 = plan.switches
-    world = p.world if plan.land else None
+    world = plan.land
 
     def run(data: np.ndarray, packed: np.ndarray, t0: float, h: float) -> tuple[np.ndarray, int]:
         d, bad = code(
@@ -538,7 +544,7 @@ def run_steps(
         per_step = _packed(p, controls)[None]
     h = _step_length(p, None)
     plan = _plan(p)
-    if n == 0 or not plan.fused or plan.land or plan.depth_grid:
+    if n == 0 or not plan.fused or plan.land is not None or plan.depth_grid:
         states = [state]
         for k in range(n):
             c = per_step[k] if per_step.shape[0] > 1 else (per_step[0] if k == 0 else None)
