@@ -68,7 +68,14 @@ def test_readme_commands_in_order_in_a_fresh_clone(tmp_path: Path) -> None:
     env["PATH"] = os.pathsep.join(
         p for p in env.get("PATH", "").split(os.pathsep) if not p.startswith(sys.prefix)
     )
-    env["XDG_CACHE_HOME"] = str(tmp_path / "cache")  # a new user's empty cache: a cold compile
+    # pip's downloads from the suite's own install (PIP_CACHE_DIR): the point is the order of the
+    # commands, not the network; every other cache is a new user's, empty: a cold compile
+    pip_cache = subprocess.run(
+        [sys.executable, "-m", "pip", "cache", "dir"], capture_output=True, text=True
+    ).stdout.strip()
+    if pip_cache:
+        env["PIP_CACHE_DIR"] = pip_cache
+    env["XDG_CACHE_HOME"] = str(tmp_path / "cache")
     env["PIP_DISABLE_PIP_VERSION_CHECK"] = "1"
 
     def run(cmd: str, cwd: Path = clone) -> subprocess.CompletedProcess[str]:
