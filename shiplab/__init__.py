@@ -28,12 +28,12 @@ configure_numba()  # first: numba's cache folder is fixed when a kernel is defin
 # isort: split
 from shiplab import agents, analysis, presets, sensors, world
 from shiplab.analysis.records import load_records, save_records
-from shiplab.analysis.trajectory import Trajectory
 from shiplab.core.controls import Controls
 from shiplab.core.state import ShipParams, ShipStatus, SimState
 from shiplab.physics import models
 from shiplab.physics.models.fit import fit_nomoto
 from shiplab.run import rollout, simulate
+from shiplab.run.trajectory import Trajectory
 from shiplab.scenario import MapSpec, Scenario, ScenarioError, ScenarioWarning, ShipSpec
 from shiplab.scenario.builder import ScenarioBuilder
 from shiplab.scenario.compile import make_state

@@ -196,6 +196,35 @@ def test_the_check_sees_function_level_and_relative_imports(tmp_path: Path) -> N
     assert "shiplab.run" in bad[0] and "shiplab.agents" in bad[1]
 
 
+DEPRECATED_ALIASES = {"shiplab.analysis.trajectory": "shiplab.run.trajectory"}
+"""Old homes of moved public modules: they look their names up in the new home on first use."""
+
+
+def test_deprecated_aliases_are_pure_aliases() -> None:
+    """An alias may point up the layers (its module moved there), but holds no code of its own.
+
+    Its only import of shiplab is ``importlib.import_module(<new home>)`` inside the module's
+    ``__getattr__``, and each name it offers is the new home's, with a DeprecationWarning.
+    """
+    import importlib
+    import warnings
+
+    mods = _modules()
+    for old, new in DEPRECATED_ALIASES.items():
+        path = mods[old]
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        defs = [n.name for n in tree.body if isinstance(n, ast.FunctionDef | ast.ClassDef)]
+        assert defs == ["__getattr__"], f"{path}: an alias defines only __getattr__"
+        assert not _named_imports(path), f"{path}: an alias imports nothing of shiplab directly"
+        assert f'"{new}"' in path.read_text(encoding="utf-8")
+        alias, home = importlib.import_module(old), importlib.import_module(new)
+        for name in alias.__all__:
+            with warnings.catch_warnings(record=True) as caught:
+                warnings.simplefilter("always")
+                assert getattr(alias, name) is getattr(home, name)
+            assert any(issubclass(w.category, DeprecationWarning) for w in caught)
+
+
 def test_no_modules_import_each_other() -> None:
     graph = _module_graph()
     lines = [

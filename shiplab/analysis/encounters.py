@@ -18,7 +18,7 @@ from shiplab.rules.colreg import ENCOUNTER_NAMES, ColregSectors, classify, relat
 from shiplab.rules.cpa import cpa_tcpa, velocity_over_ground
 
 if TYPE_CHECKING:
-    from shiplab.analysis.trajectory import Trajectory
+    from shiplab.run.trajectory import Trajectory
 
 __all__ = ["closest_columns", "encounters", "pair_arrays", "pair_index"]
 

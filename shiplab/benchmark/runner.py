@@ -18,11 +18,11 @@ import pandas as pd
 from shiplab import sweep
 from shiplab.agents import agent_name
 from shiplab.analysis.metrics import min_hull_gap
-from shiplab.analysis.trajectory import Trajectory
 from shiplab.benchmark.conduct import conduct
 from shiplab.benchmark.suites import Suite, make_suite, suites
 from shiplab.core.layout import C, F
 from shiplab.core.state import ShipStatus
+from shiplab.run.trajectory import Trajectory
 from shiplab.scenario.schema import Scenario
 from shiplab.training.evaluation import evaluate
 

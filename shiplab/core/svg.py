@@ -16,8 +16,8 @@ from shiplab.core.layout import F
 from shiplab.core.palette import LAND_COLOUR, SHIP_COLOUR, TRACK_COLOURS, WATER_COLOUR
 
 if TYPE_CHECKING:
-    from shiplab.analysis.trajectory import Trajectory
     from shiplab.core.state import SimState
+    from shiplab.run.trajectory import Trajectory
 
 __all__ = ["state_svg", "trajectory_svg"]
 

@@ -25,7 +25,7 @@ if TYPE_CHECKING:
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
-    from shiplab.analysis.trajectory import Trajectory
+    from shiplab.run.trajectory import Trajectory
 
 __all__ = ["plot_trajectory", "save_trajectory_plot"]
 

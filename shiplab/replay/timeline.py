@@ -38,13 +38,13 @@ import numpy as np
 import pandas as pd
 
 from shiplab.analysis.records import load_records
-from shiplab.analysis.trajectory import Trajectory
 from shiplab.core.controls import Controls, merge_orders
 from shiplab.core.layout import C, F
 from shiplab.core.state import SimState
 from shiplab.replay.records import frames_from_records
 from shiplab.replay.static import StaticInfo
 from shiplab.run import RunOrders
+from shiplab.run.trajectory import Trajectory
 from shiplab.scenario.compile import make_state
 from shiplab.scenario.schema import Scenario
 from shiplab.sim.engine import step

@@ -27,13 +27,13 @@ import pandas as pd
 from shiplab.agents import agent_name
 from shiplab.agents.loop import AgentLoop
 from shiplab.analysis.metrics import RULES, episode_metrics
-from shiplab.analysis.trajectory import Trajectory
 from shiplab.core.layout import C, F
 from shiplab.core.state import ShipParams, ShipStatus, SimState
 from shiplab.core.units import KNOT
 from shiplab.presets import load as load_preset
 from shiplab.rules.colreg import ColregSectors
 from shiplab.run import simulate
+from shiplab.run.trajectory import Trajectory
 from shiplab.scenario.builder import ScenarioBuilder
 from shiplab.scenario.io import load_scenario, load_scenarios
 from shiplab.scenario.schema import Scenario, ShipSpec

@@ -127,7 +127,7 @@ def resolve_source(source: Any, scenario: Any = None, agents: Any = None) -> tup
 
     Args:
         source: a :class:`~shiplab.scenario.schema.Scenario` (live), a
-            :class:`~shiplab.analysis.trajectory.Trajectory` (replay), a records DataFrame
+            :class:`~shiplab.run.trajectory.Trajectory` (replay), a records DataFrame
             (replay), or a path: ``.yaml``/``.yml`` scenario file (live) or ``.parquet``/``.csv``
             records file (replay).
         scenario: for a scenario file, the scenario's name (default the first); for records, the

@@ -5,7 +5,7 @@ from __future__ import annotations
 import pandas as pd
 
 import shiplab
-import shiplab.analysis.trajectory as trajectory_module
+import shiplab.run.trajectory as trajectory_module
 
 
 def _traj() -> shiplab.Trajectory:

@@ -18,9 +18,9 @@ import pytest
 from playwright.sync_api import sync_playwright
 
 import shiplab
-from shiplab.analysis.trajectory import Trajectory
 from shiplab.replay.readout import ship_readout
 from shiplab.replay.static import StaticInfo
+from shiplab.run.trajectory import Trajectory
 from shiplab.viewer import serve
 from shiplab.widgets.panel import info_html
 from tests.helpers import in_own_thread

@@ -17,7 +17,6 @@ import pytest
 
 import shiplab
 from shiplab import presets
-from shiplab.analysis.trajectory import Trajectory
 from shiplab.core.angles import wrap_pi_float
 from shiplab.core.state import C, SimState
 from shiplab.core.units import KNOT
@@ -25,6 +24,7 @@ from shiplab.physics.bridge import begin_step
 from shiplab.physics.contact import end_step
 from shiplab.physics.models import get_model
 from shiplab.physics.models.fit import fit_nomoto, simulate_nomoto
+from shiplab.run.trajectory import Trajectory
 from shiplab.scenario.schema import Scenario, ShipSpec, SimulationSpec
 from tests.helpers import ship_column
 from tests.reference import published as pub

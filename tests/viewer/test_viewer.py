@@ -19,12 +19,12 @@ import shapely
 import viser.transforms as vtf
 
 import shiplab
-from shiplab.analysis.trajectory import Trajectory
 from shiplab.commands.cli import main
 from shiplab.core.hull import state_hull_corners
 from shiplab.core.layout import F
 from shiplab.core.palette import SHIP_COLOURS
 from shiplab.core.symbols import outline_at, ship_outline
+from shiplab.run.trajectory import Trajectory
 from shiplab.viewer import heading_wxyz, serve, to_viewer_xyz
 from shiplab.viewer.scene import GRID_CELL_M, STATUS_RGB
 from shiplab.world.world import World

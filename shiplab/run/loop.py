@@ -1,4 +1,4 @@
-"""The one run loop: a scenario's orders each step, and the rollout that ``simulate`` returns.
+"""The one run loop: a scenario's orders each step, ``simulate`` and ``rollout``.
 
 Every way of running a scenario goes through here: :func:`simulate` (headless), the notebook
 player and the viewer (:mod:`shiplab.replay`), and the evaluation (:mod:`shiplab.training`).
@@ -19,10 +19,10 @@ import numpy as np
 
 from shiplab.agents.loop import AgentLoop
 from shiplab.agents.schedule import OrderSchedule
-from shiplab.analysis.trajectory import StackedStates, Trajectory
 from shiplab.core.controls import Controls, merge_orders
 from shiplab.core.layout import C
 from shiplab.core.state import SimState
+from shiplab.run.trajectory import StackedStates, Trajectory
 from shiplab.scenario.compile import make_state
 from shiplab.scenario.schema import Scenario
 from shiplab.sim.engine import run_steps, step
