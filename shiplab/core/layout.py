@@ -27,11 +27,11 @@ from typing import Any
 from numba import types
 from numba.core.imputils import lower_cast
 
-__all__ = ["C", "F", "K", "ShipStatus"]
+__all__ = ["C", "F", "K", "OrderRow", "ParamRow", "ShipStatus", "StateRow"]
 
 
-class F(IntEnum):
-    """Rows of ``SimState.data`` (one dynamic field each)."""
+class StateRow(IntEnum):
+    """Rows of ``SimState.data`` (one dynamic field each); ``F`` for short."""
 
     X = 0  # north position [m]
     Y = 1  # east position [m]
@@ -52,8 +52,15 @@ class F(IntEnum):
     COUNT = 16  # number of rows
 
 
-class C(IntEnum):
-    """Rows of ``ShipParams.table``: the model-independent rows, then the model's coefficients."""
+F = StateRow
+"""Short for :class:`StateRow` (``F.X``: the north position row)."""
+
+
+class ParamRow(IntEnum):
+    """Rows of ``ShipParams.table``: the model-independent rows, then the model's coefficients.
+
+    ``C`` for short.
+    """
 
     LENGTH = 0  # length overall [m]
     WIDTH = 1  # breadth [m]
@@ -90,8 +97,12 @@ class C(IntEnum):
     COUNT = COEF0 + N_COEF  # number of rows
 
 
-class K(IntEnum):
-    """Rows of a packed ``Controls`` array."""
+C = ParamRow
+"""Short for :class:`ParamRow` (``C.LENGTH``: the hull length row)."""
+
+
+class OrderRow(IntEnum):
+    """Rows of a packed ``Controls`` array; ``K`` for short."""
 
     RUDDER = 0  # rudder order [rad]
     N = 1  # revolutions order [rev/s]
@@ -99,6 +110,10 @@ class K(IntEnum):
     SPEED = 3  # speed set-point [m/s]
     AUTOPILOT = 4  # 1 = autopilot on, 0 = off
     COUNT = 5  # number of rows
+
+
+K = OrderRow
+"""Short for :class:`OrderRow` (``K.RUDDER``: the rudder order row)."""
 
 
 class ShipStatus(IntEnum):

@@ -40,7 +40,7 @@ from shiplab.core.controls import merge_orders
 from shiplab.core.layout import C, F, K
 from shiplab.core.state import ShipParams, ShipStatus, SimState
 from shiplab.core.units import KNOT
-from shiplab.observation import kernels as KR
+from shiplab.observation import kernels as task_kernels
 from shiplab.observation.config import REWARD_TERMS, EnvConfig
 from shiplab.observation.sea import N_SEA, sea_slots
 from shiplab.observation.sensing import SlotSensing
@@ -675,7 +675,9 @@ class BatchSim:
             span = np.ascontiguousarray(rows.span[idx])
             goal = np.ascontiguousarray(rows.goal[idx])
         out = np.empty((len(idx), self.out.obs.shape[1]), dtype=np.float32)
-        KR.observe_rows(self.state.data, self.params_table, col, span, goal, self.task.packed, out)
+        task_kernels.observe_rows(
+            self.state.data, self.params_table, col, span, goal, self.task.packed, out
+        )
         self._scale_by_ship(out, col, span, goal)
         self._sense(out, idx)
         return out
@@ -697,7 +699,7 @@ class BatchSim:
             sel = np.flatnonzero(np.all(keys == key, axis=1))
             part = np.empty((sel.size, out.shape[1]), dtype=np.float32)
             packed = self.config.for_ship(float(key[0]), float(key[1])).packed()
-            KR.observe_rows(
+            task_kernels.observe_rows(
                 self.state.data,
                 tb,
                 np.ascontiguousarray(col[sel]),
@@ -741,7 +743,7 @@ class BatchSim:
         task = self.task
         if task.discrete:
             a = actions if actions.dtype == np.int64 else actions.astype(np.int64)
-            KR.decode_discrete(
+            task_kernels.decode_discrete(
                 a.reshape(-1),
                 self.state.data,
                 self.params_table,
@@ -752,7 +754,7 @@ class BatchSim:
             )
         else:
             a = np.ascontiguousarray(actions, dtype=np.float64).reshape(-1, 2)
-            KR.decode_continuous(a, self.params_table, col, ctl)
+            task_kernels.decode_continuous(a, self.params_table, col, ctl)
         return ctl
 
     def step(self, actions: np.ndarray, active: np.ndarray | None = None) -> StepResult:
@@ -775,7 +777,7 @@ class BatchSim:
         steps = self.slots.steps
         steps += 1
         rows, out = self.rows, self.out
-        KR.task_rows(
+        task_kernels.task_rows(
             state.data,
             state.params.table,
             rows.col,

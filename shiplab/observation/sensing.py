@@ -35,7 +35,7 @@ import numpy as np
 from shiplab.core.layout import C, F
 from shiplab.core.state import ShipParams, ShipStatus, SimState
 from shiplab.core.units import KNOT
-from shiplab.observation import kernels as KR
+from shiplab.observation import kernels as task_kernels
 from shiplab.observation.config import EnvConfig
 from shiplab.scenario.compile import sensor_params
 from shiplab.scenario.schema import Scenario, SensorsSpec
@@ -291,7 +291,7 @@ class SlotSensing:
         reading = np.where(seen, best, np.nan)
         if self.any_noise:
             self._lidar_noise(reading, rows, slots, cand, j, steps, seeds)
-        o_lidar = KR.N_OWN + KR.N_GOAL + KR.N_TARGET * self.n_targets
+        o_lidar = task_kernels.N_OWN + task_kernels.N_GOAL + task_kernels.N_TARGET * self.n_targets
         d = reading / rng_m[:, None]
         out[:, o_lidar : o_lidar + nb] = np.clip(np.nan_to_num(d, nan=1.0), 0, 1)
 
@@ -379,8 +379,8 @@ class SlotSensing:
         """The AIS target slots of ``out`` (one observation row) from held reports."""
         cfg = self.config
         n_t = self.n_targets
-        base = KR.N_OWN + KR.N_GOAL
-        out[base : base + n_t * KR.N_TARGET] = 0.0
+        base = task_kernels.N_OWN + task_kernels.N_GOAL
+        out[base : base + n_t * task_kernels.N_TARGET] = 0.0
         rng = cfg.ais_range_m
         seen = held["seen"][row] & (d[F.STATUS] != float(ShipStatus.ARRIVED))
         seen[i] = False
@@ -421,4 +421,4 @@ class SlotSensing:
             ],
             axis=1,
         )
-        out[base : base + js.size * KR.N_TARGET] = feats.reshape(-1)
+        out[base : base + js.size * task_kernels.N_TARGET] = feats.reshape(-1)

@@ -26,7 +26,7 @@ import numpy as np
 
 from shiplab.core.layout import K
 from shiplab.core.state import SimState
-from shiplab.observation import kernels as KR
+from shiplab.observation import kernels as task_kernels
 from shiplab.observation.config import EnvConfig
 from shiplab.observation.vector import obs_size
 
@@ -69,10 +69,12 @@ def to_controls(
         a = np.asarray(action, dtype=np.int64).reshape(1)
         if not 0 <= int(a[0]) < cfg.n_actions:
             raise ValueError(f"discrete action must lie in [0, {cfg.n_actions}), got {int(a[0])}")
-        KR.decode_discrete(a, state.data, tb, lcol, cfg.heading_changes(), cfg.speed_changes(), out)
+        task_kernels.decode_discrete(
+            a, state.data, tb, lcol, cfg.heading_changes(), cfg.speed_changes(), out
+        )
     else:
         a2 = np.asarray(action, dtype=np.float64).reshape(1, 2)
-        KR.decode_continuous(a2, tb, lcol, out)
+        task_kernels.decode_continuous(a2, tb, lcol, out)
     return out[:, index].copy()
 
 

@@ -115,6 +115,7 @@ __all__ = [
     "WAVE_BOW_FRACTION",
     "E",
     "Sea",
+    "SeaRow",
     "bilinear",
     "current_at",
     "current_field",
@@ -170,8 +171,8 @@ BLENDERMANN: dict[str, tuple[float, float, float, float]] = {
 }
 
 
-class E(IntEnum):
-    """Rows of ``ShipParams.env`` (one environment quantity each, SI)."""
+class SeaRow(IntEnum):
+    """Rows of ``ShipParams.env`` (one environment quantity each, SI); ``E`` for short."""
 
     CUR_N = 0  # uniform current velocity, north component [m/s] (the way it sets)
     CUR_E = 1  # uniform current velocity, east component [m/s]
@@ -193,6 +194,10 @@ class E(IntEnum):
     SWAY_QUAD = 17  # c_2 = 1/2 rho L T C_D [kg/m]
     MID_AHEAD = 18  # distance of midships ahead of the position reference point [m]
     COUNT = 19  # number of rows
+
+
+E = SeaRow
+"""Short for :class:`SeaRow` (``E.CUR_N``: the current's north component row)."""
 
 
 # -- grids ------------------------------------------------------------------------------------

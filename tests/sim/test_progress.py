@@ -9,7 +9,7 @@ from typing import Any
 import pytest
 
 import shiplab
-import shiplab.run as run_module
+import shiplab.run.loop as run_module
 
 
 def test_the_rate_starts_after_the_first_step(monkeypatch: pytest.MonkeyPatch) -> None:
