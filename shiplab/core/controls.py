@@ -18,7 +18,8 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from numba import vectorize
+from numba import njit, types
+from numba.extending import overload
 from numpy.typing import ArrayLike
 
 from shiplab.core.layout import K
@@ -27,23 +28,53 @@ from shiplab.core.units import KNOT
 __all__ = ["Controls", "merge_orders", "telegraph_revolutions"]
 
 
-@vectorize(["float64(float64, float64, float64)"], cache=True)
-def telegraph_revolutions(engine: float, n_max: float, n_min: float) -> float:  # pragma: no cover
+def _telegraph(engine: float, n_max: float, n_min: float) -> float:
+    """The one formula of :func:`telegraph_revolutions`, on floats."""
+    if math.isnan(engine):  # no order (tested first: a NaN comparison would flag 'invalid')
+        return engine
+    return engine * n_max if engine >= 0.0 else -engine * n_min
+
+
+_telegraph_compiled = njit(cache=True)(_telegraph)
+_CACHED: Any = {"cache": True}  # numba's jit options (its typed dict has no "cache" key)
+
+
+def telegraph_revolutions(engine: ArrayLike, n_max: ArrayLike, n_min: ArrayLike) -> Any:
     """Revolutions [rev/s] of an engine telegraph order in [-1, 1].
 
     The order is the fraction ``engine`` of full ahead ``n_max`` when positive, of full astern
-    ``n_min`` (negative) when negative.  A numba ufunc: floats or arrays in Python, floats in
-    compiled code (the one definition).
+    ``n_min`` (negative) when negative; NaN (no order) stays NaN.  Floats or arrays in Python
+    (broadcast), floats in compiled code (a numba overload of the same formula): nothing is
+    compiled when shiplab is imported.
 
     Examples:
         >>> float(telegraph_revolutions(0.5, 2.0, -1.0))
         1.0
         >>> float(telegraph_revolutions(-1.0, 2.0, -1.0))
         -1.0
+        >>> telegraph_revolutions(np.array([1.0, np.nan, -0.5]), 2.0, -4.0).tolist()
+        [2.0, nan, -2.0]
     """
-    if math.isnan(engine):  # no order (tested first: a NaN comparison would flag 'invalid')
-        return engine
-    return engine * n_max if engine >= 0.0 else -engine * n_min
+    e, hi, lo = (np.asarray(a, dtype=np.float64) for a in (engine, n_max, n_min))
+    if e.ndim == hi.ndim == lo.ndim == 0:
+        return np.float64(_telegraph(float(e), float(hi), float(lo)))
+    ahead = np.greater_equal(
+        e, 0.0, where=~np.isnan(e), out=np.zeros(np.broadcast(e, hi, lo).shape, bool)
+    )
+    out = np.where(ahead, e * hi, -e * lo)
+    return np.where(np.isnan(e), e, out)
+
+
+@overload(telegraph_revolutions, jit_options=_CACHED)
+def _telegraph_overload(engine: Any, n_max: Any, n_min: Any) -> Any:
+    scalar = (types.Float, types.Integer)
+    if all(isinstance(a, scalar) for a in (engine, n_max, n_min)):
+
+        def one(engine: Any, n_max: Any, n_min: Any) -> Any:
+            return _telegraph_compiled(float(engine), float(n_max), float(n_min))
+
+        return one
+    return None
 
 
 def _vec(value: ArrayLike | None, n: int, name: str) -> np.ndarray:
