@@ -4,6 +4,8 @@
 # resolved for CPython 3.11 on x86-64 Linux, with torch at the CPU build's version 2.13.0.
 # The package's own requirements stay ranges (pyproject.toml); only this file pins.
 #   bash scripts/lock.sh            # then commit requirements/lock.txt with the change that needed it
+#   bash scripts/lock.sh --upgrade  # every pin to its newest release (else the current pins stay,
+#                                   # and only what pyproject.toml newly needs is resolved)
 #   bash scripts/test.sh --latest   # the suite on the newest releases instead (not part of CI)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -14,7 +16,13 @@ echo "torch==2.13.0" > requirements/.torch.txt
 trap 'rm -f requirements/.torch.txt' EXIT
 FIND_LINKS=()
 [ -d /opt/wheels ] && FIND_LINKS=(--find-links /opt/wheels)  # where a CPU build of torch lies, if anywhere
-"$UV" pip compile pyproject.toml requirements/installers.in --all-extras \
+UPGRADE=()
+if [ "${1:-}" = "--upgrade" ]; then
+  UPGRADE=(--upgrade)
+else  # uv prefers the versions already in its output file
+  grep -v '^#' requirements/lock.txt | sed -e 's/^torch==2\.13\.0$/torch==2.13.0+cpu/' > requirements/lock.txt.new
+fi
+"$UV" pip compile "${UPGRADE[@]}" pyproject.toml requirements/installers.in --all-extras \
   --python-version 3.11 --python-platform x86_64-manylinux_2_28 \
   -c requirements/.torch.txt "${FIND_LINKS[@]}" --no-header --quiet -o requirements/lock.txt.new
 # the CPU and CUDA wheels share the version 2.13.0: pin the version, let pip's index pick the build

@@ -4,7 +4,8 @@
 # makes .venv (or $SHIPLAB_VENV), installs shiplab with every extra at the exact versions of
 # requirements/lock.txt (torch pinned to the CPU build 2.13.0 in the same pip command), then runs
 # ruff (lint + format check), mypy over the typed package, pytest (tests, doctests, browser tests)
-# and the notebooks (nbmake, quick mode).
+# and the notebooks (nbmake, quick mode), each spread over the cores by pytest-xdist (one worker
+# per core, at most 4; SHIPLAB_TEST_WORKERS=N to choose, 0 for one process).
 #
 #   bash scripts/test.sh                 # the pinned versions (what CI runs)
 #   bash scripts/test.sh --latest        # the newest releases in .venv-latest (not part of CI)
@@ -40,8 +41,10 @@ echo "== mypy"
 echo "== pytest"
 export SHIPLAB_QUICK=1 MPLBACKEND=Agg
 export SHIPLAB_ARTEFACTS="${SHIPLAB_ARTEFACTS:-$PWD/test-artefacts}"
-"$VENV/bin/python" -m pytest -q -p no:cacheprovider "$@"
+CORES="$(nproc 2>/dev/null || echo 2)"
+WORKERS=(-n "${SHIPLAB_TEST_WORKERS:-$((CORES < 4 ? CORES : 4))}" --dist loadfile)
+"$VENV/bin/python" -m pytest -q -p no:cacheprovider "${WORKERS[@]}" "$@"
 if [ "$#" -eq 0 ]; then
   echo "== notebooks"
-  "$VENV/bin/python" -m pytest -q -p no:cacheprovider --nbmake --nbmake-timeout=600 notebooks/
+  "$VENV/bin/python" -m pytest -q -p no:cacheprovider "${WORKERS[@]}" --nbmake --nbmake-timeout=600 notebooks/
 fi

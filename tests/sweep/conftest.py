@@ -13,8 +13,10 @@ from __future__ import annotations
 import json
 import os
 import shutil
+import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 from typing import Any
 
@@ -29,8 +31,29 @@ os.environ["PYTHONPATH"] = os.pathsep.join(
     p for p in (str(HERE), os.environ.get("PYTHONPATH", "")) if p
 )
 
-_RUNS: dict[str, subprocess.Popen[str]] = {}
+_RUNS: dict[str, subprocess.Popen[bytes]] = {}
 _RESULTS: dict[str, dict[str, Any]] = {}
+
+
+_DIR: list[Path] = []
+
+
+def _run_dir() -> Path:
+    """The folder the cluster runs write to, shared by the workers of one ``pytest -n`` run.
+
+    Under pytest-xdist every worker collects every test, so the first worker to claim this
+    folder launches the runs and the others read the same files.  It lies in pytest's base
+    temporary folder (each worker's is a subfolder of the run's), which pytest prunes."""
+    if not _DIR:
+        raise RuntimeError("the cluster folder is set at collection")
+    return _DIR[0]
+
+
+def _set_run_dir(config: pytest.Config) -> None:
+    if not _DIR:
+        base = config._tmp_path_factory.getbasetemp()  # type: ignore[attr-defined]
+        shared = base.parent if os.environ.get("PYTEST_XDIST_WORKER") else base
+        _DIR.append(shared / "shiplab-clusters")
 
 
 def can_unshare() -> str | None:
@@ -46,14 +69,33 @@ def can_unshare() -> str | None:
 
 
 def _launch() -> None:
+    """Start both cluster runs, once per test run (whichever worker claims the folder)."""
     if _RUNS or can_unshare():
         return
+    runs = _run_dir()
+    try:
+        runs.mkdir()  # atomic: one worker wins
+    except FileExistsError:
+        return
     for kind in CLUSTER_KINDS:
+        # the exit status lands in a file when the run ends, so any worker can wait on it
+        script = (
+            f'"$1" "$2" {kind} > "$3/{kind}.out" 2> "$3/{kind}.err"; '
+            f'echo $? > "$3/{kind}.rc.tmp"; mv "$3/{kind}.rc.tmp" "$3/{kind}.rc"'
+        )
         _RUNS[kind] = subprocess.Popen(
-            ["unshare", "-n", sys.executable, str(HERE / "cluster_driver.py"), kind],
-            stdout=subprocess.PIPE,
-            stderr=subprocess.PIPE,
-            text=True,
+            [
+                "unshare",
+                "-n",
+                "sh",
+                "-c",
+                script,
+                "sh",
+                sys.executable,
+                str(HERE / "cluster_driver.py"),
+                str(runs),
+            ],
+            start_new_session=True,
         )
 
 
@@ -68,8 +110,19 @@ def pytest_collection_finish(session: pytest.Session) -> None:
     They run in the background while the other tests do (which wait on conditions, never on
     the clock), so their minute or two of start-up is not waited for at the end.
     """
+    _set_run_dir(session.config)
     if any(i.get_closest_marker("cluster") for i in session.items):
         _launch()
+
+
+def _wait(kind: str, deadline: float) -> int | None:
+    """The exit status of the ``kind`` run once it ends, or None past ``deadline``."""
+    rc = _run_dir() / f"{kind}.rc"
+    while not rc.exists():
+        if time.monotonic() > deadline:
+            return None
+        time.sleep(0.5)
+    return int(rc.read_text().strip() or "1")
 
 
 def cluster_run(kind: str) -> dict[str, Any]:
@@ -80,18 +133,22 @@ def cluster_run(kind: str) -> dict[str, Any]:
     if why:
         pytest.skip(why)
     _launch()
-    proc = _RUNS[kind]
-    try:
-        stdout, stderr = proc.communicate(timeout=CLUSTER_TIMEOUT_S)
-    except subprocess.TimeoutExpired:
-        proc.kill()
-        stdout, stderr = proc.communicate()
+    runs = _run_dir()
+    code = _wait(kind, time.monotonic() + CLUSTER_TIMEOUT_S)
+    stderr = (
+        (runs / f"{kind}.err").read_text(errors="replace")
+        if (runs / f"{kind}.err").exists()
+        else ""
+    )
+    if code is None:
+        _stop()
         pytest.fail(
             f"the {kind} cluster run took over {CLUSTER_TIMEOUT_S:.0f} s:\n{stderr[-4000:]}"
         )
+    stdout = (runs / f"{kind}.out").read_text(errors="replace")
     lines = [ln for ln in stdout.splitlines() if ln.startswith("RESULT ")]
-    if proc.returncode or not lines:
-        pytest.fail(f"the {kind} cluster run failed ({proc.returncode}):\n{stderr[-4000:]}")
+    if code or not lines:
+        pytest.fail(f"the {kind} cluster run failed ({code}):\n{stderr[-4000:]}")
     report = json.loads(lines[-1].removeprefix("RESULT "))
     if "failure" in report:
         logs = "\n".join(f"--- {k}\n{v}" for k, v in report.get("logs", {}).items())
@@ -101,15 +158,31 @@ def cluster_run(kind: str) -> dict[str, Any]:
     return report
 
 
-def pytest_sessionfinish(session: pytest.Session) -> None:
-    """Never leave a cluster run behind (each tears its own cluster down)."""
+def _stop() -> None:
     for proc in _RUNS.values():
         if proc.poll() is None:
-            proc.terminate()
+            os.killpg(proc.pid, signal.SIGTERM)
             try:
-                proc.communicate(timeout=60)
+                proc.wait(timeout=60)
             except subprocess.TimeoutExpired:
-                proc.kill()
+                os.killpg(proc.pid, signal.SIGKILL)
+                proc.wait()
+
+
+def pytest_sessionfinish(session: pytest.Session) -> None:
+    """Never leave a cluster run behind (each tears its own cluster down).
+
+    The worker that launched the runs lets them finish first (within their time limit): under
+    pytest-xdist another worker may be waiting on them."""
+    if not _RUNS:
+        return
+    if not os.environ.get("PYTEST_XDIST_WORKER"):  # no other worker can be waiting
+        _stop()
+        return
+    deadline = time.monotonic() + CLUSTER_TIMEOUT_S
+    for kind in _RUNS:
+        _wait(kind, deadline)
+    _stop()
 
 
 @pytest.fixture(params=CLUSTER_KINDS, scope="session")
