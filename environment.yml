@@ -45,6 +45,7 @@ dependencies:
   - distributed>=2024.1
   # dev
   - pytest>=8
+  - pytest-xdist>=3.5
   - hypothesis>=6.0
   - ruff>=0.5
   - mypy>=1.8

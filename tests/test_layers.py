@@ -196,7 +196,11 @@ def test_the_check_sees_function_level_and_relative_imports(tmp_path: Path) -> N
     assert "shiplab.run" in bad[0] and "shiplab.agents" in bad[1]
 
 
-DEPRECATED_ALIASES = {"shiplab.analysis.trajectory": "shiplab.run.trajectory"}
+DEPRECATED_ALIASES = {
+    "shiplab.analysis.trajectory": "shiplab.run.trajectory",
+    "shiplab.physics.environment": "shiplab.physics.sea",
+    "shiplab.sim.environment": "shiplab.sim.batch_world",
+}
 """Old homes of moved public modules: they look their names up in the new home on first use."""
 
 
@@ -218,10 +222,11 @@ def test_deprecated_aliases_are_pure_aliases() -> None:
         assert not _named_imports(path), f"{path}: an alias imports nothing of shiplab directly"
         assert f'"{new}"' in path.read_text(encoding="utf-8")
         alias, home = importlib.import_module(old), importlib.import_module(new)
+        renamed = getattr(alias, "_NEW_NAMES", {})  # names that changed in the move
         for name in alias.__all__:
             with warnings.catch_warnings(record=True) as caught:
                 warnings.simplefilter("always")
-                assert getattr(alias, name) is getattr(home, name)
+                assert getattr(alias, name) is getattr(home, renamed.get(name, name))
             assert any(issubclass(w.category, DeprecationWarning) for w in caught)
 
 

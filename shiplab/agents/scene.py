@@ -10,7 +10,7 @@ follows ``u0 / (1 + c r'^2)`` (``r' = r L / u0`` the non-dimensional turn rate) 
 ``SPEED_LAG_LENGTHS`` ``L / u0``; ``c`` = :data:`SPEED_LOSS` (from turning trials of the thesis and
 MMG models, where ``u / u0`` falls to 0.75 at ``r' = 0.4``; 0 for the Nomoto model, which keeps its
 speed).  Other ships keep their velocity over ground.  In a current (the one at each ship,
-:func:`shiplab.physics.environment.current_field`) velocities are over ground and the own track
+:func:`shiplab.physics.sea.current_field`) velocities are over ground and the own track
 drifts with it; :func:`course_heading` gives the heading that makes good a course.  Land
 (:meth:`Scene.land_distances`) is the scenario's :class:`~shiplab.world.World`, queried with the
 predicted hull outlines.  A ship on the last leg of its route stops when it arrives (the engine
@@ -31,9 +31,9 @@ from shiplab.core.hull import hull_corners
 from shiplab.core.layout import C, F
 from shiplab.core.state import ShipParams, ShipStatus, SimState
 from shiplab.physics.bridge import OMEGA_PER_U_L
-from shiplab.physics.environment import current_field
 from shiplab.physics.models import nomoto
-from shiplab.sim.environment import world_of
+from shiplab.physics.sea import current_field
+from shiplab.sim.batch_world import world_of
 from shiplab.world import land_kernels
 
 __all__ = [

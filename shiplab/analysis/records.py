@@ -276,10 +276,10 @@ def _water_columns(stack: np.ndarray, params: ShipParams) -> dict[str, np.ndarra
     """``stw_kn``, ``ctw_deg``, ``drift_deg``; with a current also ``course_deg``, ``sog_kn``.
 
     The state's ``u, v`` are the velocity through the water; over ground the current
-    (:func:`shiplab.physics.environment.current_field`, at each recorded position) is added.
+    (:func:`shiplab.physics.sea.current_field`, at each recorded position) is added.
     In calm water both are the same and ``course_deg``, ``sog_kn`` are left as they are.
     """
-    from shiplab.physics.environment import current_field
+    from shiplab.physics.sea import current_field
 
     u = stack[:, F.U]
     v = stack[:, F.V]

@@ -24,7 +24,7 @@ from shiplab.core.angles import wrap_2pi
 from shiplab.core.layout import C, F, ShipStatus
 
 if TYPE_CHECKING:  # the layers above that fill ShipParams.world
-    from shiplab.sim.environment import Environment
+    from shiplab.sim.batch_world import BatchWorld
     from shiplab.world.world import World
 
 __all__ = ["C", "F", "ShipParams", "ShipStatus", "SimState"]
@@ -71,12 +71,12 @@ class ShipParams:
         route: ``(n_ships, max_points, 2)`` float64 waypoints then destination, x north / y east
             [m].
         models: the dynamics-model name of each ship.
-        world: the batch's static surroundings (:class:`shiplab.sim.environment.Environment`:
+        world: the batch's static surroundings (:class:`shiplab.sim.batch_world.BatchWorld`:
             land, land ranges, seeds, sensors), a bare :class:`shiplab.world.World`, or
             ``None`` for open water.
         dt: default step length [s].
         env: ``(E.COUNT, n_ships)`` float64 current, wind and waves of each ship (rows in
-            :class:`shiplab.physics.environment.E`), or ``(0, 0)`` when every ship is in calm
+            :class:`shiplab.physics.sea.E`), or ``(0, 0)`` when every ship is in calm
             water (``C.ENV`` 0).
         env_grid: ``(n,)`` float64 grids and gust harmonics that ``env`` points into.
         track: ``(4, n_fixes)`` float64 recorded fixes of the ships of model ``track``, one
@@ -90,7 +90,7 @@ class ShipParams:
     table: np.ndarray
     route: np.ndarray
     models: tuple[str, ...]
-    world: Environment | World | None = None
+    world: BatchWorld | World | None = None
     dt: float = 1.0
     env: np.ndarray = field(default_factory=lambda: _NO_ENV)
     env_grid: np.ndarray = field(default_factory=lambda: _NO_GRID)

@@ -45,11 +45,11 @@ from shiplab.observation.config import REWARD_TERMS, EnvConfig
 from shiplab.observation.sea import N_SEA, sea_slots
 from shiplab.observation.sensing import SlotSensing
 from shiplab.observation.vector import obs_size
-from shiplab.physics.environment import E
+from shiplab.physics.sea import E
 from shiplab.scenario.compile import make_params
 from shiplab.scenario.schema import CurrentSpec, Scenario, WindSpec
+from shiplab.sim.batch_world import BatchWorld
 from shiplab.sim.engine import step
-from shiplab.sim.environment import Environment
 from shiplab.world.world import World
 
 __all__ = [
@@ -392,7 +392,7 @@ class BatchTable:
             self.models[s * m + k] = own.models[min(k, n - 1)]
         self.names[s] = name
 
-    def params(self, world: Environment | World | None, dt: float) -> ShipParams:
+    def params(self, world: BatchWorld | World | None, dt: float) -> ShipParams:
         """The :class:`ShipParams` of the batch as it stands."""
         return ShipParams(
             ids=tuple(self.ids),
@@ -575,7 +575,7 @@ class BatchSim:
                 table_changed = True
             self._start_rows(s, c, block)
         if table_changed or self.params is None:
-            self.params = self.batch.params(self._environment(), self.dt)
+            self.params = self.batch.params(self._batch_world(), self.dt)
         self.state = self._restarted(data, table_changed, len(slots) == self.n_envs)
 
     def _start_block(self, s: int, c: int, rng: np.random.Generator) -> np.ndarray:
@@ -637,24 +637,24 @@ class BatchSim:
             return SimState(data=data, t=t, step_index=k, params=self.params)
         return self.state.replace(data=data)
 
-    def _environment(self) -> Environment | None:
-        """The batch's world environment (land, collision thresholds, sensors), one world per slot.
+    def _batch_world(self) -> BatchWorld | None:
+        """The batch's static world (land, collision thresholds, sensors), one world per slot.
 
         ``None`` when no candidate has any.
         """
         worlds = [p.world for p in self.templates.params]
-        if not any(isinstance(w, Environment) and w.active for w in worlds):
+        if not any(isinstance(w, BatchWorld) and w.active for w in worlds):
             return None
-        tmpl_worlds = [w for w in worlds if isinstance(w, Environment)]
+        tmpl_worlds = [w for w in worlds if isinstance(w, BatchWorld)]
         if len(tmpl_worlds) != len(worlds):  # make_params gives every candidate one
-            raise TypeError("every candidate's ShipParams.world must be an Environment")
+            raise TypeError("every candidate's ShipParams.world must be a BatchWorld")
         m = self.templates.m
         cands = [int(c) for c in self.slots.candidate]
         sensors = []
         for c in cands:
             own = tmpl_worlds[c].sensors
             sensors += [own[min(k, len(own) - 1)] for k in range(m)]
-        return Environment(
+        return BatchWorld(
             worlds=tuple(tmpl_worlds[c].worlds[0] for c in cands),
             scenario=self.batch.table[C.SCENARIO].astype(np.int64),
             land_range=np.array([tmpl_worlds[c].land_range[0] for c in cands]),

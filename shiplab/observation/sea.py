@@ -33,7 +33,7 @@ import numpy as np
 
 from shiplab.core.layout import F
 from shiplab.core.state import ShipParams
-from shiplab.physics.environment import E, current_field
+from shiplab.physics.sea import E, current_field
 
 __all__ = ["CURRENT_SCALE", "N_SEA", "SEA_NAMES", "WIND_SCALE", "sea_slots"]
 

@@ -118,7 +118,7 @@ class SlotSensing:
     @staticmethod
     def _world_groups(templates: Sequence[ShipParams]) -> tuple[tuple[Any, np.ndarray], ...]:
         """Each distinct world with land and the candidates that sail in it."""
-        from shiplab.sim.environment import world_of
+        from shiplab.sim.batch_world import world_of
 
         groups: dict[int, tuple[Any, list[int]]] = {}
         for c, tp in enumerate(templates):
@@ -150,7 +150,7 @@ class SlotSensing:
 
         The learners' lidars are set to ``lidar_beams`` beams, every other lidar and AIS off.
         """
-        from shiplab.sim.environment import Environment, world_of
+        from shiplab.sim.batch_world import BatchWorld, world_of
 
         n = tp.n_ships
         off = SensorParams(
@@ -170,7 +170,7 @@ class SlotSensing:
         table[C.SCENARIO] = 0.0
         ids = tuple(tp.ids[k] if k < n else f"_parked{k}" for k in range(self.m))
         models = tuple(tp.models[min(k, n - 1)] for k in range(self.m))
-        env = Environment(
+        env = BatchWorld(
             worlds=(world_of(tp, 0),),
             scenario=np.zeros(self.m, dtype=np.int64),
             land_range=np.full(1, float(sc.simulation.land_range_m)),

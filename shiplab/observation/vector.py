@@ -30,7 +30,7 @@ Targets are the other ships of the same scenario that are still sailing (or wrec
 
 * the AIS part comes from :func:`shiplab.sensors.ais` when the learning ship's scenario entry
   configures its AIS (``sensors: ais:`` with a ``range_m``, an ``interval_s``, noise, or
-  ``enabled: false``), with noise seeded from the environment's seed; otherwise (the default,
+  ``enabled: false``), with noise seeded from the batch world's seed; otherwise (the default,
   perfect AIS) it is read from the ground-truth state, which is what a perfect AIS reports;
 * the lidar slots are :func:`shiplab.sensors.lidar` of the learning ship (``lidar_beams`` beams,
   the range and noise of its scenario entry's ``sensors: lidar:``, default 2000 m) against the
@@ -180,9 +180,9 @@ def _lidar_slots(state: SimState, idx: np.ndarray, beams: int) -> np.ndarray:
     from dataclasses import replace
 
     from shiplab.sensors import lidar
-    from shiplab.sensors.common import environment, specs_of
+    from shiplab.sensors.common import batch_world, specs_of
 
-    env = environment(state)
+    env = batch_world(state)
     chosen = set(idx.tolist())
     specs = []
     for k, spec in enumerate(specs_of(env, state.n_ships)):

@@ -102,7 +102,7 @@ def advance_compiled(
     """Advance every sailing ship of a built-in model (in place on the fresh array ``d``).
 
     ``et`` and ``g`` are ``ShipParams.env`` and ``env_grid`` (read only for ships with
-    ``C.ENV`` set: current, wind, waves; :mod:`shiplab.physics.environment`); ``t`` [s] is the
+    ``C.ENV`` set: current, wind, waves; :mod:`shiplab.physics.sea`); ``t`` [s] is the
     time at the step's start (for gusts, and tracks); ``trk`` is ``ShipParams.track`` (the
     fixes of ``track`` ships, :mod:`shiplab.physics.models.track`).  The switches are the first
     five of :data:`SWITCHES` (default: every branch compiled).

@@ -235,14 +235,14 @@ def depth_of(stack: np.ndarray, params: Any) -> np.ndarray:
     """``(n_steps, n_ships)`` water depth [m] at each ship of stacked states (inf: deep).
 
     ``C.DEPTH`` of ``params.table``, or the depth grid at the ship's position where the
-    environment has one (:func:`shiplab.physics.environment.sample_depth`).
+    environment has one (:func:`shiplab.physics.sea.sample_depth`).
     """
     table = params.table
     depth = np.repeat(table[C.DEPTH][None, :], stack.shape[0], axis=0)
     et = getattr(params, "env", None)
     if et is None or et.size == 0:
         return depth
-    from shiplab.physics.environment import E, sample_depth
+    from shiplab.physics.sea import E, sample_depth
 
     if np.any((table[C.ENV] > 0.0) & (et[E.DEPTH_GRID] >= 0)):
         for k in range(stack.shape[0]):

@@ -166,7 +166,7 @@ def _land_outlines(traj: Trajectory) -> list[np.ndarray]:
     They are the World's polygons (map image, obstacles, GeoJSON files) when there is one, else
     the scenario's ``land:`` polygons.
     """
-    from shiplab.sim.environment import world_of
+    from shiplab.sim.batch_world import world_of
 
     world = world_of(traj.params, 0)
     if world is not None and len(world.polygons):

@@ -1,6 +1,6 @@
 """The sea a timeline's views draw: the current and the wind of its scenario, as plain data.
 
-:func:`environment_payload` reads the compiled environment (:mod:`shiplab.physics.environment`)
+:func:`environment_payload` reads the compiled environment (:mod:`shiplab.physics.sea`)
 of a run's :class:`~shiplab.core.state.ShipParams` (:func:`timeline_params`) into JSON-able
 vectors: the notebook player's canvas (:mod:`shiplab.widgets.canvas`) and the viser viewer
 (:mod:`shiplab.viewer.scene`) both draw from it, so they show the same current and wind.
@@ -15,7 +15,7 @@ import numpy as np
 
 from shiplab.core.layout import C
 from shiplab.core.units import KNOT
-from shiplab.physics.environment import E, current_field
+from shiplab.physics.sea import E, current_field
 
 __all__ = ["CURRENT_ARROWS", "environment_payload", "timeline_params"]
 

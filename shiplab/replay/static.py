@@ -363,7 +363,7 @@ def land_polygons(scenarios: Sequence[Scenario], world: Any = None) -> tuple[Any
 def sensor_shapes(world: Any, n_ships: int) -> tuple[np.ndarray, np.ndarray]:
     """``(lidar_range (n,), camera (n, 2))`` from ``world.sensors``.
 
-    ``world.sensors`` is the :class:`~shiplab.sim.environment.Environment`'s one sensor setting
+    ``world.sensors`` is the :class:`~shiplab.sim.batch_world.BatchWorld`'s one sensor setting
     per ship: the lidar range [m] and the camera half-angle [rad] and range [m] of the ships that
     enable them, NaN elsewhere (and everywhere when the world has no sensor settings).
     """

@@ -7,7 +7,7 @@ This is the one place where the scenario schema meets the simulation: each ship'
 once, when the ship was validated: :attr:`~shiplab.scenario.schema.ShipSpec.resolved`) become a
 column of the parameter table, its land is built into a :class:`~shiplab.world.World`, its
 sensors become :class:`~shiplab.sensors.params.SensorParams`, and the batch's
-:class:`~shiplab.sim.environment.Environment` is made.  ``step`` never sees a scenario.
+:class:`~shiplab.sim.batch_world.BatchWorld` is made.  ``step`` never sees a scenario.
 """
 
 from __future__ import annotations
@@ -23,7 +23,8 @@ from shiplab.core.layout import C, F
 from shiplab.core.state import ShipParams, SimState
 from shiplab.core.units import KNOT, TONNE
 from shiplab.physics import propeller, shallow
-from shiplab.physics.environment import (
+from shiplab.physics.models import DynamicsModel, get_model, track
+from shiplab.physics.sea import (
     BLENDERMANN,
     GRAVITY,
     WATER_DENSITY,
@@ -34,11 +35,10 @@ from shiplab.physics.environment import (
     sway_coefficients,
     wave_reflection,
 )
-from shiplab.physics.models import DynamicsModel, get_model, track
 from shiplab.scenario.grids import read_grid
 from shiplab.scenario.schema import DepthFile, Scenario, SensorsSpec, ShipSpec
 from shiplab.sensors.params import AisParams, CameraParams, ImpactParams, LidarParams, SensorParams
-from shiplab.sim.environment import Environment
+from shiplab.sim.batch_world import BatchWorld
 from shiplab.world.build import build_world
 from shiplab.world.world import World
 
@@ -77,7 +77,7 @@ def make_state(scenarios: Scenario | Sequence[Scenario], world: object = None) -
 
     The land of each scenario (map image, ``land`` obstacles, GeoJSON files) is built once into a
     :class:`~shiplab.world.World`; ``params.world`` is the batch's
-    :class:`~shiplab.sim.environment.Environment` (worlds, collision thresholds, sensors).
+    :class:`~shiplab.sim.batch_world.BatchWorld` (worlds, collision thresholds, sensors).
     ``world`` (a ``World``) replaces the land of every scenario.
 
     Ships of different scenarios never see each other: distances, collisions and arrival count
@@ -364,7 +364,7 @@ def compile_environment(
 ) -> tuple[np.ndarray, np.ndarray]:
     """``(env, env_grid)`` of the ships of ``table``; sets its rows ``C.ENV`` and ``C.DEPTH``.
 
-    ``env`` is ``(E.COUNT, n_ships)`` (:class:`shiplab.physics.environment.E`), or ``(0, 0)``
+    ``env`` is ``(E.COUNT, n_ships)`` (:class:`shiplab.physics.sea.E`), or ``(0, 0)``
     when every scenario is calm (no current, wind or waves): then ``C.ENV`` is 0 everywhere and
     the step runs the calm-water code.  ``C.DEPTH`` is the uniform ``depth_m`` (+inf: deep), or
     for a depth grid the grid's depth at the start position (the step samples it again at each
@@ -443,7 +443,7 @@ def compile_environment(
 
 
 def _bilinear_py(grid: np.ndarray, off: int, x: float, y: float) -> float:
-    """:func:`shiplab.physics.environment.bilinear` of field 0 (from Python)."""
+    """:func:`shiplab.physics.sea.bilinear` of field 0 (from Python)."""
     return float(bilinear(grid, off, 0, float(x), float(y)))
 
 
@@ -462,18 +462,18 @@ def world_from_scenario(scenario: Scenario, *, cell_m: float | None = None) -> W
 
 def make_environment(
     scenarios: Sequence[Any], scenario_of_ship: np.ndarray, world: Any = None
-) -> Environment:
+) -> BatchWorld:
     """The environment of ``scenarios`` (their worlds are built, or taken from the cache).
 
     ``world`` overrides the land of every scenario (a :class:`World`), or is a ready
-    :class:`Environment`.
+    :class:`BatchWorld`.
     """
-    if isinstance(world, Environment):
+    if isinstance(world, BatchWorld):
         return world
     if world is not None and not isinstance(world, World):
-        raise TypeError(f"world must be a World or an Environment, got {type(world).__name__}")
+        raise TypeError(f"world must be a World or a BatchWorld, got {type(world).__name__}")
     worlds = tuple(world if world is not None else world_from_scenario(s) for s in scenarios)
-    return Environment(
+    return BatchWorld(
         worlds=worlds,
         scenario=scenario_of_ship,
         land_range=np.array([s.simulation.land_range_m for s in scenarios]),

@@ -456,10 +456,10 @@ class ShipSpec(_Strict):
             ``none`` (twin screw, or no side force); default ``none``.
         windage_frontal_m2, windage_lateral_m2: frontal and lateral projected areas above the
             waterline [m^2] (wind loads); default ``0.4 B^2`` and ``0.04 L^2`` (rough estimates
-            for a loaded merchant ship, see :mod:`shiplab.physics.environment`).
+            for a loaded merchant ship, see :mod:`shiplab.physics.sea`).
         windage_centroid_m: the lateral area's centroid ahead of midships [m]; default 0.
         windage_type: the Blendermann (1994) ship type of the wind-load coefficients (a key of
-            :data:`shiplab.physics.environment.BLENDERMANN`); default ``cargo_loaded``.
+            :data:`shiplab.physics.sea.BLENDERMANN`); default ``cargo_loaded``.
         model_params: further coefficients of the chosen model, by name.
         orders: scheduled orders (see :class:`OrderSpec`), e.g. the rudder of a turning circle.
         sensors: the ship's sensors and their settings (see :class:`SensorsSpec`).
@@ -534,7 +534,7 @@ class ShipSpec(_Strict):
     @field_validator("windage_type")
     @classmethod
     def _known_windage(cls, name: str | None) -> str | None:
-        from shiplab.physics.environment import BLENDERMANN
+        from shiplab.physics.sea import BLENDERMANN
 
         if name is None or name in BLENDERMANN:
             return name

@@ -25,10 +25,10 @@ import numpy as np
 
 from shiplab.core.angles import wrap_pi
 from shiplab.core.state import SimState
-from shiplab.sensors.common import environment, hulls, specs_of
+from shiplab.sensors.common import batch_world, hulls, specs_of
 
 if TYPE_CHECKING:
-    from shiplab.sim.environment import Environment
+    from shiplab.sim.batch_world import BatchWorld
     from shiplab.world.world import World
 
 __all__ = ["CameraObject", "camera"]
@@ -59,7 +59,7 @@ def camera(state: SimState) -> tuple[tuple[CameraObject, ...], ...]:
     scenario at once (no loop over ships): the cone test on all pairs, one compiled ray cast per
     world for the lines of sight and one for the land fans of all its cameras.
     """
-    env = environment(state)
+    env = batch_world(state)
     specs = specs_of(env, state.n_ships)
     n = state.n_ships
     out: list[tuple[CameraObject, ...]] = [() for _ in range(n)]
@@ -76,7 +76,7 @@ def camera(state: SimState) -> tuple[tuple[CameraObject, ...], ...]:
     return tuple(out)
 
 
-def _worlds(env: Environment, scen: np.ndarray, on: np.ndarray) -> list[tuple[World, np.ndarray]]:
+def _worlds(env: BatchWorld, scen: np.ndarray, on: np.ndarray) -> list[tuple[World, np.ndarray]]:
     """Each world with land and the rows of ``on`` (cameras) that sail in it."""
     groups: dict[int, tuple[World, list[int]]] = {}
     for r, i in enumerate(on):
@@ -88,7 +88,7 @@ def _worlds(env: Environment, scen: np.ndarray, on: np.ndarray) -> list[tuple[Wo
 
 def _ships_seen(
     state: SimState,
-    env: Environment,
+    env: BatchWorld,
     on: np.ndarray,
     half: np.ndarray,
     reach: np.ndarray,
@@ -132,7 +132,7 @@ def _ships_seen(
 
 def _land_seen(
     state: SimState,
-    env: Environment,
+    env: BatchWorld,
     on: np.ndarray,
     half: np.ndarray,
     reach: np.ndarray,

@@ -1,4 +1,4 @@
-"""What the sensors share: the environment of a state, random streams, hull geometry, rays."""
+"""What the sensors share: the batch world of a state, random streams, hull geometry, rays."""
 
 from __future__ import annotations
 
@@ -8,32 +8,32 @@ from shiplab.core.hull import hull_corners
 from shiplab.core.layout import C
 from shiplab.core.state import SimState
 from shiplab.sensors.params import DEFAULT, SensorParams
-from shiplab.sim.environment import Environment
+from shiplab.sim.batch_world import BatchWorld
 
-__all__ = ["environment", "hulls", "rng_for", "same_scenario", "sensor_specs", "specs_of"]
+__all__ = ["batch_world", "hulls", "rng_for", "same_scenario", "sensor_specs", "specs_of"]
 
 STREAM_AIS = 1
 STREAM_LIDAR = 2
 
 
-def environment(state: SimState) -> Environment:
-    """The state's :class:`Environment` (a default one for states built without it)."""
+def batch_world(state: SimState) -> BatchWorld:
+    """The state's :class:`BatchWorld` (a default one for states built without it)."""
     env = state.params.world
-    if isinstance(env, Environment):
+    if isinstance(env, BatchWorld):
         return env
     from shiplab.world.world import World
 
-    return Environment.single(env if isinstance(env, World) else None, state.n_ships)
+    return BatchWorld.single(env if isinstance(env, World) else None, state.n_ships)
 
 
-def specs_of(env: Environment, n_ships: int) -> tuple[SensorParams, ...]:
+def specs_of(env: BatchWorld, n_ships: int) -> tuple[SensorParams, ...]:
     """The sensor settings of the ``n_ships`` ships of ``env`` (defaults where none were given)."""
     return env.sensors or (DEFAULT,) * n_ships
 
 
 def sensor_specs(state: SimState) -> tuple[SensorParams, ...]:
     """The sensor settings of every ship of ``state``."""
-    return specs_of(environment(state), state.n_ships)
+    return specs_of(batch_world(state), state.n_ships)
 
 
 def rng_for(state: SimState, stream: int, rng: np.random.Generator | None) -> np.random.Generator:
@@ -44,7 +44,7 @@ def rng_for(state: SimState, stream: int, rng: np.random.Generator | None) -> np
     """
     if rng is not None:
         return rng
-    seeds = environment(state).seeds
+    seeds = batch_world(state).seeds
     return np.random.default_rng([*(abs(int(s)) for s in seeds), state.step_index, stream])
 
 

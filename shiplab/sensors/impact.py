@@ -18,7 +18,7 @@ import shapely
 
 from shiplab.core.layout import C
 from shiplab.core.state import ShipStatus, SimState
-from shiplab.sensors.common import environment, hulls, sensor_specs
+from shiplab.sensors.common import batch_world, hulls, sensor_specs
 
 __all__ = ["contacts", "impact"]
 
@@ -40,7 +40,7 @@ def contacts(state: SimState, slack: float | None = None) -> tuple[tuple[str, ..
     They are the names of the land pieces and the ship ids within its scenario's collision
     distance (plus ``slack`` [m], default a micrometre) of its hull.
     """
-    env = environment(state)
+    env = batch_world(state)
     n = state.n_ships
     corners = hulls(state)
     polys = shapely.polygons(corners)

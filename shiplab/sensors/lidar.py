@@ -22,7 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from shiplab.core.state import SimState
-from shiplab.sensors.common import STREAM_LIDAR, environment, hulls, rng_for, specs_of
+from shiplab.sensors.common import STREAM_LIDAR, batch_world, hulls, rng_for, specs_of
 from shiplab.world import land_kernels
 
 __all__ = ["LidarReading", "lidar"]
@@ -63,7 +63,7 @@ def lidar(state: SimState, rng: np.random.Generator | None = None) -> LidarReadi
         state: the state.
         rng: generator of the noise; default one derived from the scenario seed and step.
     """
-    env = environment(state)
+    env = batch_world(state)
     specs = specs_of(env, state.n_ships)
     n = state.n_ships
     on = np.array([i for i in range(n) if specs[i].lidar.enabled], dtype=np.int64)

@@ -23,7 +23,7 @@ from shiplab.core.hull import hull_corners
 from shiplab.core.layout import C, F
 from shiplab.core.state import ShipParams, ShipStatus, SimState
 from shiplab.sensors.common import specs_of
-from shiplab.sim.environment import Environment
+from shiplab.sim.batch_world import BatchWorld
 
 __all__ = ["STRING_COLUMNS", "sensor_columns"]
 
@@ -32,16 +32,16 @@ INT_COLUMNS: tuple[str, ...] = ("ais_n_targets",)
 BOOL_COLUMNS: tuple[str, ...] = ("impact",)
 
 
-def _env(params: ShipParams) -> Environment:
+def _env(params: ShipParams) -> BatchWorld:
     env = params.world
-    if isinstance(env, Environment):
+    if isinstance(env, BatchWorld):
         return env
     from shiplab.world.world import World
 
-    return Environment.single(env if isinstance(env, World) else None, params.n_ships)
+    return BatchWorld.single(env if isinstance(env, World) else None, params.n_ships)
 
 
-def _land(stack: np.ndarray, params: ShipParams, env: Environment) -> tuple[np.ndarray, np.ndarray]:
+def _land(stack: np.ndarray, params: ShipParams, env: BatchWorld) -> tuple[np.ndarray, np.ndarray]:
     t_len, _, n = stack.shape
     dist = np.full((t_len, n), np.nan)
     name = np.full((t_len, n), "", dtype=object)
@@ -60,7 +60,7 @@ def _land(stack: np.ndarray, params: ShipParams, env: Environment) -> tuple[np.n
 
 
 def _ais(
-    stack: np.ndarray, times: np.ndarray, steps: np.ndarray, params: ShipParams, env: Environment
+    stack: np.ndarray, times: np.ndarray, steps: np.ndarray, params: ShipParams, env: BatchWorld
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     from shiplab.sensors.ais import ais
 
@@ -104,7 +104,7 @@ def sensor_columns(
         stack: ``(n_steps, F.COUNT, n_ships)`` the run's states.
         times: ``(n_steps,)`` times [s].
         steps: ``(n_steps,)`` step indices.
-        params: the run's static parameters (``params.world`` holds the environment).
+        params: the run's static parameters (``params.world`` holds the batch world).
         cols: the columns computed so far (``heading_deg``, ``bearing_closest_ship_deg`` are used).
     """
     from shiplab.sensors.camera import camera

@@ -33,7 +33,6 @@ from shiplab.core.layout import C, K
 from shiplab.core.state import ShipParams, SimState
 from shiplab.physics.bridge import begin_step
 from shiplab.physics.contact import GRID_MIN_SHIPS, end_step
-from shiplab.physics.environment import E, sample_depth
 from shiplab.physics.kernel import (
     SWITCHES,
     advance_compiled,
@@ -44,8 +43,9 @@ from shiplab.physics.kernel import (
     step_kernel,
 )
 from shiplab.physics.models import DynamicsModel, get_model, mmg, nomoto, thesis, track
+from shiplab.physics.sea import E, sample_depth
 from shiplab.physics.shallow import ground
-from shiplab.sim.environment import Environment
+from shiplab.sim.batch_world import BatchWorld
 from shiplab.world import land_kernels
 from shiplab.world.world import PARALLEL_MIN_HULLS
 
@@ -85,17 +85,17 @@ def _find_python_models(params: ShipParams) -> list[tuple[DynamicsModel, np.ndar
     return [(get_model(m), np.nonzero(models == m)[0]) for m in names]
 
 
-def _environment(params: ShipParams) -> tuple[np.ndarray, np.ndarray, bool]:
+def _sea_arrays(params: ShipParams) -> tuple[np.ndarray, np.ndarray, bool]:
     """``(env, env_grid, has a depth grid)`` of ``params`` (checked once per params).
 
     Raises:
         ValueError: a ship has ``C.ENV`` set but ``params.env`` has no column for it (parameters
             rebuilt from a table without their environment).
     """
-    return derived(params, "environment", _check_environment)
+    return derived(params, "sea", _check_sea)
 
 
-def _check_environment(params: ShipParams) -> tuple[np.ndarray, np.ndarray, bool]:
+def _check_sea(params: ShipParams) -> tuple[np.ndarray, np.ndarray, bool]:
     et, grid = params.env, params.env_grid
     on = params.table[C.ENV] > 0.0
     if np.any(on) and et.shape != (E.COUNT, params.n_ships):
@@ -121,7 +121,7 @@ def _switches(params: ShipParams) -> tuple[bool | None, ...]:
 def _find_switches(params: ShipParams) -> tuple[bool | None, ...]:
     tb = params.table
     kinds = set(tb[C.MODEL_KIND].tolist())
-    depth_grid = _environment(params)[2]
+    depth_grid = _sea_arrays(params)[2]
     depth = tb[C.DEPTH]
     shallow = depth_grid or bool(np.any((depth < np.inf) & (depth > 0.0)))
     scenarios = np.unique(tb[C.SCENARIO]).size if params.n_ships else 0
@@ -367,7 +367,7 @@ class _StepPlan(NamedTuple):
     depth_grid: bool  # depths sampled from a grid each step
     tracks: np.ndarray  # ShipParams.track, checked
     switches: tuple[bool | None, ...]  # of physics.kernel.SWITCHES
-    land: Environment | None  # the batch's environment when it has land to apply
+    land: BatchWorld | None  # the batch's world when it has land to apply
     path: str  # the name of the step's machine-code version (compile notice)
     kernels: tuple[Any, ...]  # the kernels it may compile
     fast: list[Any]  # the fused kernel's machine code for this batch, once it has run
@@ -382,7 +382,7 @@ def _make_plan(p: ShipParams) -> _StepPlan:
     _step_length(p, None)  # the batch's own step is checked once
     slow = _python_models(p)
     fused = not slow and p.n_ships < PARALLEL_MIN_SHIPS
-    et, grid, depth_grid = _environment(p)
+    et, grid, depth_grid = _sea_arrays(p)
     trk = _tracks(p)
     path, kernels = _step_kernels(p, fused)
     on = _switches(p)
@@ -390,10 +390,10 @@ def _make_plan(p: ShipParams) -> _StepPlan:
     return _StepPlan(slow, fused, et, grid, depth_grid, trk, on, land, path, kernels, [])
 
 
-def _land_of(p: ShipParams) -> Environment | None:
-    """The batch's environment when it has land to apply after each step, else None."""
+def _land_of(p: ShipParams) -> BatchWorld | None:
+    """The batch's world when it has land to apply after each step, else None."""
     env = p.world
-    return env if isinstance(env, Environment) and env.active else None
+    return env if isinstance(env, BatchWorld) and env.active else None
 
 
 def _advance(state: SimState, packed: np.ndarray, h: float, plan: _StepPlan) -> SimState:

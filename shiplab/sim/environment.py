@@ -1,136 +1,28 @@
-"""The static environment of a batch: each scenario's world, land range, seed and sensors.
+"""Deprecated: the batch's static world lives in :mod:`shiplab.sim.batch_world`.
 
-``make_state`` builds one :class:`Environment` and puts it in ``ShipParams.world``; ``step``
-reads from it the land each ship can hit (the collision distance is the static table's row
-``C.COLLISION_DISTANCE``), and the sensors (:mod:`shiplab.sensors`) and records read their
-settings from it.  Like the state it is built once and never changes.
+``Environment`` is now :class:`~shiplab.sim.batch_world.BatchWorld`.
+
+A pure alias (``tests/test_layers.py`` holds it to that): the names are looked up there on
+first use, with a :class:`DeprecationWarning`.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any
+import importlib
+import warnings
+from typing import Any
 
-import numpy as np
-
-from shiplab.core.layout import C
-from shiplab.physics.models import track
-from shiplab.world import land_kernels
-from shiplab.world.world import PARALLEL_MIN_HULLS, World
-
-if TYPE_CHECKING:
-    from shiplab.sensors.params import SensorParams
-
-__all__ = ["Environment", "world_of"]
+__all__ = ["Environment", "world_of"]  # noqa: F822 (looked up in the new home)
+_NEW_NAMES = {"Environment": "BatchWorld"}  # renamed in the move
 
 
-@dataclass(frozen=True, eq=False)
-class Environment:
-    """Static surroundings of every scenario of a batch.
-
-    Attributes:
-        worlds: the :class:`World` (land) of each scenario, or None for open water.
-        scenario: ``(n_ships,)`` scenario index of each ship.
-        land_range: ``(n_scenarios,)`` range of the recorded distance to land [m].
-        seeds: ``(n_scenarios,)`` seed of each scenario's random streams.
-        sensors: the sensor settings of each ship (:class:`~shiplab.sensors.params.SensorParams`);
-            empty: every ship has the default sensors.
-        dt: step length [s] (for sensor report intervals).
-    """
-
-    worlds: tuple[World | None, ...]
-    scenario: np.ndarray
-    land_range: np.ndarray
-    seeds: tuple[int, ...]
-    sensors: tuple[SensorParams, ...] = ()
-    groups: tuple[tuple[World, np.ndarray], ...] = field(init=False, repr=False)
-    active: bool = field(init=False)
-    _no_range: tuple[np.ndarray, ...] = field(init=False, repr=False)
-
-    def __post_init__(self) -> None:
-        scen = np.asarray(self.scenario, dtype=np.int64)
-        set_ = object.__setattr__
-        set_(self, "scenario", scen)
-        set_(self, "land_range", np.asarray(self.land_range, dtype=np.float64))
-        groups: dict[int, tuple[World, list[int]]] = {}
-        for k, w in enumerate(self.worlds):
-            if w is None or w.empty:
-                continue
-            idx = np.nonzero(scen == k)[0].tolist()
-            if id(w) in groups:
-                groups[id(w)][1].extend(idx)
-            else:
-                groups[id(w)] = (w, idx)
-        set_(
-            self,
-            "groups",
-            tuple((w, np.array(sorted(idx), dtype=np.int64)) for w, idx in groups.values()),
+def __getattr__(name: str) -> Any:
+    if name in __all__:
+        new = _NEW_NAMES.get(name, name)
+        warnings.warn(
+            f"shiplab.sim.environment.{name} moved to shiplab.sim.batch_world.{new}",
+            DeprecationWarning,
+            stacklevel=2,
         )
-        # the step asks for collisions only: no distance range (-1) for any ship
-        set_(self, "_no_range", tuple(np.full(idx.size, -1.0) for _, idx in self.groups))
-        set_(self, "active", bool(self.groups))
-        for a in (self.scenario, self.land_range):
-            a.setflags(write=False)
-
-    @classmethod
-    def single(cls, world: World | None, n_ships: int) -> Environment:
-        """One scenario of ``n_ships`` ships in ``world`` with the default settings."""
-        return cls(
-            worlds=(world,),
-            scenario=np.zeros(n_ships, dtype=np.int64),
-            land_range=np.full(1, 2000.0),
-            seeds=(0,),
-        )
-
-    @property
-    def world(self) -> World | None:
-        """The world shared by every scenario (the usual case of one scenario), else None."""
-        first = self.worlds[0] if self.worlds else None
-        return first if all(w is first for w in self.worlds) else None
-
-    def world_of(self, scenario: int) -> World | None:
-        """The world of scenario index ``scenario``."""
-        return self.worlds[scenario]
-
-    def apply(self, d: np.ndarray, table: np.ndarray, prev: np.ndarray) -> None:
-        """Land collisions, in place on the step's fresh array ``d``.
-
-        ``prev`` is the state array before the step (for the area each hull swept on its way).
-        Ship-ship collisions, on touch or within the collision distance, are the step kernel's
-        (``end_step``).  Ships of model ``track`` are where their record puts them: they do not
-        hit land (a coastline is coarser than a pier).
-        """
-        for (w, index), no_range in zip(self.groups, self._no_range, strict=True):
-            moving = table[C.MODEL_KIND, index] != track.KIND  # recorded tracks cross no land
-            if not moving.all():
-                index, no_range = index[moving], no_range[moving]
-            kernel = (
-                land_kernels.land_check_parallel
-                if index.size >= PARALLEL_MIN_HULLS
-                else land_kernels.land_check
-            )
-            kernel(d, prev, table, index, table[C.COLLISION_DISTANCE], no_range, w.kernel_land)
-
-    def __reduce__(self) -> tuple[Any, ...]:
-        # rebuilt through the constructor, so a pickled or deep-copied environment's arrays are
-        # read-only again (pickle drops the flag)
-        return (
-            Environment,
-            (self.worlds, self.scenario, self.land_range, self.seeds, self.sensors),
-        )
-
-    def __repr__(self) -> str:
-        return f"Environment(worlds={list(self.worlds)}, ships={self.scenario.size})"
-
-
-def world_of(params: Any, scenario: int = 0) -> World | None:
-    """The :class:`World` of scenario ``scenario`` of ``ShipParams`` ``params`` (None: open water).
-
-    Accepts a ``params.world`` that is an :class:`Environment`, a bare :class:`World` or None.
-    """
-    env = params.world
-    if isinstance(env, Environment):
-        return env.world_of(scenario)
-    if isinstance(env, World):
-        return env
-    return None
+        return getattr(importlib.import_module("shiplab.sim.batch_world"), new)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

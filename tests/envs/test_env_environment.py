@@ -20,7 +20,7 @@ from shiplab.envs import (
     observation_names,
     observe,
 )
-from shiplab.physics.environment import E
+from shiplab.physics.sea import E
 
 STEPS = 40
 

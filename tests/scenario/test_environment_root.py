@@ -12,7 +12,7 @@ import pytest
 import shiplab
 from shiplab.core.layout import C
 from shiplab.core.units import KNOT
-from shiplab.physics.environment import E
+from shiplab.physics.sea import E
 from shiplab.scenario import ScenarioError, dump_scenario, load_scenario
 
 SHIP = """

@@ -264,9 +264,9 @@ def _camera_before_issue_17(state: shiplab.SimState) -> tuple:
     vectorised one."""
     from shiplab.core.angles import wrap_pi
     from shiplab.sensors.camera import RAY_SPACING_DEG, CameraObject
-    from shiplab.sensors.common import environment, hulls, specs_of
+    from shiplab.sensors.common import batch_world, hulls, specs_of
 
-    env = environment(state)
+    env = batch_world(state)
     specs = specs_of(env, state.n_ships)
     n = state.n_ships
     out: list[tuple[CameraObject, ...]] = [() for _ in range(n)]

@@ -16,7 +16,7 @@ from PIL import Image
 import shiplab
 from shiplab.core.hull import hull_corners
 from shiplab.scenario import ScenarioError, ScenarioWarning, load_scenario
-from shiplab.sim.environment import world_of
+from shiplab.sim.batch_world import world_of
 from shiplab.world.build import build_world, load_geojson
 from shiplab.world.world import World
 from tests.helpers import hull_outline

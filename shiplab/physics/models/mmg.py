@@ -104,10 +104,10 @@ from numba import njit
 
 from shiplab.core.layout import C, F, ShipStatus
 from shiplab.physics.bridge import bridge_substep, load_ship, speed_control, store_ship
-from shiplab.physics.environment import Sea
 from shiplab.physics.integrate import rk4_step
 from shiplab.physics.models.sea import advance_in_sea
 from shiplab.physics.propeller import side_per_thrust
+from shiplab.physics.sea import Sea
 from shiplab.physics.shallow import mmg_factors
 
 __all__ = [
@@ -519,7 +519,7 @@ def _derivs_env(
 
     ``args = (sin(delta), cos(delta), n, constants, cur_n, cur_e, du_load, dv_load, dr_load)``,
     held within the sub-step (:func:`_hold_env`): the loads of
-    :func:`shiplab.physics.environment.sea_loads` join ``X_H + X_R + X_P``, ``Y_H + Y_R`` and
+    :func:`shiplab.physics.sea.sea_loads` join ``X_H + X_R + X_P``, ``Y_H + Y_R`` and
     ``N_H + N_R`` in eq. 4 (as the accelerations they give through the mass matrix); the
     position moves with the current.
     """

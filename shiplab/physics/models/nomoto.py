@@ -44,9 +44,9 @@ from numba import njit
 from shiplab.core.layout import C, F, ShipStatus
 from shiplab.core.units import KNOT
 from shiplab.physics.bridge import bridge_substep, load_ship, speed_control, store_ship
-from shiplab.physics.environment import Sea, sea_leeway
 from shiplab.physics.integrate import rk4_step
 from shiplab.physics.models.sea import advance_in_sea
+from shiplab.physics.sea import Sea, sea_leeway
 from shiplab.physics.shallow import resistance_factor, yaw_damping_factor
 
 __all__ = ["COEF_NAMES", "KIND", "NomotoModel"]
@@ -151,7 +151,7 @@ def _derivs_env(
     (:func:`_hold_env`; ``k`` of :func:`_coefs`, read once per step).  Surge takes
     ``du_load = X / M``; yaw ``T r' + r = K delta + T N / I_z``, ``dr_load = N / I_z``
     (``I_z = M L^2 / 12``, the yaw damping moment is then ``I_z r / T``); the sway ``v`` (0 in
-    calm water) relaxes to the leeway ``v_lw`` (:func:`~shiplab.physics.environment.leeway`)
+    calm water) relaxes to the leeway ``v_lw`` (:func:`~shiplab.physics.sea.leeway`)
     with the time constant ``T``.
     """
     delta, n, k, cur_n, cur_e, du_load, dr_load, v_lw = args

@@ -3,11 +3,11 @@
 Each built-in model's ``advance_ship_env`` is this loop with three of its own functions
 (:func:`advance_in_sea`): its speed set-point controller, the tuple its derivative holds within
 a sub-step (``hold``) and the derivative itself.  Per step the loop reads the ship's sea once
-(:func:`shiplab.physics.environment.sea_of`: the uniform current, the wind at the step's start,
+(:func:`shiplab.physics.sea.sea_of`: the uniform current, the wind at the step's start,
 gusts included, the windage and the waterline); per sub-step it moves the actuators
 (:func:`shiplab.physics.bridge.bridge_substep`), samples the current at the ship's position
 (bilinear in its grid, or the uniform value), takes the loads of wind and waves at the ship's
-heading and velocity through the water (:func:`~shiplab.physics.environment.sea_loads`), holds
+heading and velocity through the water (:func:`~shiplab.physics.sea.sea_loads`), holds
 them within the sub-step as it holds the actuators, and integrates (RK4,
 :func:`shiplab.physics.integrate.rk4_step`), with the surge clipped to the ship's limits.
 
@@ -26,8 +26,8 @@ from numba import njit
 
 from shiplab.core.layout import C
 from shiplab.physics.bridge import bridge_substep, load_ship, store_ship
-from shiplab.physics.environment import grid_current, sea_loads, sea_of
 from shiplab.physics.integrate import rk4_step
+from shiplab.physics.sea import grid_current, sea_loads, sea_of
 
 __all__ = ["advance_in_sea"]
 

@@ -106,10 +106,10 @@ from numba import njit
 from shiplab.core.layout import C, F, ShipStatus
 from shiplab.core.units import KNOT
 from shiplab.physics.bridge import bridge_substep, load_ship, speed_control, store_ship
-from shiplab.physics.environment import Sea, sea_leeway
 from shiplab.physics.integrate import rk4_step
 from shiplab.physics.models.sea import advance_in_sea
 from shiplab.physics.propeller import side_per_thrust
+from shiplab.physics.sea import Sea, sea_leeway
 from shiplab.physics.shallow import resistance_factor, yaw_damping_factor
 
 KIND = 0  # compiled-model id in the fused step kernel
@@ -306,9 +306,9 @@ def _derivs_env(
     ``args = (delta, thrust0, slope, k, cur_n, cur_e, du_load, dr_load, v_lw)``, held within
     the sub-step (:func:`_hold_env`; ``k`` of :func:`_coefs`, read once per step): the surge
     and yaw take the accelerations ``du_load = X / (M (1 + k_x))``, ``dr_load = N / I_z``
-    (``I_z = M L^2 / 12``) of the loads of :func:`shiplab.physics.environment.sea_loads`, the
+    (``I_z = M L^2 / 12``) of the loads of :func:`shiplab.physics.sea.sea_loads`, the
     reference point's sway relaxes to ``-c_v L r`` plus the leeway ``v_lw`` [m/s]
-    (:func:`~shiplab.physics.environment.leeway`) at the deep-water rate
+    (:func:`~shiplab.physics.sea.leeway`) at the deep-water rate
     ``b_y (1 - f_u + f_u |u| / u_max)``, and the position moves with the current.
     """
     delta, thrust0, slope, k, cur_n, cur_e, du_load, dr_load, v_lw = args

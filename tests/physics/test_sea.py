@@ -1,4 +1,4 @@
-"""Current, wind and waves (shiplab.physics.environment) against hand calculations.
+"""Current, wind and waves (shiplab.physics.sea) against hand calculations.
 
 Every expected figure is worked out here from the formulas and tables the module cites
 (Blendermann 1994 via Fossen's table, Faltinsen's short-wave drift, Fujii & Takahashi's
@@ -15,7 +15,7 @@ import pytest
 import shiplab
 from shiplab.core.layout import C
 from shiplab.core.units import KNOT
-from shiplab.physics import environment as env
+from shiplab.physics import sea as env
 from shiplab.physics.models import get_model
 
 CURRENT_KN = 2.0
