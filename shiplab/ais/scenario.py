@@ -27,6 +27,7 @@ import pandas as pd
 from shiplab.ais.reader import seconds
 from shiplab.geo import LocalFrame, regions
 from shiplab.geo.coastline import cache_dir
+from shiplab.scenario.files import start_on_track
 from shiplab.scenario.schema import (
     CoastSpec,
     MapSpec,
@@ -285,7 +286,7 @@ def to_scenario(
         coasts = (CoastSpec(bbox=box) if bbox is not None else CoastSpec(region=region),)
     return Scenario(
         name=name or f"ais_{start:%Y%m%dT%H%M%S}",
-        ships=tuple(ShipSpec.model_validate(s) for s in ships),
+        ships=tuple(start_on_track(ShipSpec.model_validate(s)) for s in ships),
         map=MapSpec(origin=OriginSpec(lat=origin[0], lon=origin[1])),
         coasts=coasts,
         simulation=SimulationSpec(dt_s=dt_s, max_steps=max(1, round(duration_s / dt_s))),

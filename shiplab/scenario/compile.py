@@ -35,6 +35,7 @@ from shiplab.physics.sea import (
     sway_coefficients,
     wave_reflection,
 )
+from shiplab.scenario.errors import ScenarioError
 from shiplab.scenario.grids import read_grid
 from shiplab.scenario.schema import DepthFile, Scenario, SensorsSpec, ShipSpec
 from shiplab.sensors.params import AisParams, CameraParams, ImpactParams, LidarParams, SensorParams
@@ -314,10 +315,10 @@ def _state_column(
     dcol = np.zeros(F.COUNT)
     dcol[F.HEADING_ORDER] = np.nan
     dcol[F.SPEED_ORDER] = np.nan
-    dcol[F.X], dcol[F.Y] = spec.position
-    dcol[F.PSI] = wrap_2pi_float(math.radians(spec.heading_deg))
+    dcol[F.X], dcol[F.Y] = f["position"]  # resolved: a track ship's from its track
+    dcol[F.PSI] = wrap_2pi_float(math.radians(f["heading_deg"]))
     dcol[F.U] = speed
-    dcol[F.DELTA] = math.radians(spec.rudder_deg)
+    dcol[F.DELTA] = math.radians(f["rudder_deg"])
     dcol[F.RUDDER_ORDER] = dcol[F.DELTA]
     dcol[F.N] = n0
     dcol[F.N_ORDER] = n0
@@ -353,10 +354,21 @@ def _grid_block(
     """Offset in the environment grid of the grid file ``path`` (packed once per file)."""
     key = (path, kind)
     if key not in cache:
-        g = read_grid(path, kind)
+        try:
+            g = read_grid(path, kind)
+        except FileNotFoundError:
+            raise _grid_error(path, kind, "not found") from None
+        except (ValueError, OSError) as exc:
+            raise _grid_error(path, kind, f"cannot be read: {exc}") from None
         cache[key] = sum(b.size for b in blocks)
         blocks.append(pack_grid(g.x_m, g.y_m, *g.fields))
     return cache[key]
+
+
+def _grid_error(path: str, kind: str, why: str) -> ScenarioError:
+    field = "current.file" if kind == "current" else "depth_m.file"
+    detail = f"{kind} grid file {path!r} {why}"
+    return ScenarioError(f"environment, field {field!r}: {detail}", field=field, detail=detail)
 
 
 def compile_environment(
@@ -436,7 +448,7 @@ def compile_environment(
             depth = sc.environment.depth_m
             if isinstance(depth, DepthFile):
                 for i, ship in zip(np.nonzero(scen == k)[0], sc.ships, strict=True):
-                    x, y = ship.position
+                    x, y = ship.resolved["position"]
                     table[C.DEPTH, i] = _bilinear_py(grid, int(et[E.DEPTH_GRID, i]), x, y)
         return et, grid
     return np.zeros((0, 0)), grid

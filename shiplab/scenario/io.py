@@ -48,6 +48,7 @@ import yaml
 from pydantic import ValidationError
 
 from shiplab.scenario.errors import Locator, ScenarioError, ScenarioWarning, format_errors
+from shiplab.scenario.files import read_files
 from shiplab.scenario.limits import Limits, compose_bounded, get_limits, read_regular_file
 from shiplab.scenario.schema import ROOT_KEYS, Scenario, ScenarioFile, clean_id
 
@@ -164,7 +165,7 @@ def _warnings(
                     out.append((None, f"{where.where(('land', k))}: {text}"))
     for name, body in spec.scenarios.items():
         for i, ship in enumerate(body.ships):
-            x, y = ship.position
+            x, y = ship.resolved["position"]  # a track ship's from its track
             if not (x0 <= x <= x1 and y0 <= y <= y1):
                 text = f"the ship starts at [{x:g}, {y:g}], outside the map {extent}"
                 out.append(
@@ -200,14 +201,12 @@ def _parse(
     found: list[tuple[int | None, str]] = []
     spec = None
     try:
+        bounds = get_limits(limits)
         spec = ScenarioFile.model_validate(
             data,
-            context={
-                "allowed_agents": frozenset(allowed),
-                "base_dir": base_dir,
-                "limits": get_limits(limits),
-            },
-        )
+            context={"allowed_agents": frozenset(allowed), "base_dir": base_dir, "limits": bounds},
+        )  # the shapes: no file is opened
+        spec = read_files(spec, bounds)  # the resolve step's reads, located alike
     except ValidationError as exc:
         found += format_errors(exc, ScenarioFile, where)
     for path, line, first in duplicates:

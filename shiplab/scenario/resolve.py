@@ -140,8 +140,11 @@ def _track_fields(ship: ShipSpec, fields: dict[str, Any], fail: Any) -> None:
             raise fail(key, f"a model: track ship follows its track; it takes no {key}")
     try:
         fixes = ship.track.fixes_of(ship.id)
-    except ValueError as exc:
+    except FileNotFoundError:
+        raise fail("track", f"track file {ship.track.file!r} not found") from None
+    except (ValueError, OSError) as exc:
         raise fail("track", str(exc)) from None
+    _track_start(ship, fields, fixes, fail)
     for key, value in TRACK_DEFAULTS.items():
         if fields.get(key) is None:
             fields[key] = value
@@ -149,3 +152,34 @@ def _track_fields(ship: ShipSpec, fields: dict[str, Any], fail: Any) -> None:
         dist = np.hypot(np.diff(fixes.x), np.diff(fixes.y))
         fast = float(np.max(dist / np.diff(fixes.t))) if dist.size else 0.0
         fields["speed_max_kn"] = max(1.0, 1.01 * fast / KNOT)  # room for rounding
+
+
+def _track_start(ship: ShipSpec, fields: dict[str, Any], fixes: Any, fail: Any) -> None:
+    """``position``, ``heading_deg`` and ``speed_kn`` of a track ship: its track's at ``t = 0``.
+
+    Where the ship gives them they must be the track's (within 0.01 m, deg, kn).
+    """
+    import math
+
+    from shiplab.scenario.tracks import start_of
+
+    x, y, heading, speed = start_of(fixes)
+    for key, value, unit in (
+        ("position", (x, y), "m"),
+        ("heading_deg", heading, "deg"),
+        ("speed_kn", speed, "kn"),
+    ):
+        given = getattr(ship, key)
+        if key not in ship.model_fields_set or given is None:
+            fields[key] = value
+            continue
+        if key == "position":
+            off = math.hypot(float(given[0]) - x, float(given[1]) - y)
+        elif key == "heading_deg":
+            off = abs((float(given) - heading + 180.0) % 360.0 - 180.0)
+        else:
+            off = abs(float(given) - speed)
+        if off > 0.01:
+            shown = f"[{x:.3f}, {y:.3f}]" if key == "position" else f"{value:.3f}"
+            message = f"a track ship starts on its track: {key} at t = 0 is {shown} {unit}"
+            raise fail(key, message + " (leave it out)")

@@ -5,6 +5,9 @@ The format is the thesis's (ch. 4.2): a ``scenarios`` root of named scenarios wi
 ``simulation`` root (step length, step limit, seed).  Keys carry their unit (``length_m``,
 ``heading_deg``, ``speed_kn``, ``mass_t``...); positions are ``[x, y]`` in metres, x north, y east.
 Unknown keys are errors.
+
+The shapes only: no validator here opens a file (paths are made absolute, and a file's content
+is read by the resolve step, :mod:`shiplab.scenario.files`).
 """
 
 from __future__ import annotations
@@ -35,7 +38,7 @@ from pydantic_core import PydanticKnownError
 from shiplab.core.registry import AGENTS
 from shiplab.scenario import resolve as resolution
 from shiplab.scenario.errors import ScenarioError, _unit, problem, problems, short
-from shiplab.scenario.limits import Limits, get_limits, read_regular_file
+from shiplab.scenario.limits import Limits, get_limits
 from shiplab.scenario.resolve import MANDATORY_PHYSICS, TRACK_EXCLUDES
 from shiplab.sensors.params import DEFAULT as _SENSORS
 
@@ -153,6 +156,18 @@ def _range_text(name: str, bounds: tuple[float, float], value: Any) -> str:
         "(the plausible range; research beyond it: limits=Limits(ranges=...) or "
         "unchecked_ranges, see shiplab.scenario.limits)"
     )
+
+
+def land_outside(world: Any, limits: Limits) -> str | None:
+    """Why a built world's land lies outside the plausible range of ``limits``, or None."""
+    bounds = limits.range_of("land")
+    if bounds is None:
+        return None
+    for j, poly in enumerate(world.polygons):
+        if any(_outside(c, bounds) for c in poly.bounds):
+            text = _range_text("land", bounds, [round(c) for c in poly.bounds])
+            return f"land polygon {world.names[j]}: {text}"
+    return None
 
 
 def _points(value: tuple[Any, ...], loc: tuple[Any, ...]) -> list[tuple[tuple[Any, ...], Any]]:
@@ -347,7 +362,7 @@ class TrackSpec(_Strict):
 
     Attributes:
         file: a CSV track file (``t, x, y[, heading_deg][, ship]``), relative to the scenario
-            file; read and checked now.
+            file (stored absolute); read when the ship is resolved (:mod:`shiplab.scenario.files`).
         ship: the rows of a file with a ``ship`` column that are this ship's; default its id.
         fixes: the fixes inline instead, ``[[t, x, y], ...]`` or ``[[t, x, y, heading_deg], ...]``
             (t [s] from the start, x north and y east [m], heading [deg]).
@@ -359,21 +374,12 @@ class TrackSpec(_Strict):
 
     @field_validator("file")
     @classmethod
-    def _read_file(cls, path: str | None, info: ValidationInfo) -> str | None:
+    def _track_path(cls, path: str | None, info: ValidationInfo) -> str | None:
         if path is None:
             return None
         if not isinstance(path, str) or not path:
             raise problem(f"expected a track file path (.csv), got {short(path)}")
-        from shiplab.scenario.tracks import read_track_file
-
-        full = _absolute(path, info)
-        try:
-            read_track_file(full, _limits(info).file_bytes)
-        except FileNotFoundError:
-            raise problem(f"track file {full!r} not found") from None
-        except (ValueError, OSError) as exc:
-            raise problem(f"cannot read track file {full!r}: {exc}") from None
-        return full
+        return _absolute(path, info)
 
     @field_validator("fixes")
     @classmethod
@@ -469,7 +475,7 @@ class ShipSpec(_Strict):
     preset: str | None = None
     model: str | None = None
     track: TrackSpec | None = None
-    position: _XY
+    position: _XY | None = None
     heading_deg: Float = 0.0
     speed_kn: Float = 0.0
     rudder_deg: Float = 0.0
@@ -512,9 +518,9 @@ class ShipSpec(_Strict):
 
     @model_validator(mode="before")
     @classmethod
-    def _a_mapping(cls, data: Any, info: ValidationInfo) -> Any:
+    def _a_mapping(cls, data: Any) -> Any:
         if isinstance(data, Mapping) and data.get("track") is not None:
-            return _track_start(data, info)
+            return _inline_track_start(data)
         if isinstance(data, Mapping | BaseModel):
             return data
         raise problem(f"expected a mapping of ship fields, got {short(data)}")
@@ -565,22 +571,36 @@ class ShipSpec(_Strict):
     def _check(self) -> Self:
         if self._resolved is not None:
             return self  # a validated ship passed on (pydantic runs this again): checked already
+        if self.position is None and self.track is None:  # a track ship starts on its track
+            raise ValidationError.from_exception_data(
+                "scenario", [{"type": "missing", "loc": ("position",), "input": None}]
+            )
         if self.autopilot and self.destination is None:
             raise problems(
                 [(("destination",), "autopilot is on but no destination is given", None)]
             )
-        self._resolved = _resolve(self)
+        if not self.reads_files:  # else resolved by the resolve step, which reads them
+            self._resolved = _resolve(self)
         return self
+
+    @property
+    def reads_files(self) -> bool:
+        """Whether resolving this ship reads a file (its track's); validation never does."""
+        return self.track is not None and self.track.file is not None
 
     @property
     def resolved(self) -> Mapping[str, Any]:
         """Every field with the preset and the defaults applied (read-only).
 
-        Resolved once, by :func:`~shiplab.scenario.resolve.resolve_ship`, when the ship is
-        validated.
+        Resolved once, by :func:`~shiplab.scenario.resolve.resolve_ship`: when the ship is
+        validated, or, for a ship whose track is a file, when the resolve step reads it
+        (:func:`shiplab.scenario.files.read_files` for a loaded file; on first use otherwise).
+
+        Raises:
+            ScenarioError: the ship does not resolve (its track file cannot be read...).
         """
-        if self._resolved is None:  # a ship made without validation (model_construct)
-            self._resolved = _resolve(self)
+        if self._resolved is None:  # a track-file ship, or one made without validation
+            self._resolved = resolution.resolve_ship(self)
         return MappingProxyType(self._resolved)
 
     def model_copy(self, *, update: Mapping[str, Any] | None = None, deep: bool = False) -> Self:
@@ -591,57 +611,27 @@ class ShipSpec(_Strict):
         return copy
 
 
-def _track_start(data: Mapping[str, Any], info: ValidationInfo) -> Mapping[str, Any]:
-    """A track ship's fields with ``position``, ``heading_deg``, ``speed_kn`` from its track.
+def _inline_track_start(data: Mapping[str, Any]) -> Mapping[str, Any]:
+    """A ship on inline fixes with its start filled from its track at ``t = 0``.
 
-    Where they are given they must be the track's at ``t = 0``; a track that does not validate
-    is left to the field's own validation (which reports it where it is).
+    ``position``, ``heading_deg`` and ``speed_kn`` where not given (given ones are checked
+    against the track when the ship resolves).  A track file is not read here
+    (:func:`shiplab.scenario.files.start_on_track` fills its ship).
     """
-    from shiplab.scenario.tracks import start_of
+    from shiplab.scenario.tracks import fixes_from_rows, start_of
 
+    track = data["track"]
+    rows = track.fixes if isinstance(track, TrackSpec) else (
+        track.get("fixes") if isinstance(track, Mapping) else None
+    )  # fmt: skip
+    if rows is None:
+        return data
     try:
-        track = data["track"]
-        spec = track if isinstance(track, TrackSpec) else TrackSpec.model_validate(
-            track, context=info.context
-        )  # fmt: skip
-        fixes = spec.fixes_of(str(data.get("id")))
-    except (ValidationError, ValueError, TypeError):
-        # the track's own validation reports it; without it the start is unknown, not missing
-        return {"position": (0.0, 0.0), **data}
-    x, y, heading, speed = start_of(fixes)
-    out = {**data, "track": spec}
-    found = []
-    for key, value, tol, unit in (
-        ("position", (x, y), 0.01, "m"),
-        ("heading_deg", heading, 0.01, "deg"),
-        ("speed_kn", speed, 0.01, "kn"),
-    ):
-        if key not in data:
-            out[key] = value
-            continue
-        given = data[key]
-        try:
-            if key == "position":
-                off = math.hypot(float(given[0]) - x, float(given[1]) - y)
-            elif key == "heading_deg":
-                off = abs((float(given) - heading + 180.0) % 360.0 - 180.0)
-            else:
-                off = abs(float(given) - speed)
-        except (TypeError, ValueError, IndexError):
-            continue  # not a number: the field's validation says so
-        if off > tol:
-            shown = f"[{x:.3f}, {y:.3f}]" if key == "position" else f"{value:.3f}"
-            found.append(
-                (
-                    (key,),
-                    f"a track ship starts on its track: {key} at t = 0 is {shown} {unit} "
-                    "(leave it out)",
-                    given,
-                )
-            )
-    if found:
-        raise problems(found)
-    return out
+        x, y, heading, speed = start_of(fixes_from_rows(rows))
+    except (ValueError, TypeError, IndexError):
+        return data  # the track's own validation reports it, where it is
+    start = {"position": (x, y), "heading_deg": heading, "speed_kn": speed}
+    return {**start, **data}
 
 
 def _resolve(ship: ShipSpec) -> dict[str, Any]:
@@ -825,21 +815,12 @@ class SimulationSpec(_Strict):
 
 
 def _grid_file(kind: str) -> Any:
-    """A validator of ``{file: x.npz}``: the grid is read and checked now, its path absolute."""
+    """A validator of ``{file: x.npz}``: the path made absolute (the resolve step reads it)."""
 
     def check(value: Any, info: ValidationInfo) -> str:
         if not isinstance(value, str) or not value:
             raise problem(f"expected a file path of a {kind} grid (.npz), got {short(value)}")
-        from shiplab.scenario.grids import read_grid
-
-        full = _absolute(value, info)
-        try:
-            read_grid(full, kind, _limits(info).file_bytes)
-        except FileNotFoundError:
-            raise problem(f"{kind} grid file {full!r} not found") from None
-        except (ValueError, OSError) as exc:
-            raise problem(f"cannot read {kind} grid file {full!r}: {exc}") from None
-        return full
+        return _absolute(value, info)
 
     return check
 
@@ -1135,14 +1116,7 @@ def _land_item(value: Any, info: ValidationInfo) -> tuple[Point, ...] | str | Co
         path = value.get("file")
         if not isinstance(path, str) or not path:
             raise problems([(("file",), f"expected a file path, got {short(path)}", path)])
-        full = _absolute(path, info)
-        try:
-            read_regular_file(full, "GeoJSON file", _limits(info).file_bytes)
-        except FileNotFoundError:
-            pass  # reported by the world's builder, at this item
-        except (ValueError, OSError) as exc:
-            raise problems([(("file",), f"cannot read GeoJSON file: {exc}", path)]) from None
-        return full
+        return _absolute(path, info)  # read by the resolve step (shiplab.scenario.files)
     if not isinstance(value, list | tuple):
         raise problem(
             "expected a list of corners [[x, y], ...] [m] or {file: path.geojson}, "
@@ -1250,14 +1224,17 @@ class _Body(_Strict):
 class ScenarioFile(_Strict):
     """A scenario file's content (thesis 4.2): named scenarios and the roots they share.
 
-    Validating it checks everything a file may get wrong, located at the offending key (see
-    :func:`shiplab.scenario.errors.format_errors`); the validation context may give
-    ``base_dir`` (the folder relative paths start from; default the working folder) and
-    ``allowed_agents`` (agent names accepted besides the registered ones).
+    Validating it checks what the file says, located at the offending key (see
+    :func:`shiplab.scenario.errors.format_errors`), and opens no file: the files it names are
+    read next, by the resolve step (:func:`shiplab.scenario.files.read_files`), located alike.
+    The validation context may give ``base_dir`` (the folder relative paths start from; default
+    the working folder), ``limits`` and ``allowed_agents`` (agent names accepted besides the
+    registered ones).
 
     Attributes:
         scenarios: each scenario's ships, by name in file order.
-        map: the map root (its image path absolute, its size the image's).
+        map: the map root (its image path absolute; its size the image's once the files are
+            read).
         land: the land items: obstacle polygons, and GeoJSON files as absolute paths.
         simulation: the simulation root.
         environment: the environment root (current, wind, waves, depth).
@@ -1319,70 +1296,10 @@ class ScenarioFile(_Strict):
     @field_validator("map")
     @classmethod
     def _image(cls, spec: MapSpec, info: ValidationInfo) -> MapSpec:
-        """The image path made absolute and the size read from the image."""
+        """The image path made absolute (the resolve step reads its size)."""
         if spec.image is None:
             return spec
-        path = _absolute(spec.image, info)
-        limits = _limits(info)
-        try:
-            from PIL import Image, UnidentifiedImageError
-
-            if not os.path.isfile(path) and os.path.exists(path):
-                raise ValueError("not a regular file (a folder, FIFO or device)")
-            with Image.open(path) as im:  # reads the header only
-                size = (int(im.size[0]), int(im.size[1]))
-        except FileNotFoundError:
-            raise problems([(("image",), f"map image {path!r} not found", spec.image)]) from None
-        except (UnidentifiedImageError, OSError, ValueError, Image.DecompressionBombError) as exc:
-            message = f"cannot read map image {path!r}: {exc}"
-            raise problems([(("image",), message, spec.image)]) from None
-        if size[0] * size[1] > limits.image_pixels:
-            message = (
-                f"map image {path!r} has {size[0]} x {size[1]} pixels, more than the limit of "
-                f"{limits.image_pixels} (limit: image_pixels, see shiplab.scenario.limits)"
-            )
-            raise problems([(("image",), message, spec.image)])
-        return spec.model_copy(update={"image": path, "size": size})
-
-    @model_validator(mode="after")
-    def _world(self, info: ValidationInfo) -> Self:
-        """Build the land once (it is cached for ``make_state``), to report bad items now.
-
-        Bad images, palettes and GeoJSON files are so reported at validation, at their item.
-        """
-        if self.map.image is None and not self.land_files and not self.coasts:
-            return self
-        from shiplab.world.build import LandError, build_world
-
-        try:
-            coast_files = self.coast_files
-        except (ImportError, ValueError, KeyError) as exc:
-            k = self.items(CoastSpec)[0] if self.items(CoastSpec) else 0
-            raise problems([(("land", k, "coast"), f"cannot load a coast: {exc}", None)]) from None
-        try:
-            world = build_world(self.map, self.polygons, (*self.land_files, *coast_files))
-        except RecursionError:
-            raise problems(
-                [(("land",), "a GeoJSON land file is nested too deeply", None)]
-            ) from None
-        except LandError as exc:
-            item = exc.item
-            n_files = len(self.land_files)
-            if item and item[0] == "land_files" and item[1] >= n_files:  # a coast's file
-                item = ("land", self.items(CoastSpec)[item[1] - n_files], "coast")
-            elif item and item[0] == "land_files":
-                item = ("land", self.items(str)[item[1]], "file")
-            elif item and item[0] == "land":
-                item = ("land", self.items(tuple)[item[1]])
-            raise problems([(item, exc.message, None)]) from None
-        bounds = _limits(info).range_of("land")
-        if world is not None and bounds is not None:
-            for j, poly in enumerate(world.polygons):
-                if any(_outside(c, bounds) for c in poly.bounds):
-                    text = _range_text("land", bounds, [round(c) for c in poly.bounds])
-                    name = world.names[j]
-                    raise problems([(("land",), f"land polygon {name}: {text}", None)])
-        return self
+        return spec.model_copy(update={"image": _absolute(spec.image, info)})
 
     def items(self, kind: type) -> tuple[int, ...]:
         """Indices of the ``land`` items of ``kind``: ``tuple``, ``str`` (files), ``CoastSpec``."""

@@ -128,7 +128,8 @@ def vary_scenario(
         shift = rng.uniform(-1.0, 1.0, 2) * position_lengths * length
         turn = math.radians(rng.uniform(-heading_deg, heading_deg))
         factor = 1.0 + rng.uniform(-speed_fraction, speed_fraction)
-        x0, y0 = sp.position
+        start = sp.resolved["position"]
+        x0, y0 = start
         new_pos = (x0 + shift[0], y0 + shift[1])
         c, s = math.cos(turn), math.sin(turn)
 
@@ -137,10 +138,10 @@ def vary_scenario(
             "position": new_pos,
             "heading_deg": sp.heading_deg + math.degrees(turn),
             "speed_kn": sp.speed_kn * factor,
-            "waypoints": tuple(_turned(w, sp.position, new_pos, rot) for w in sp.waypoints),
+            "waypoints": tuple(_turned(w, start, new_pos, rot) for w in sp.waypoints),
         }
         if sp.destination is not None:
-            update["destination"] = _turned(sp.destination, sp.position, new_pos, rot)
+            update["destination"] = _turned(sp.destination, start, new_pos, rot)
         if sp.target_speed_kn is not None:
             update["target_speed_kn"] = sp.target_speed_kn * factor
         ships.append(sp.model_copy(update=update))
