@@ -84,12 +84,21 @@ def _limits(ax: Any, xs: list[float], ys: list[float], pad: float = 0.04) -> Non
     ax.autoscale_view()
 
 
+class _Frame:
+    """What the parts of a trial's figure share.
+
+    Its axes, the turn side's sign, the margin, the texts to lay out and the points the view
+    must hold.
+    """
+
+    def __init__(self, ax: Any, side: float, margin: float, xs: list[float], ys: list[float]):
+        self.ax, self.s, self.m = ax, side, margin
+        self.xs, self.ys = xs, ys
+        self.labels: list[Any] = []
+
+
 def draw_turning_circle(r: TurningCircleResult, ax: Any = None) -> Any:
     """Track, hulls, advance, transfer, tactical and steady diameter, IMO limits."""
-    from matplotlib.lines import Line2D
-
-    from shiplab.analysis.manoeuvres.geometry import circle, crossing, steady_window
-
     ax = new_axes(ax, (8.0, 6.5))
     s = 1.0 if r.side == "starboard" else -1.0
     sx, sy = s * r.lateral, r.along  # screen: starboard lateral to the right, along up
@@ -98,110 +107,17 @@ def draw_turning_circle(r: TurningCircleResult, ax: Any = None) -> Any:
     rel = r.psi - r.psi[0]
     hull_outlines(ax, r.t, r.along, s * r.lateral, rel, L, r.width_m, n=12)
     ax.plot([0.0], [0.0], "o", color="k", ms=5, label="rudder execute", zorder=6)
-    xs, ys = [*sx, 0.0], [*sy, 0.0]
     span = max(np.ptp(sx), np.ptp(sy), 1.0)
-    m = 0.09 * span
-    labels = []
-    (y180,) = crossing(math.pi, r.heading_change, r.along)
-    x180 = s * r.tactical_diameter
-    ymax, ymin = float(np.max(sy)), float(np.min(sy))
+    f = _Frame(ax, s, 0.09 * span, [*sx, 0.0], [*sy, 0.0])
     if math.isfinite(r.advance):
-        x90 = s * r.transfer
-        ax.plot([x90], [r.advance], "^", color=CYCLE[1], ms=7, zorder=6, label="90° heading change")
-        xa = (min(float(np.min(sx)), 0.0) - m) if s > 0 else (max(float(np.max(sx)), 0.0) + m)
-        labels.append(
-            dimension(
-                ax,
-                (xa, 0.0),
-                (xa, r.advance),
-                f"advance {in_lengths(r.advance, L)}" + _verdict(r.advance, L, 4.5),
-                CYCLE[1] if r.advance <= 4.5 * L or not math.isfinite(L) else FAIL_COLOUR,
-                feet=[((0.0, 0.0), (xa, 0.0)), ((x90, r.advance), (xa, r.advance))],
-                rotation=90.0,
-            )
-        )
-        yt = ymax + m
-        labels.append(
-            dimension(
-                ax,
-                (0.0, yt),
-                (x90, yt),
-                f"transfer {in_lengths(r.transfer, L)}",
-                "#000000",
-                feet=[((0.0, r.advance), (0.0, yt)), ((x90, r.advance), (x90, yt))],
-                offset_pt=(0.0, 8.0),
-                va="bottom",
-            )
-        )
-        xs += [xa - s * 0.6 * m]
-        ys += [yt + 1.2 * m]
+        _advance_and_transfer(f, r, float(np.min(sx)), float(np.max(sx)), float(np.max(sy)))
     if math.isfinite(r.tactical_diameter):
-        ax.plot([x180], [y180], "v", color=CYCLE[2], ms=7, zorder=6, label="180° heading change")
-        yd = ymin - m
-        labels.append(
-            dimension(
-                ax,
-                (0.0, yd),
-                (x180, yd),
-                f"tactical diameter {in_lengths(r.tactical_diameter, L)}"
-                + _verdict(r.tactical_diameter, L, 5.0).replace("\n", ", "),
-                CYCLE[2] if r.tactical_diameter <= 5.0 * L or not math.isfinite(L) else FAIL_COLOUR,
-                feet=[((0.0, 0.0), (0.0, yd)), ((x180, y180), (x180, yd))],
-                offset_pt=(0.0, -8.0),
-                va="top",
-            )
-        )
-        ys += [yd - 1.2 * m]
-    window = steady_window(r.heading_change)
-    cx, cy, d = circle(r.along[window], s * r.lateral[window])
-    if math.isfinite(d):
-        a = np.linspace(0.0, 2.0 * math.pi, 181)
-        ax.plot(
-            cy + 0.5 * d * np.sin(a),
-            cx + 0.5 * d * np.cos(a),
-            ":",
-            color=CYCLE[4],
-            lw=1.2,
-            label="steady turning circle (fit from 360° to 540°)",
-            zorder=4,
-        )
-        labels.append(
-            dimension(
-                ax,
-                (cy - 0.5 * d, cx),
-                (cy + 0.5 * d, cx),
-                f"steady diameter\n{in_lengths(d, L)}",
-                CYCLE[4],
-                offset_pt=(0.0, 6.0),
-                va="bottom",
-            )
-        )
+        _tactical_diameter(f, r, float(np.min(sy)))
+    _steady_circle(f, r)
     handles = ax.get_legend_handles_labels()[0]
     if math.isfinite(L):
-        from shiplab.analysis.manoeuvres.criteria import IMO_ADVANCE_L, IMO_TACTICAL_L
-
-        adv_lim, td_lim = IMO_ADVANCE_L * L, IMO_TACTICAL_L * L
-        ax.axhline(adv_lim, color=LIMIT_COLOUR, ls="--", lw=1.0, zorder=1)
-        ax.axvline(s * td_lim, color=LIMIT_COLOUR, ls="-.", lw=1.0, zorder=1)
-        handles += [
-            Line2D(
-                [],
-                [],
-                color=LIMIT_COLOUR,
-                ls="--",
-                label=f"IMO limit: advance ≤ 4.5 L ({adv_lim:,.0f} m)",
-            ),
-            Line2D(
-                [],
-                [],
-                color=LIMIT_COLOUR,
-                ls="-.",
-                label=f"IMO limit: tactical diameter ≤ 5 L ({td_lim:,.0f} m)",
-            ),
-        ]
-        ys += [adv_lim + 0.3 * m]
-        xs += [s * td_lim + s * 0.3 * m]
-    _limits(ax, xs, ys, pad=0.02)
+        handles += _imo_turning_limits(f, L)
+    _limits(ax, f.xs, f.ys, pad=0.02)
     readable_ticks(ax)
     ax.set_xlabel("transfer, to starboard [m]" if s > 0 else "transfer, to port [m]")
     ax.set_ylabel("advance, along the approach heading [m]")
@@ -209,8 +125,119 @@ def draw_turning_circle(r: TurningCircleResult, ax: Any = None) -> Any:
         f"Turning circle: {r.rudder_deg:g}° rudder to {r.side} from {r.approach_speed_kn:.1f} kn"
     )
     legend_outside(ax, handles)
-    place_labels(ax, labels, fixed=[ax.title])
+    place_labels(ax, f.labels, fixed=[ax.title])
     return ax
+
+
+def _advance_and_transfer(
+    f: _Frame, r: TurningCircleResult, x_min: float, x_max: float, y_max: float
+) -> None:
+    """The 90 deg point, the advance (against its IMO limit) and the transfer."""
+    ax, s, m, L = f.ax, f.s, f.m, r.length_m
+    x90 = s * r.transfer
+    ax.plot([x90], [r.advance], "^", color=CYCLE[1], ms=7, zorder=6, label="90° heading change")
+    xa = (min(x_min, 0.0) - m) if s > 0 else (max(x_max, 0.0) + m)
+    f.labels.append(
+        dimension(
+            ax,
+            (xa, 0.0),
+            (xa, r.advance),
+            f"advance {in_lengths(r.advance, L)}" + _verdict(r.advance, L, 4.5),
+            CYCLE[1] if r.advance <= 4.5 * L or not math.isfinite(L) else FAIL_COLOUR,
+            feet=[((0.0, 0.0), (xa, 0.0)), ((x90, r.advance), (xa, r.advance))],
+            rotation=90.0,
+        )
+    )
+    yt = y_max + m
+    f.labels.append(
+        dimension(
+            ax,
+            (0.0, yt),
+            (x90, yt),
+            f"transfer {in_lengths(r.transfer, L)}",
+            "#000000",
+            feet=[((0.0, r.advance), (0.0, yt)), ((x90, r.advance), (x90, yt))],
+            offset_pt=(0.0, 8.0),
+            va="bottom",
+        )
+    )
+    f.xs += [xa - s * 0.6 * m]
+    f.ys += [yt + 1.2 * m]
+
+
+def _tactical_diameter(f: _Frame, r: TurningCircleResult, y_min: float) -> None:
+    """The 180 deg point and the tactical diameter (against its IMO limit)."""
+    from shiplab.analysis.manoeuvres.geometry import crossing
+
+    ax, s, m, L = f.ax, f.s, f.m, r.length_m
+    (y180,) = crossing(math.pi, r.heading_change, r.along)
+    x180 = s * r.tactical_diameter
+    ax.plot([x180], [y180], "v", color=CYCLE[2], ms=7, zorder=6, label="180° heading change")
+    yd = y_min - m
+    f.labels.append(
+        dimension(
+            ax,
+            (0.0, yd),
+            (x180, yd),
+            f"tactical diameter {in_lengths(r.tactical_diameter, L)}"
+            + _verdict(r.tactical_diameter, L, 5.0).replace("\n", ", "),
+            CYCLE[2] if r.tactical_diameter <= 5.0 * L or not math.isfinite(L) else FAIL_COLOUR,
+            feet=[((0.0, 0.0), (0.0, yd)), ((x180, y180), (x180, yd))],
+            offset_pt=(0.0, -8.0),
+            va="top",
+        )
+    )
+    f.ys += [yd - 1.2 * m]
+
+
+def _steady_circle(f: _Frame, r: TurningCircleResult) -> None:
+    """The circle fitted to the steady turn (360 to 540 deg) and its diameter."""
+    from shiplab.analysis.manoeuvres.geometry import circle, steady_window
+
+    window = steady_window(r.heading_change)
+    cx, cy, d = circle(r.along[window], f.s * r.lateral[window])
+    if not math.isfinite(d):
+        return
+    a = np.linspace(0.0, 2.0 * math.pi, 181)
+    f.ax.plot(
+        cy + 0.5 * d * np.sin(a),
+        cx + 0.5 * d * np.cos(a),
+        ":",
+        color=CYCLE[4],
+        lw=1.2,
+        label="steady turning circle (fit from 360° to 540°)",
+        zorder=4,
+    )
+    f.labels.append(
+        dimension(
+            f.ax,
+            (cy - 0.5 * d, cx),
+            (cy + 0.5 * d, cx),
+            f"steady diameter\n{in_lengths(d, r.length_m)}",
+            CYCLE[4],
+            offset_pt=(0.0, 6.0),
+            va="bottom",
+        )
+    )
+
+
+def _imo_turning_limits(f: _Frame, length: float) -> list[Any]:
+    """IMO's advance and tactical-diameter limits as lines, and their legend handles."""
+    from matplotlib.lines import Line2D
+
+    from shiplab.analysis.manoeuvres.criteria import IMO_ADVANCE_L, IMO_TACTICAL_L
+
+    adv_lim, td_lim = IMO_ADVANCE_L * length, IMO_TACTICAL_L * length
+    f.ax.axhline(adv_lim, color=LIMIT_COLOUR, ls="--", lw=1.0, zorder=1)
+    f.ax.axvline(f.s * td_lim, color=LIMIT_COLOUR, ls="-.", lw=1.0, zorder=1)
+    f.ys += [adv_lim + 0.3 * f.m]
+    f.xs += [f.s * td_lim + f.s * 0.3 * f.m]
+    return [
+        Line2D([], [], color=LIMIT_COLOUR, ls="--",
+               label=f"IMO limit: advance ≤ 4.5 L ({adv_lim:,.0f} m)"),
+        Line2D([], [], color=LIMIT_COLOUR, ls="-.",
+               label=f"IMO limit: tactical diameter ≤ 5 L ({td_lim:,.0f} m)"),
+    ]  # fmt: skip
 
 
 def _peak(t: np.ndarray, h: np.ndarray, t0: float, t1: float) -> tuple[float, float]:
