@@ -266,19 +266,7 @@ def draw_zigzag(r: ZigzagResult, ax: Any = None) -> Any:
         Line2D([], [], color="0.75", label="rudder execute (reversal)"),
     ]
     ex = [*r.execute_times_s, math.inf, math.inf]
-    limits: tuple[float, float] = (math.nan, math.nan)
-    lv = math.nan
-    if math.isfinite(r.length_m) and r.approach_speed_kn > 0:
-        from shiplab.analysis.manoeuvres.criteria import (
-            IMO_ZIGZAG20_FIRST_DEG,
-            imo_overshoot_limits,
-        )
-
-        lv = r.length_m / (r.approach_speed_kn * KNOT)
-        if abs(r.rudder_deg - 10.0) < 1e-9 and abs(r.check_deg - 10.0) < 1e-9:
-            limits = imo_overshoot_limits(lv)
-        elif abs(r.rudder_deg - 20.0) < 1e-9 and abs(r.check_deg - 20.0) < 1e-9:
-            limits = (IMO_ZIGZAG20_FIRST_DEG, math.nan)
+    limits, lv = _zigzag_limits(r)
     labels = []
     tops = [float(np.max(h)), float(np.max(dlt)), r.check_deg]
     lows = [float(np.min(h)), float(np.min(dlt)), -r.check_deg]
@@ -290,49 +278,17 @@ def draw_zigzag(r: ZigzagResult, ax: Any = None) -> Any:
         tp, hp = _peak(r.t, sign * h, t0, t1)
         if not (math.isfinite(over) and math.isfinite(tp)):
             continue
-        peak = sign * hp
-        ax.annotate(
-            "",
-            (tp, peak),
-            (tp, sign * r.check_deg),
-            arrowprops={
-                "arrowstyle": "<|-|>",
-                "color": CYCLE[3],
-                "lw": 1.0,
-                "shrinkA": 0,
-                "shrinkB": 0,
-            },
-        )
-        labels.append(
-            ax.annotate(
-                f"{name} overshoot {over:.1f}°",
-                (tp, peak),
-                xytext=(6.0, 6.0 * sign),
-                textcoords="offset points",
-                ha="left",
-                va="bottom" if sign > 0 else "top",
-                color=CYCLE[3],
-                fontsize=8,
-                bbox={"boxstyle": "round,pad=0.15", "fc": "white", "ec": "none", "alpha": 0.85},
-            )
-        )
+        labels.append(_overshoot_arrow(ax, r, tp, sign, hp, over, name))
         lim = limits[k]
         if math.isfinite(lim):
             level = sign * (r.check_deg + lim)
-            t_end = min(t1, float(r.t[-1]))
-            ax.plot([t0, t_end], [level, level], color=LIMIT_COLOUR, ls="--", lw=1.0)
-            passed = over <= lim
-            handles.append(
-                Line2D(
-                    [],
-                    [],
-                    color=LIMIT_COLOUR,
-                    ls="--",
-                    label=f"IMO limit, {name} overshoot ≤ {lim:.1f}°"
-                    + (f" (L/V {lv:.1f} s)" if k == 0 and r.check_deg == 10.0 else "")
-                    + (": pass" if passed else ": FAIL"),
-                )
+            ax.plot(
+                [t0, min(t1, float(r.t[-1]))], [level, level], color=LIMIT_COLOUR, ls="--", lw=1.0
             )
+            lv_text = f" (L/V {lv:.1f} s)" if k == 0 and r.check_deg == 10.0 else ""
+            verdict = ": pass" if over <= lim else ": FAIL"
+            label = f"IMO limit, {name} overshoot ≤ {lim:.1f}°" + lv_text + verdict
+            handles.append(Line2D([], [], color=LIMIT_COLOUR, ls="--", label=label))
             (tops if sign > 0 else lows).append(level)
     handles.append(Line2D([], [], color=CYCLE[3], marker="$|$", ls="", label="overshoot"))
     span = max(tops) - min(lows)
@@ -347,6 +303,50 @@ def draw_zigzag(r: ZigzagResult, ax: Any = None) -> Any:
     legend_outside(ax, handles)
     place_labels(ax, labels, fixed=[ax.title])
     return ax
+
+
+def _zigzag_limits(r: ZigzagResult) -> tuple[tuple[float, float], float]:
+    """IMO's limits of the first and second overshoot of this zig-zag (NaN: none) and L/V [s]."""
+    if not (math.isfinite(r.length_m) and r.approach_speed_kn > 0):
+        return (math.nan, math.nan), math.nan
+    from shiplab.analysis.manoeuvres.criteria import IMO_ZIGZAG20_FIRST_DEG, imo_overshoot_limits
+
+    lv = r.length_m / (r.approach_speed_kn * KNOT)
+    if abs(r.rudder_deg - 10.0) < 1e-9 and abs(r.check_deg - 10.0) < 1e-9:
+        return imo_overshoot_limits(lv), lv
+    if abs(r.rudder_deg - 20.0) < 1e-9 and abs(r.check_deg - 20.0) < 1e-9:
+        return (IMO_ZIGZAG20_FIRST_DEG, math.nan), lv
+    return (math.nan, math.nan), lv
+
+
+def _overshoot_arrow(
+    ax: Any, r: ZigzagResult, tp: float, sign: float, hp: float, over: float, name: str
+) -> Any:
+    """The overshoot beyond the check angle as a double arrow at its peak, and its label."""
+    peak = sign * hp
+    ax.annotate(
+        "",
+        (tp, peak),
+        (tp, sign * r.check_deg),
+        arrowprops={
+            "arrowstyle": "<|-|>",
+            "color": CYCLE[3],
+            "lw": 1.0,
+            "shrinkA": 0,
+            "shrinkB": 0,
+        },
+    )
+    return ax.annotate(
+        f"{name} overshoot {over:.1f}°",
+        (tp, peak),
+        xytext=(6.0, 6.0 * sign),
+        textcoords="offset points",
+        ha="left",
+        va="bottom" if sign > 0 else "top",
+        color=CYCLE[3],
+        fontsize=8,
+        bbox={"boxstyle": "round,pad=0.15", "fc": "white", "ec": "none", "alpha": 0.85},
+    )
 
 
 def draw_crash_stop(r: CrashStopResult, ax: Any = None) -> Any:
