@@ -570,91 +570,116 @@ def animate(result: Any, n_frames: int = 40, interval_ms: int = 120, figsize: An
     import matplotlib.pyplot as plt
     from matplotlib.animation import FuncAnimation
 
-    from shiplab.core.hull import hull_corners
-
     t = result.t
     frames = np.unique(np.linspace(0, t.size - 1, max(n_frames, 2)).round().astype(int))
     length = result.length_m if math.isfinite(result.length_m) else 1.0
     width = getattr(result, "width_m", math.nan)
     width = width if math.isfinite(width) else 0.18 * length
-    one = np.ones(1)
+    hull = _Hull(length, width)
+    if hasattr(result, "along"):  # a track: turning circle or crash stop
+        fig, update = _track_frames(result, hull, figsize)
+    else:  # a zig-zag: traces over time and the hull turning beside them
+        fig, update = _zigzag_frames(result, hull, figsize)
+    anim = FuncAnimation(fig, update, frames=frames, interval=interval_ms, blit=False)
+    plt.close(fig)
+    return anim
 
-    def hull(a: float, lat: float, psi: float) -> np.ndarray:
+
+class _Hull:
+    """A ship outline of ``length`` and ``width`` on a trial's screen (x lateral, y along)."""
+
+    def __init__(self, length: float, width: float):
+        self.length, self.width = length, width
+
+    def at(self, a: float, lat: float, psi: float) -> np.ndarray:
+        from shiplab.core.hull import hull_corners
+
+        one = np.ones(1)
         c = hull_corners(
             np.array([a]),
             np.array([lat]),
             np.array([psi]),
-            length * one,
-            width * one,
-            0.5 * length * one,
+            self.length * one,
+            self.width * one,
+            0.5 * self.length * one,
         )[0]
         return np.column_stack([c[:, 1], c[:, 0]])
 
-    if hasattr(result, "along"):  # a track: turning circle or crash stop
-        s = -1.0 if getattr(result, "side", "starboard") == "port" else 1.0
-        sx, sy = s * result.lateral, result.along
-        rel = result.psi - result.psi[0]
-        fig, ax = plt.subplots(figsize=figsize or (6.0, 6.0), layout="constrained")
-        new_axes(ax)
-        ax.plot(sx, sy, color="0.85", lw=1.0)
-        (drawn,) = ax.plot([], [], color=CYCLE[0], lw=1.6, label="track so far")
-        poly = ax.fill(
-            *hull(0.0, 0.0, 0.0).T, facecolor="#fa8072", edgecolor="#7f3b32", label="hull"
-        )[0]
-        pad = 0.6 * length
-        ax.set_xlim(min(float(np.min(sx)), 0.0) - pad, max(float(np.max(sx)), 0.0) + pad)
-        ax.set_ylim(min(float(np.min(sy)), 0.0) - pad, float(np.max(sy)) + pad)
-        ax.set_aspect("equal", adjustable="box")
-        readable_ticks(ax)
-        ax.set_xlabel("transfer, to starboard [m]")
-        ax.set_ylabel("advance, along the approach heading [m]")
-        title = ax.set_title("")
 
-        def update(k: int) -> tuple[Any, ...]:
-            drawn.set_data(sx[: k + 1], sy[: k + 1])
-            poly.set_xy(hull(float(sy[k]), float(sx[k]), float(rel[k])))
-            change = math.degrees(abs(float(rel[k])))
-            title.set_text(f"t = {t[k]:,.0f} s, heading change {change:,.0f}°")
-            return drawn, poly, title
+def _track_frames(result: Any, hull: _Hull, figsize: Any) -> tuple[Any, Any]:
+    """The figure and frame update of a track trial: the hull sailing its track."""
+    import matplotlib.pyplot as plt
 
-    else:  # a zig-zag: traces over time and the hull turning beside them
-        h, dlt = np.degrees(result.heading_change), np.degrees(result.delta)
-        fig, (ax, top) = plt.subplots(
-            1, 2, figsize=figsize or (9.0, 4.0), layout="constrained", width_ratios=(3, 1)
+    t, length = result.t, hull.length
+    s = -1.0 if getattr(result, "side", "starboard") == "port" else 1.0
+    sx, sy = s * result.lateral, result.along
+    rel = result.psi - result.psi[0]
+    fig, ax = plt.subplots(figsize=figsize or (6.0, 6.0), layout="constrained")
+    new_axes(ax)
+    ax.plot(sx, sy, color="0.85", lw=1.0)
+    (drawn,) = ax.plot([], [], color=CYCLE[0], lw=1.6, label="track so far")
+    poly = ax.fill(
+        *hull.at(0.0, 0.0, 0.0).T, facecolor="#fa8072", edgecolor="#7f3b32", label="hull"
+    )[0]
+    pad = 0.6 * length
+    ax.set_xlim(min(float(np.min(sx)), 0.0) - pad, max(float(np.max(sx)), 0.0) + pad)
+    ax.set_ylim(min(float(np.min(sy)), 0.0) - pad, float(np.max(sy)) + pad)
+    ax.set_aspect("equal", adjustable="box")
+    readable_ticks(ax)
+    ax.set_xlabel("transfer, to starboard [m]")
+    ax.set_ylabel("advance, along the approach heading [m]")
+    title = ax.set_title("")
+
+    def update(k: int) -> tuple[Any, ...]:
+        drawn.set_data(sx[: k + 1], sy[: k + 1])
+        poly.set_xy(hull.at(float(sy[k]), float(sx[k]), float(rel[k])))
+        change = math.degrees(abs(float(rel[k])))
+        title.set_text(f"t = {t[k]:,.0f} s, heading change {change:,.0f}°")
+        return drawn, poly, title
+
+    return fig, update
+
+
+def _zigzag_frames(result: Any, hull: _Hull, figsize: Any) -> tuple[Any, Any]:
+    """The figure and frame update of a zig-zag: its traces growing, the hull turning beside."""
+    import matplotlib.pyplot as plt
+
+    t, length = result.t, hull.length
+    h, dlt = np.degrees(result.heading_change), np.degrees(result.delta)
+    fig, (ax, top) = plt.subplots(
+        1, 2, figsize=figsize or (9.0, 4.0), layout="constrained", width_ratios=(3, 1)
+    )
+    new_axes(ax)
+    (hh,) = ax.plot([], [], color=CYCLE[0], lw=1.6, label="heading change")
+    (dd,) = ax.plot([], [], color=CYCLE[1], lw=1.2, ls="--", label="rudder angle")
+    ax.set_xlim(float(t[0]), float(t[-1]))
+    span = max(float(np.max(np.abs(h))), float(np.max(np.abs(dlt))), 1.0) * 1.15
+    ax.set_ylim(-span, span)
+    readable_ticks(ax)
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("angle [°]")
+    ax.legend(loc="upper left", fontsize="small")
+    top.set_xlim(-0.7 * length, 0.7 * length)
+    top.set_ylim(-0.7 * length, 0.7 * length)
+    top.set_aspect("equal")
+    top.set_axis_off()
+    poly = top.fill(*hull.at(0.0, 0.0, 0.0).T, facecolor="#fa8072", edgecolor="#7f3b32")[0]
+    (rud,) = top.plot([], [], color=CYCLE[1], lw=3)
+    title = top.set_title("", fontsize=9)
+
+    def update(k: int) -> tuple[Any, ...]:
+        hh.set_data(t[: k + 1], h[: k + 1])
+        dd.set_data(t[: k + 1], dlt[: k + 1])
+        psi = math.radians(float(h[k]))
+        poly.set_xy(hull.at(0.0, 0.0, psi))
+        stern = -0.5 * length
+        rx = stern * math.sin(psi)
+        ry = stern * math.cos(psi)
+        tail = psi - math.radians(float(dlt[k]))
+        rud.set_data(
+            [rx, rx - 0.15 * length * math.sin(tail)], [ry, ry - 0.15 * length * math.cos(tail)]
         )
-        new_axes(ax)
-        (hh,) = ax.plot([], [], color=CYCLE[0], lw=1.6, label="heading change")
-        (dd,) = ax.plot([], [], color=CYCLE[1], lw=1.2, ls="--", label="rudder angle")
-        ax.set_xlim(float(t[0]), float(t[-1]))
-        span = max(float(np.max(np.abs(h))), float(np.max(np.abs(dlt))), 1.0) * 1.15
-        ax.set_ylim(-span, span)
-        readable_ticks(ax)
-        ax.set_xlabel("time [s]")
-        ax.set_ylabel("angle [°]")
-        ax.legend(loc="upper left", fontsize="small")
-        top.set_xlim(-0.7 * length, 0.7 * length)
-        top.set_ylim(-0.7 * length, 0.7 * length)
-        top.set_aspect("equal")
-        top.set_axis_off()
-        poly = top.fill(*hull(0.0, 0.0, 0.0).T, facecolor="#fa8072", edgecolor="#7f3b32")[0]
-        (rud,) = top.plot([], [], color=CYCLE[1], lw=3)
-        title = top.set_title("", fontsize=9)
+        title.set_text(f"t = {t[k]:,.0f} s\nheading {h[k]:+.1f}°, rudder {dlt[k]:+.0f}°")
+        return hh, dd, poly, rud, title
 
-        def update(k: int) -> tuple[Any, ...]:
-            hh.set_data(t[: k + 1], h[: k + 1])
-            dd.set_data(t[: k + 1], dlt[: k + 1])
-            psi = math.radians(float(h[k]))
-            poly.set_xy(hull(0.0, 0.0, psi))
-            stern = -0.5 * length
-            rx = stern * math.sin(psi)
-            ry = stern * math.cos(psi)
-            tail = psi - math.radians(float(dlt[k]))
-            rud.set_data(
-                [rx, rx - 0.15 * length * math.sin(tail)], [ry, ry - 0.15 * length * math.cos(tail)]
-            )
-            title.set_text(f"t = {t[k]:,.0f} s\nheading {h[k]:+.1f}°, rudder {dlt[k]:+.0f}°")
-            return hh, dd, poly, rud, title
-
-    anim = FuncAnimation(fig, update, frames=frames, interval=interval_ms, blit=False)
-    plt.close(fig)
-    return anim
+    return fig, update
