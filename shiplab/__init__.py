@@ -26,7 +26,14 @@ from shiplab.core.cache import configure_numba
 configure_numba()  # first: numba's cache folder is fixed when a kernel is defined
 
 # isort: split
-from shiplab import agents, analysis, presets, sensors, world
+from shiplab import (  # plots: the one home of figures (it registers the results' own)
+    agents,
+    analysis,
+    plots,
+    presets,
+    sensors,
+    world,
+)
 from shiplab.analysis.records import load_records, save_records
 from shiplab.core.controls import Controls
 from shiplab.core.state import ShipParams, ShipStatus, SimState
@@ -123,6 +130,7 @@ __all__ = [
     "models",
     "parse_scenarios",
     "pilot_cards",
+    "plots",
     "presets",
     "rollout",
     "save_records",

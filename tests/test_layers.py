@@ -198,6 +198,7 @@ def test_the_check_sees_function_level_and_relative_imports(tmp_path: Path) -> N
 
 DEPRECATED_ALIASES = {
     "shiplab.analysis.trajectory": "shiplab.run.trajectory",
+    "shiplab.analysis.manoeuvres.plots": "shiplab.plots.manoeuvres",
     "shiplab.physics.environment": "shiplab.physics.sea",
     "shiplab.sim.environment": "shiplab.sim.batch_world",
 }

@@ -72,7 +72,7 @@ def trial_figure(result: Any, table: Any, ship: str) -> Any:
     """The figure the command writes: the result's plot, or the IMO bars (``result`` None)."""
     if result is not None:
         return result.plot().figure
-    from shiplab.analysis.manoeuvres.plots import draw_imo
+    from shiplab.plots.manoeuvres import draw_imo
 
     return draw_imo(table, ship=ship).figure
 

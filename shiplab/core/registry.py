@@ -15,9 +15,9 @@ Examples:
 
 from __future__ import annotations
 
-from typing import Generic, TypeVar
+from typing import Any, Generic, TypeVar
 
-__all__ = ["AGENTS", "Registry"]
+__all__ = ["AGENTS", "FIGURES", "Registry", "figure_of"]
 
 T = TypeVar("T")
 
@@ -63,3 +63,21 @@ def _article(word: str) -> str:
 
 AGENTS: Registry = Registry("agent")
 """Agent factories by name (see :mod:`shiplab.agents`)."""
+
+FIGURES: Registry = Registry("figure")
+"""The standard figure of each result type, by the type's name (``result.plot()`` draws it).
+
+The drawings live in :mod:`shiplab.plots` (the one home of figures), above the layers whose
+results they draw; :mod:`shiplab.plots.manoeuvres` registers the trials' figures when shiplab
+is imported, so a result needs no import of the layer above it."""
+
+
+def figure_of(result: object) -> Any:
+    """The drawing function registered for ``result``'s type (or a base type's)."""
+    for cls in type(result).__mro__:
+        if FIGURES.is_registered(cls.__name__):
+            return FIGURES.get(cls.__name__)
+    raise LookupError(
+        f"no figure is registered for {type(result).__name__}; shiplab.plots registers the "
+        "built-in ones when shiplab is imported"
+    )

@@ -26,7 +26,7 @@ frame, tables and plots), one per trial (:mod:`~shiplab.analysis.manoeuvres.turn
 :mod:`~shiplab.analysis.manoeuvres.zigzag`, :mod:`~shiplab.analysis.manoeuvres.stopping`,
 :mod:`~shiplab.analysis.manoeuvres.spiral`, :mod:`~shiplab.analysis.manoeuvres.pullout`) and
 :mod:`~shiplab.analysis.manoeuvres.imo` (the criteria); the figures that teach are drawn by
-:mod:`~shiplab.analysis.manoeuvres.plots`, the tables styled by
+:mod:`shiplab.plots.manoeuvres`, the tables styled by
 :mod:`~shiplab.analysis.manoeuvres.tables`, and :func:`compare` draws several ships on one figure.
 """
 

@@ -75,9 +75,9 @@ class PullOutResult:
 
     def plot(self, ax: Any = None) -> Any:
         """Yaw rate after the pull-out, both sides (towards the turn); returns the axes."""
-        from shiplab.analysis.manoeuvres.plots import draw_pull_out
+        from shiplab.core.registry import figure_of
 
-        return draw_pull_out(self, ax)
+        return figure_of(self)(self, ax)  # shiplab.plots.manoeuvres.draw_pull_out
 
 
 @dataclass(frozen=True)

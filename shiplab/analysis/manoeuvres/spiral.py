@@ -79,9 +79,9 @@ class SpiralResult:
 
         Returns the matplotlib axes.
         """
-        from shiplab.analysis.manoeuvres.plots import draw_spiral
+        from shiplab.core.registry import figure_of
 
-        return draw_spiral(self, ax)
+        return figure_of(self)(self, ax)  # shiplab.plots.manoeuvres.draw_spiral
 
 
 def _loop_width(rudder: np.ndarray, rate: np.ndarray, branch: tuple[str, ...]) -> float:

@@ -81,9 +81,9 @@ class CrashStopResult:
 
         Head reach and lateral deviation as dimension lines, the track reach, the stop point.
         """
-        from shiplab.analysis.manoeuvres.plots import draw_crash_stop
+        from shiplab.core.registry import figure_of
 
-        return draw_crash_stop(self, ax)
+        return figure_of(self)(self, ax)  # shiplab.plots.manoeuvres.draw_crash_stop
 
 
 def _surge_stops(t: float, change: float, u: float) -> float:

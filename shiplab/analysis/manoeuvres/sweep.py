@@ -58,9 +58,9 @@ class ManoeuvreSweep:
         Returns:
             The matplotlib axes.
         """
-        from shiplab.analysis.manoeuvres.plots import draw_sweep
+        from shiplab.core.registry import figure_of
 
-        return draw_sweep(self, figure, ax)
+        return figure_of(self)(self, figure, ax)  # shiplab.plots.manoeuvres.draw_sweep
 
 
 def sweep(

@@ -105,9 +105,9 @@ class TurningCircleResult:
         (values in metres and ship lengths), and IMO's limits (advance 4.5 L, tactical diameter
         5 L) dashed. Starboard turns are drawn to the right, port turns to the left.
         """
-        from shiplab.analysis.manoeuvres.plots import draw_turning_circle
+        from shiplab.core.registry import figure_of
 
-        return draw_turning_circle(self, ax)
+        return figure_of(self)(self, ax)  # shiplab.plots.manoeuvres.draw_turning_circle
 
 
 def _turning_figures(

@@ -86,9 +86,9 @@ class ZigzagResult:
         The executes, each overshoot marked and labelled, and the IMO limit of the overshoots
         for this ship's L/V (10/10 and 20/20 trials).
         """
-        from shiplab.analysis.manoeuvres.plots import draw_zigzag
+        from shiplab.core.registry import figure_of
 
-        return draw_zigzag(self, ax)
+        return figure_of(self)(self, ax)  # shiplab.plots.manoeuvres.draw_zigzag
 
 
 class _Helmsman:
