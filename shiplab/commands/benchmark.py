@@ -20,6 +20,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from shiplab.commands.cli import check_out_folder, file_stem
 from shiplab.commands.sweep import add_backend_arguments
 
 __all__ = ["add_parser", "run"]
@@ -96,6 +97,7 @@ def run(args: argparse.Namespace) -> int:
     from shiplab.sweep import SweepError
 
     suites = _check(args)
+    out = check_out_folder(Path(args.out))  # before the episodes' work
     try:
         df = benchmark.run(
             list(args.agents),
@@ -110,8 +112,6 @@ def run(args: argparse.Namespace) -> int:
     except SweepError as exc:
         print(f"shiplab: benchmark failed: {exc}", file=sys.stderr)
         return 1
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
     episodes = out / f"episodes.{args.format}"
     if args.format == "csv":
         df.to_csv(episodes, index=False)
@@ -167,7 +167,7 @@ def _figure(df: Any, suite: Any, args: argparse.Namespace, out: Path) -> Path | 
             ax.legend(fontsize=6, loc="best")
     fig.suptitle(f"{suite.label}: worst episodes per agent ({suite.description})", fontsize=10)
     fig.tight_layout()
-    path = out / f"{suite.name}.png"
+    path = out / f"{file_stem(suite.name)}.png"
     fig.savefig(path, dpi=80)
     plt.close(fig)
     return path

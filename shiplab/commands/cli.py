@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import re
 import sys
 import tempfile
 import warnings
@@ -20,7 +21,14 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-__all__ = ["check_out_folder", "check_run_fits", "main", "run_scenario_file"]
+__all__ = [
+    "check_out_file",
+    "check_out_folder",
+    "check_run_fits",
+    "file_stem",
+    "main",
+    "run_scenario_file",
+]
 
 #: Memory a run takes per ship and step [bytes]: the state, the records frame and the copy that
 #: the records file is written from (measured about 140; rounded up).
@@ -46,6 +54,37 @@ def check_out_folder(out: Path, option: str = "--out") -> Path:
     except OSError as exc:
         raise ValueError(f"{option} {out}: cannot write there ({exc.strerror or exc})") from None
     return out
+
+
+def check_out_file(path: Path, option: str = "--out") -> Path:
+    """Check, before any work, that the file ``path`` can be written (its folder is made).
+
+    Raises:
+        ValueError: naming ``option`` and the path, when it is a folder or its folder cannot be
+            made or written.
+    """
+    if path.is_dir():
+        raise ValueError(f"{option} {path}: is a folder; expected a file name")
+    check_out_folder(path.parent if str(path.parent) else Path("."), option)
+    return path
+
+
+#: Characters a name may not bring into a file name (separators, Windows' reserved, controls).
+_UNSAFE_IN_FILE = re.compile(r'[\\/:*?"<>|\x00-\x1f\x7f]')
+
+
+def file_stem(name: str) -> str:
+    """``name`` as one path component of a file name, never a way out of its folder.
+
+    Separators and other characters unsafe in a file name become ``_``; leading dots go (no
+    ``.``, ``..`` or hidden names); an empty result is ``_``.
+
+    Examples:
+        >>> file_stem("head_on"), file_stem("../../etc"), file_stem("/abs/dir"), file_stem("..")
+        ('head_on', '_.._etc', '_abs_dir', '_')
+    """
+    stem = _UNSAFE_IN_FILE.sub("_", name).strip().lstrip(".")
+    return stem or "_"
 
 
 def _memory_bytes() -> int:
@@ -128,7 +167,7 @@ def run_scenario_file(
     """Run one scenario of ``path`` and write its outputs; returns the written paths.
 
     The outputs are ``records.<fmt>``, ``summary.csv``, ``events.csv`` and ``trajectory.png``, in
-    ``out/<scenario name>/``.
+    ``out/<scenario name>/`` (the name as one path component, :func:`file_stem`).
     """
     import pandas as pd
 
@@ -142,7 +181,7 @@ def run_scenario_file(
     check_run_fits(
         limit, len(scenario.ships), "--steps" if steps is not None else f"{path}: max_steps"
     )
-    folder = check_out_folder(out / scenario.name)
+    folder = check_out_folder(out / file_stem(scenario.name))  # inside out, whatever the name
     traj = simulate(scenario, steps=steps, progress=progress)
     written = {"records": traj.save(folder / f"records.{fmt}")}
     summary = traj.summary()

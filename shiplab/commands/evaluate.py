@@ -61,6 +61,9 @@ def run(args: argparse.Namespace) -> int:
     for path in args.scenario:
         if not Path(path).is_file():
             raise FileNotFoundError(f"no scenario file {str(path)!r}")
+    from shiplab.commands.cli import check_out_file
+
+    out = check_out_file(Path(args.out))  # before the episodes' work
     scenarios: Any = [str(p) for p in args.scenario] or None
     if args.encounters is not None:
         scenarios = random_encounters(args.encounters, seed=args.seed, preset=args.preset)
@@ -78,8 +81,6 @@ def run(args: argparse.Namespace) -> int:
     except SweepError as exc:
         print(f"shiplab: evaluation failed: {exc}", file=sys.stderr)
         return 1
-    out = Path(args.out)
-    out.parent.mkdir(parents=True, exist_ok=True)
     df.to_parquet(out)
     from shiplab.commands.manoeuvre import number
 

@@ -99,12 +99,12 @@ def run(args: argparse.Namespace) -> int:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from shiplab.commands.cli import check_out_folder
+    from shiplab.commands.cli import check_out_folder, file_stem
 
+    out = check_out_folder(Path(args.out))  # before the trial's work
     result, table = run_trial(args)
     fig = trial_figure(result, table, args.ship)
-    out = check_out_folder(Path(args.out))
-    stem = f"{args.trial}_{args.ship}"
+    stem = file_stem(f"{args.trial}_{args.ship}")
     png, csv = out / f"{stem}.png", out / f"{stem}.csv"
     fig.savefig(png, dpi=DPI)
     plt.close(fig)

@@ -118,24 +118,29 @@ def run(args: argparse.Namespace) -> int:
     from shiplab.analysis.manoeuvres import ship_with_model
     from shiplab.analysis.manoeuvres import sweep as trial_sweep
     from shiplab.analysis.manoeuvres.sweep import TRIALS
+    from shiplab.commands.cli import check_out_file, file_stem
     from shiplab.sweep import SweepError
     from shiplab.sweep import run as sweep_run
 
     params = _params(args)
     where = {"backend": args.backend, "address": args.address, "max_workers": args.max_workers}
+    if ":" in args.target:
+        stem = args.target.replace(":", "_").replace(".", "_")
+    else:
+        stem = f"{args.target}_{args.ship}"
+    default = Path("shiplab-out") / f"sweep_{file_stem(stem)}.parquet"
+    out = check_out_file(Path(args.out) if args.out is not None else default)  # before the work
     progress = not args.quiet
     try:
         if ":" in args.target:
             table = sweep_run(
                 _function(args.target), params, seed=args.seed, progress=progress, **where
             )
-            stem = args.target.replace(":", "_").replace(".", "_")
         elif args.target in TRIALS:
             if args.ship is None:
                 raise ValueError(f"the {args.target} trial needs --ship")
             ship = ship_with_model(args.ship, args.model)
             table = trial_sweep(ship, args.target, params, progress=progress, **where).table
-            stem = f"{args.target}_{args.ship}"
         else:
             raise ValueError(
                 f"unknown sweep target {args.target!r}: a trial of {sorted(TRIALS)} or "
@@ -144,8 +149,6 @@ def run(args: argparse.Namespace) -> int:
     except SweepError as exc:
         print(f"shiplab: sweep failed: {exc}", file=sys.stderr)
         return 1
-    out = Path(args.out) if args.out is not None else Path("shiplab-out") / f"sweep_{stem}.parquet"
-    out.parent.mkdir(parents=True, exist_ok=True)
     table.to_parquet(out)
     from shiplab.commands.manoeuvre import number
 
