@@ -44,6 +44,7 @@ from shiplab.observation import kernels as task_kernels
 from shiplab.observation.config import REWARD_TERMS, EnvConfig
 from shiplab.observation.sea import N_SEA, sea_slots
 from shiplab.observation.sensing import SlotSensing
+from shiplab.observation.spaces import checked_actions
 from shiplab.observation.vector import obs_size
 from shiplab.physics.sea import E
 from shiplab.scenario.compile import make_params
@@ -735,16 +736,21 @@ class BatchSim:
         assert self.params is not None
         return self.params.table
 
-    def controls(self, actions: np.ndarray, active: np.ndarray | None = None) -> np.ndarray:
-        """Packed controls ``(K.COUNT, n_cols)`` of the learners' ``actions`` (others NaN)."""
+    def controls(self, actions: Any, active: np.ndarray | None = None) -> np.ndarray:
+        """Packed controls ``(K.COUNT, n_cols)`` of the learners' ``actions`` (others NaN).
+
+        Raises:
+            ValueError: an action outside the action space, or not one per acting learner
+                (:func:`~shiplab.observation.spaces.checked_actions`).
+        """
         assert self.state is not None
         ctl = self.out.no_orders.copy()
         col = self.rows.col if active is None else np.ascontiguousarray(self.rows.col[active])
         task = self.task
+        a = checked_actions(actions, col.shape[0], self.config)  # the decoders index with it
         if task.discrete:
-            a = actions if actions.dtype == np.int64 else actions.astype(np.int64)
             task_kernels.decode_discrete(
-                a.reshape(-1),
+                a,
                 self.state.data,
                 self.params_table,
                 col,
@@ -753,11 +759,10 @@ class BatchSim:
                 ctl,
             )
         else:
-            a = np.ascontiguousarray(actions, dtype=np.float64).reshape(-1, 2)
             task_kernels.decode_continuous(a, self.params_table, col, ctl)
         return ctl
 
-    def step(self, actions: np.ndarray, active: np.ndarray | None = None) -> StepResult:
+    def step(self, actions: Any, active: np.ndarray | None = None) -> StepResult:
         """One environment step of every slot: orders, ``shiplab.step``, observation, reward.
 
         Args:

@@ -11,7 +11,7 @@ Examples:
     >>> obs, infos = env.reset(seed=0)
     >>> sorted(obs)
     ['own', 'target']
-    >>> obs, rewards, terms, truncs, infos = env.step({a: 7 for a in env.agents})
+    >>> obs, rewards, terms, truncs, infos = env.step({a: 2 for a in env.agents})
     >>> sorted(infos["own"]["reward_terms"])[:3]
     ['arrival', 'collision', 'colreg']
 """
@@ -103,10 +103,7 @@ class ShipParallelEnv(ParallelEnv):
         """
         live = [a for a in self.agents if a in actions]
         active = np.array([self._index[a] for a in live], dtype=np.int64)
-        if self.config.action == "discrete":
-            acts = np.array([int(actions[a]) for a in live], dtype=np.int64)
-        else:
-            acts = np.array([np.asarray(actions[a], dtype=np.float64) for a in live]).reshape(-1, 2)
+        acts = [actions[a] for a in live]  # checked against the space by the step
         r = self.sim.step(acts, active)
         obs: dict[str, np.ndarray] = {}
         rewards: dict[str, float] = {}

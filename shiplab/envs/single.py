@@ -11,7 +11,7 @@ Examples:
     >>> from shiplab.envs import ShipEnv
     >>> env = ShipEnv("scenarios/head_on.yaml")
     >>> obs, info = env.reset(seed=0)
-    >>> obs, reward, terminated, truncated, info = env.step(7)    # hold heading, keep speed
+    >>> obs, reward, terminated, truncated, info = env.step(2)    # hold heading, keep speed
     >>> sorted(info["reward_terms"])
     ['arrival', 'collision', 'colreg', 'near_miss', 'progress', 'rudder']
 """
@@ -80,8 +80,6 @@ class ShipEnv(gym.Env):
             raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
         self.render_mode = render_mode
         self._started = False
-        self._discrete = self.config.action == "discrete"
-        self._action = np.zeros(1, dtype=np.int64)
         self._scenario_name = ""
 
     @property
@@ -121,12 +119,7 @@ class ShipEnv(gym.Env):
         """
         if not self._started:
             raise RuntimeError("call reset() before step()")
-        if self._discrete:
-            a = self._action
-            a[0] = action
-        else:
-            a = np.asarray(action, dtype=np.float64)
-        r = self.sim.step(a)
+        r = self.sim.step(action)  # checked against the space there (BatchSim.controls)
         flag = int(r.flags[0])
         terminated = flag != 0
         truncated = bool(r.truncated[0]) and not terminated

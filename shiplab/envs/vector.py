@@ -14,7 +14,7 @@ Examples:
     >>> venv = ShipVecEnv("family:Crossing", n_envs=4)
     >>> _ = venv.seed(0)
     >>> obs = venv.reset()
-    >>> obs, rewards, dones, infos = venv.step(np.full(4, 7))
+    >>> obs, rewards, dones, infos = venv.step(np.full(4, 2))
     >>> obs.shape, rewards.shape, sorted(infos[0]["reward_terms"])[:2]
     ((4, 40), (4,), ['arrival', 'collision'])
 """
@@ -77,7 +77,6 @@ class ShipVecEnv(VecEnv):
         self._actions: np.ndarray | None = None
         self.last_terms = np.zeros((n_envs, len(REWARD_TERMS)))
         super().__init__(n_envs, observation_space(self.config), action_space(self.config))
-        self._discrete = self.config.action == "discrete"
 
     # --- VecEnv API --------------------------------------------------------------------------
     def reset(self) -> np.ndarray:
@@ -97,10 +96,7 @@ class ShipVecEnv(VecEnv):
 
     def step_async(self, actions: np.ndarray) -> None:
         """Store ``actions`` (one per env) for the next :meth:`step_wait`."""
-        if self._discrete:
-            self._actions = np.asarray(actions, dtype=np.int64).reshape(self.num_envs)
-        else:
-            self._actions = np.asarray(actions, dtype=np.float64).reshape(self.num_envs, 2)
+        self._actions = actions  # checked against the space by the step (BatchSim.controls)
 
     def step_wait(self) -> VecEnvStepReturn:
         """Step every env with the stored actions; envs that finish are reset at once.

@@ -30,7 +30,7 @@ from shiplab.observation import kernels as task_kernels
 from shiplab.observation.config import EnvConfig
 from shiplab.observation.vector import obs_size
 
-__all__ = ["action_space", "decode_action", "observation_space", "to_controls"]
+__all__ = ["action_space", "checked_actions", "decode_action", "observation_space", "to_controls"]
 
 _DEFAULT = EnvConfig()
 
@@ -53,6 +53,84 @@ def action_space(config: EnvConfig | None = None) -> Any:
     return spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
 
 
+def space_text(config: EnvConfig | None = None) -> str:
+    """The action space as Gymnasium prints it (``Discrete(5)``, ``Box(-1.0, 1.0, (2,), ...)``)."""
+    cfg = config or _DEFAULT
+    return (
+        f"Discrete({cfg.n_actions})"
+        if cfg.action == "discrete"
+        else "Box(-1.0, 1.0, (2,), float32)"
+    )
+
+
+def checked_actions(actions: Any, n: int, config: EnvConfig | None = None) -> np.ndarray:
+    """``n`` learners' actions as the decoder reads them, each checked against the action space.
+
+    Discrete: ``(n,)`` int64, each a whole number in ``[0, n_actions)`` (a float is taken when it
+    is a whole number).  Continuous: ``(n, 2)`` float64, finite; values beyond [-1, 1] are
+    clipped, as the space's bounds say.
+
+    Raises:
+        ValueError: naming the action, its learner and the space, for an action outside the
+            space, a count other than ``n`` or a value that is not a number.
+
+    Examples:
+        >>> checked_actions([0, 4], 2).tolist()
+        [0, 4]
+        >>> checked_actions([7], 1)
+        Traceback (most recent call last):
+        ...
+        ValueError: action 7 (learner 0) is not in the action space Discrete(5)
+    """
+    cfg = config or _DEFAULT
+    discrete = cfg.action == "discrete"
+    one = discrete and n == 1 and isinstance(actions, int | np.integer)
+    if one and not isinstance(actions, bool) and 0 <= actions < cfg.n_actions:
+        return np.array([actions], dtype=np.int64)  # the common case, fast
+    a = np.asarray(actions)
+    if discrete and a.dtype == np.int64 and a.shape == (n,):  # a batch of indices, fast
+        if n == 0 or (int(a.min()) >= 0 and int(a.max()) < cfg.n_actions):
+            return a
+    space = space_text(cfg)
+    if a.dtype.kind not in "iuf":  # a text, a bool, None or a mix: numbers only, if it has them
+        message = f"actions {actions!r} are not numbers of the action space {space}"
+        if a.dtype.kind != "O":
+            raise ValueError(message)
+        try:
+            a = a.astype(np.float64)
+        except (TypeError, ValueError):
+            raise ValueError(message) from None
+    per = 1 if cfg.action == "discrete" else 2
+    if a.size != n * per:
+        raise ValueError(
+            f"expected {n} action(s) of the action space {space}, one per learning ship; "
+            f"got an array of shape {a.shape}"
+        )
+    if cfg.action == "continuous":
+        a = a.astype(np.float64, copy=False).reshape(n, 2)
+        bad = ~np.isfinite(a).all(axis=1)
+        if bad.any():
+            k = int(np.argmax(bad))
+            shown = a[k].tolist()
+            raise ValueError(f"action {shown} (learner {k}) is not in the action space {space}")
+        return np.ascontiguousarray(a)
+    a = a.reshape(n)
+    if a.dtype.kind == "f":
+        whole = np.isfinite(a) & (a == np.floor(a))
+        if not whole.all():
+            k = int(np.argmin(whole))
+            raise ValueError(
+                f"action {a[k]!r} (learner {k}) is not in the action space {space}: "
+                "expected a whole number"
+            )
+    outside = (a < 0) | (a >= cfg.n_actions)  # before any cast: a huge float stays itself
+    if outside.any():
+        k = int(np.argmax(outside))
+        shown = int(a[k]) if a.dtype.kind in "iu" else a[k]
+        raise ValueError(f"action {shown} (learner {k}) is not in the action space {space}")
+    return a if a.dtype == np.int64 else a.astype(np.int64)
+
+
 def to_controls(
     action: Any, state: SimState, index: int, config: EnvConfig | None = None
 ) -> np.ndarray:
@@ -66,15 +144,12 @@ def to_controls(
     lcol = np.array([index], dtype=np.int64)
     tb = state.params.table
     if cfg.action == "discrete":
-        a = np.asarray(action, dtype=np.int64).reshape(1)
-        if not 0 <= int(a[0]) < cfg.n_actions:
-            raise ValueError(f"discrete action must lie in [0, {cfg.n_actions}), got {int(a[0])}")
+        a = checked_actions(action, 1, cfg)
         task_kernels.decode_discrete(
             a, state.data, tb, lcol, cfg.heading_changes(), cfg.speed_changes(), out
         )
     else:
-        a2 = np.asarray(action, dtype=np.float64).reshape(1, 2)
-        task_kernels.decode_continuous(a2, tb, lcol, out)
+        task_kernels.decode_continuous(checked_actions(action, 1, cfg), tb, lcol, out)
     return out[:, index].copy()
 
 
