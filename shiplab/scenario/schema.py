@@ -1009,7 +1009,8 @@ class Scenario(_Strict):
         sim = self.simulation.model_dump(exclude_defaults=True, mode="json")
         if sim:
             out["simulation"] = sim
-        env = self.environment.model_dump(exclude_none=True, mode="json")
+        # defaults left out: a current grid's default speed and direction would read as both
+        env = self.environment.model_dump(exclude_defaults=True, mode="json")
         if env:
             if isinstance(self.environment.depth_m, DepthFile):
                 env["depth_m"] = {"file": self.environment.depth_m.file}

@@ -67,6 +67,21 @@ def test_round_trip_through_a_file(tmp_path: Path) -> None:
     assert load_scenario(out).environment == sc.environment
 
 
+def test_grid_files_round_trip_through_a_file(tmp_path: Path) -> None:
+    """A current grid dumps as its file alone (issue 32: the dump once wrote the uniform
+    current's defaults beside the file, which reload refused as 'not both')."""
+    grid = {"x_m": [0.0, 100.0], "y_m": [0.0, 100.0]}
+    np.savez(tmp_path / "c.npz", **grid, north_kn=[[1.0, 1.0], [1.0, 1.0]], east_kn=[[0.0] * 2] * 2)
+    np.savez(tmp_path / "d.npz", **grid, depth_m=[[20.0, 20.0], [20.0, 20.0]])
+    env = "environment: {current: {file: c.npz}, depth_m: {file: d.npz}, wind: {speed_kn: 10}}"
+    sc = load_scenario(_file(tmp_path, env))
+    out = dump_scenario(sc, tmp_path / "again.yaml")
+    back = load_scenario(out)
+    assert back.environment == sc.environment
+    assert back.environment.current is not None and back.environment.current.file is not None
+    assert "speed_kn" not in out.read_text().split("current:")[1].split("}")[0]
+
+
 @pytest.mark.parametrize(
     ("env", "where", "what"),
     [
