@@ -20,6 +20,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from shiplab.commands.args import count, seed
 from shiplab.commands.cli import check_out_folder, file_stem
 from shiplab.commands.sweep import add_backend_arguments
 
@@ -47,12 +48,14 @@ def add_parser(subparsers: Any) -> None:
     p.add_argument(
         "--ships", nargs="+", default=None, help="own-ship presets (default: the suites' own)"
     )
-    p.add_argument("--seed", type=int, default=None, help="another seed than the suites' own")
-    p.add_argument("--n", type=int, default=None, help="scenarios per suite and ship (a subset)")
+    p.add_argument("--seed", type=seed, default=None, help="another seed than the suites' own")
+    p.add_argument(
+        "--n", type=count(), default=None, help="scenarios per suite and ship (a subset)"
+    )
     add_backend_arguments(p, default="serial")
     p.add_argument("--out", type=Path, default=Path("shiplab-out") / "benchmark")
     p.add_argument("--format", choices=("parquet", "csv"), default="parquet")
-    p.add_argument("--worst", type=int, default=3, help="episodes per agent in each figure")
+    p.add_argument("--worst", type=count(), default=3, help="episodes per agent in each figure")
     p.add_argument("--no-report", action="store_true", help="only the tables, no figures")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=run)

@@ -21,6 +21,8 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
+from shiplab.commands.args import Parser, count
+
 __all__ = [
     "check_out_file",
     "check_out_folder",
@@ -112,7 +114,7 @@ def check_run_fits(steps: int, n_ships: int, option: str = "--steps") -> None:
 
 
 def _parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(prog="shiplab", description="Ship simulation, headless.")
+    ap = Parser(prog="shiplab", description="Ship simulation, headless.")
     sub = ap.add_subparsers(dest="command", required=True)
     run = sub.add_parser("run", help="run a scenario file headless; write records and a plot")
     run.add_argument("scenario_file", type=Path, help="scenario YAML file")
@@ -120,7 +122,7 @@ def _parser() -> argparse.ArgumentParser:
         "--scenario", default=None, help="scenario name (default: the first in the file)"
     )
     run.add_argument(
-        "--steps", type=int, default=None, help="step limit (default: the file's max_steps)"
+        "--steps", type=count(), default=None, help="step limit (default: the file's max_steps)"
     )
     run.add_argument("--out", type=Path, default=Path("shiplab-out"), help="output folder")
     run.add_argument(
@@ -130,11 +132,15 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--quiet", action="store_true", help="no progress bar")
     demo = sub.add_parser("demo", help="run the embedded demo scenario (records + plot)")
     demo.add_argument("--out", type=Path, default=Path("shiplab-out"), help="output folder")
-    demo.add_argument("--steps", type=int, default=None, help="step limit")
+    demo.add_argument("--steps", type=count(), default=None, help="step limit")
     demo.add_argument("--quiet", action="store_true", help="no progress bar")
     for module in _command_modules():
         module.add_parser(sub)
     return ap
+
+
+#: The modules of :mod:`shiplab.commands` that add no sub-command (the face, the argument types).
+NOT_COMMANDS = frozenset({"cli", "args"})
 
 
 def _command_modules() -> list[Any]:
@@ -151,7 +157,7 @@ def _command_modules() -> list[Any]:
     return [
         importlib.import_module(f"{pkg.__name__}.{m.name}")
         for m in sorted(pkgutil.iter_modules(pkg.__path__), key=lambda m: m.name)
-        if m.name != "cli"
+        if m.name not in NOT_COMMANDS
     ]
 
 

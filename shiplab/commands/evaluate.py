@@ -15,6 +15,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from shiplab.commands.args import count, seed
 from shiplab.commands.sweep import add_backend_arguments
 
 __all__ = ["add_parser", "run"]
@@ -33,10 +34,10 @@ def add_parser(subparsers: Any) -> None:
         default=[],
         help="scenario file (repeatable; default the four thesis encounters)",
     )
-    p.add_argument("--encounters", type=int, default=None, help="N random encounters instead")
+    p.add_argument("--encounters", type=count(), default=None, help="N random encounters instead")
     p.add_argument("--preset", default="oil_tanker", help="ship preset of --encounters")
-    p.add_argument("--episodes", type=int, default=1, help="episodes per agent and scenario")
-    p.add_argument("--seed", type=int, default=0, help="seed of the variations and encounters")
+    p.add_argument("--episodes", type=count(), default=1, help="episodes per agent and scenario")
+    p.add_argument("--seed", type=seed, default=0, help="seed of the variations and encounters")
     add_backend_arguments(p, default="serial")
     p.add_argument("--out", type=Path, default=Path("shiplab-out") / "evaluation.parquet")
     p.add_argument("--quiet", action="store_true", help="no progress bar")

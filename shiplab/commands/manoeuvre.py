@@ -11,6 +11,8 @@ import argparse
 from pathlib import Path
 from typing import Any
 
+from shiplab.commands.args import finite
+
 __all__ = ["DPI", "TRIALS", "add_parser", "number", "printed", "run", "run_trial", "trial_figure"]
 
 TRIALS = ("turning", "zigzag", "stop", "spiral", "pullout", "imo")
@@ -25,10 +27,19 @@ def add_parser(subparsers: Any) -> None:
     p.add_argument("--ship", required=True, help="preset name (shiplab.presets.names())")
     p.add_argument("--model", default=None, help="dynamics model (default: the preset's)")
     p.add_argument("--out", type=Path, default=Path("shiplab-out"), help="output folder")
-    p.add_argument("--rudder-deg", type=float, default=None, help="rudder angle [deg]")
+    p.add_argument(
+        "--rudder-deg", type=finite(-90.0, 90.0), default=None, help="rudder angle [deg]"
+    )
     p.add_argument("--side", choices=("starboard", "port"), default="starboard")
-    p.add_argument("--speed-kn", type=float, default=None, help="approach speed [kn]")
-    p.add_argument("--dt", type=float, default=1.0, help="step length [s]")
+    p.add_argument(
+        "--speed-kn",
+        type=finite(0.0, 100.0, lo_open=True),
+        default=None,
+        help="approach speed [kn]",
+    )
+    p.add_argument(
+        "--dt", type=finite(0.0, 60.0, lo_open=True), default=1.0, help="step length [s]"
+    )
     p.set_defaults(func=run)
 
 

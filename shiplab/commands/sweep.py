@@ -13,9 +13,12 @@ Exit codes: 0 done, 1 the sweep failed (a row, a worker or the cluster), 2 bad i
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 from pathlib import Path
 from typing import Any
+
+from shiplab.commands.args import count, seed
 
 __all__ = ["BACKEND_CHOICES", "add_parser", "parse_grid", "run"]
 
@@ -39,7 +42,7 @@ def add_parser(subparsers: Any) -> None:
     )
     p.add_argument("--params", type=Path, default=None, help="params table (.csv or .parquet)")
     add_backend_arguments(p, default="local")
-    p.add_argument("--seed", type=int, default=0, help="root seed of the rows (functions)")
+    p.add_argument("--seed", type=seed, default=0, help="root seed of the rows (functions)")
     p.add_argument("--out", type=Path, default=None, help="Parquet file to write")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
@@ -53,7 +56,7 @@ def add_backend_arguments(p: argparse.ArgumentParser, default: str) -> None:
         default=None,
         help="Ray ('auto', host:port, ray://host:port) or Dask (host:port) cluster",
     )
-    p.add_argument("--max-workers", type=int, default=None, help="workers used at most")
+    p.add_argument("--max-workers", type=count(), default=None, help="workers used at most")
 
 
 def parse_grid(items: list[str]) -> dict[str, list[Any]]:
@@ -73,12 +76,17 @@ def parse_grid(items: list[str]) -> dict[str, list[Any]]:
 
 
 def _value(text: str) -> Any:
-    for kind in (int, float):
-        try:
-            return kind(text)
-        except ValueError:
-            pass
-    return text
+    try:
+        return int(text)
+    except ValueError:
+        pass
+    try:
+        value = float(text)
+    except ValueError:
+        return text  # a word (side=port)
+    if not math.isfinite(value):
+        raise ValueError(f"a grid value is a finite number or a word, got {text!r}")
+    return value
 
 
 def _params(args: argparse.Namespace) -> Any:

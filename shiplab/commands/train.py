@@ -31,6 +31,8 @@ from typing import TYPE_CHECKING, Any
 if TYPE_CHECKING:
     from shiplab.scenario.schema import Scenario
 
+from shiplab.commands.args import count, finite, seed
+
 __all__ = ["TRAIN_SEED_STRIDE", "add_parser", "run", "training_scenarios"]
 
 #: Seeds of the suites drawn for training: ``suite.seed + TRAIN_SEED_STRIDE * part`` (part 1 the
@@ -89,25 +91,27 @@ def add_parser(subparsers: Any) -> None:
         help="train on a benchmark suite (training seeds; repeat for several)",
     )
     p.add_argument("--ships", default=None, help="own-ship presets of the suites, comma-separated")
-    p.add_argument("--suite-n", type=int, default=64, help="scenarios per suite and preset")
+    p.add_argument("--suite-n", type=count(), default=64, help="scenarios per suite and preset")
     p.add_argument(
         "--pretrain",
         choices=("colreg", "velocity_obstacle"),
         default=None,
         help="clone this rule-based agent (DAgger) before PPO/DQN fine-tuning",
     )
-    p.add_argument("--pretrain-steps", type=int, default=60_000, help="DAgger env steps")
-    p.add_argument("--pretrain-rounds", type=int, default=3, help="DAgger rounds")
+    p.add_argument("--pretrain-steps", type=count(), default=60_000, help="DAgger env steps")
+    p.add_argument("--pretrain-rounds", type=count(), default=3, help="DAgger rounds")
     p.add_argument(
         "--expert-safe-lengths",
-        type=float,
+        type=finite(0.0, lo_open=True),
         default=None,
         help="the expert's safe distance in ship lengths (its safe_lengths; default its own)",
     )
     p.add_argument(
         "--net-arch", default=None, help="hidden layer widths, comma-separated (e.g. 128,128)"
     )
-    p.add_argument("--learning-rate", type=float, default=None, help="the algorithm's rate")
+    p.add_argument(
+        "--learning-rate", type=finite(0.0, lo_open=True), default=None, help="the algorithm's rate"
+    )
     p.add_argument(
         "--heading-changes",
         default=None,
@@ -115,20 +119,24 @@ def add_parser(subparsers: Any) -> None:
     )
     p.add_argument(
         "--range-lengths",
-        type=float,
+        type=finite(0.0, lo_open=True),
         default=None,
         help="observation scales in own lengths (EnvConfig.range_lengths)",
     )
     p.add_argument("--algo", choices=("dqn", "ppo", "sac", "ddpg"), default="ppo")
-    p.add_argument("--steps", type=int, required=True, help="environment steps to train for")
+    p.add_argument("--steps", type=count(), required=True, help="environment steps to train for")
     p.add_argument("--out", type=Path, default=Path("shiplab-train"), help="output folder")
-    p.add_argument("--n-envs", type=int, default=16, help="environments in the batch")
-    p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--dt", type=float, default=10.0, help="seconds per decision (env step)")
-    p.add_argument("--eval-freq", type=int, default=None, help="evaluate every N steps")
-    p.add_argument("--checkpoint-freq", type=int, default=None, help="checkpoint every N steps")
-    p.add_argument("--threads", type=int, default=1, help="torch CPU threads")
-    p.add_argument("--max-minutes", type=float, default=None, help="wall-clock limit [min]")
+    p.add_argument("--n-envs", type=count(), default=16, help="environments in the batch")
+    p.add_argument("--seed", type=seed, default=0)
+    p.add_argument(
+        "--dt", type=finite(0.0, lo_open=True), default=10.0, help="seconds per decision (env step)"
+    )
+    p.add_argument("--eval-freq", type=count(), default=None, help="evaluate every N steps")
+    p.add_argument("--checkpoint-freq", type=count(), default=None, help="checkpoint every N steps")
+    p.add_argument("--threads", type=count(), default=1, help="torch CPU threads")
+    p.add_argument(
+        "--max-minutes", type=finite(0.0, lo_open=True), default=None, help="wall-clock limit [min]"
+    )
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.add_argument(
         "--backend",
@@ -142,7 +150,10 @@ def add_parser(subparsers: Any) -> None:
         help="rllib: Ray cluster address (auto, host:port or ray://...); default an embedded Ray",
     )
     p.add_argument(
-        "--env-runners", type=int, default=None, help="rllib: env runner actors (default CPUs - 1)"
+        "--env-runners",
+        type=count(0),
+        default=None,
+        help="rllib: env runner actors (default CPUs - 1)",
     )
     p.set_defaults(func=run)
 

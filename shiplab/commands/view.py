@@ -12,6 +12,8 @@ import time
 from pathlib import Path
 from typing import Any
 
+from shiplab.commands.args import finite, port
+
 __all__ = ["add_parser", "run"]
 
 
@@ -28,11 +30,14 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         "the run came from (hull sizes, routes, land)",
     )
     p.add_argument("--host", default="127.0.0.1", help="interface to serve on")
-    p.add_argument("--port", type=int, default=None, help="TCP port (default: a free one)")
+    p.add_argument("--port", type=port, default=None, help="TCP port (default: a free one)")
     p.add_argument("--speed", default="10x", help="playback speed: 1x ... 1000x or max")
     p.add_argument("--play", action="store_true", help="start playing at once")
     p.add_argument(
-        "--seconds", type=float, default=None, help="stop after this many seconds (default: Ctrl-C)"
+        "--seconds",
+        type=finite(0.0, lo_open=True),
+        default=None,
+        help="stop after this many seconds (default: Ctrl-C)",
     )
     p.add_argument("--export", type=Path, default=None, help="write a standalone HTML replay")
     p.set_defaults(func=run)
