@@ -166,7 +166,8 @@ def _nmea(path: Path) -> tuple[pd.DataFrame, dict[str, int]]:
         raise ValueError(
             f"{path}: neither a MarineCadastre CSV (.csv) nor NMEA AIS sentences (!AIVDM)"
         )
-    for line in text:
+    first_untimed = 0  # the line of the first position report without a receive time
+    for number, line in enumerate(text, start=1):
         stamp: float | None = None
         m = _ISO.match(line)
         if m:
@@ -214,6 +215,7 @@ def _nmea(path: Path) -> tuple[pd.DataFrame, dict[str, int]]:
         elif kind in (1, 2, 3, 18, 19):
             if stamp is None:
                 counts["nmea_no_time"] += 1
+                first_untimed = first_untimed or number
                 continue
             rows.append(
                 {
@@ -226,6 +228,13 @@ def _nmea(path: Path) -> tuple[pd.DataFrame, dict[str, int]]:
                     "heading_deg": float(d["heading"]) if d.get("heading") is not None else 511,
                 }
             )
+    if not rows and counts["nmea_no_time"]:
+        raise ValueError(
+            f"{path}:{first_untimed}: {counts['nmea_no_time']} position report(s) and none with a "
+            "receive time; give each sentence its time, as a tag block "
+            "(\\c:1593475200*hh\\!AIVDM,...) or an ISO time before it "
+            "(2020-06-30T00:00:00Z !AIVDM,...)"
+        )
     df = pd.DataFrame(rows, columns=["time", "mmsi", "lat", "lon", "sog_kn", "cog_deg",
                                      "heading_deg"])  # fmt: skip
     df["time"] = pd.to_datetime(df["time"], unit="s", utc=True)

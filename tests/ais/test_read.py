@@ -120,6 +120,22 @@ def test_nmea_through_pyais(tmp_path: os.PathLike[str]) -> None:
     assert df["type"].tolist() == [70, 70] and df["name"].tolist() == ["TEST SHIP"] * 2
 
 
+def test_nmea_without_receive_times_says_how_to_give_them(tmp_path: os.PathLike[str]) -> None:
+    """Issue 32: a log of bare sentences once read as one row of NaN."""
+    pyais = pytest.importorskip("pyais")
+    lines = ["# a capture without times"]
+    for lat in (40.60, 40.61):
+        (sentence,) = pyais.encode_dict({"type": 1, "mmsi": 366999618, "lat": lat, "lon": -74.04})
+        lines.append(sentence)
+    path = os.path.join(tmp_path, "bare.nmea")
+    with open(path, "w", encoding="ascii") as f:
+        f.write("\n".join(lines) + "\n")
+    with pytest.raises(
+        ValueError, match=r"bare\.nmea:2: 2 position report\(s\) and none with a receive time"
+    ):
+        ais.read(path)
+
+
 def test_a_file_that_is_neither_is_named(tmp_path: os.PathLike[str]) -> None:
     path = os.path.join(tmp_path, "notes.txt")
     with open(path, "w", encoding="utf-8") as f:
