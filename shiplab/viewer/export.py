@@ -6,13 +6,12 @@ Python.
 
 from __future__ import annotations
 
-import contextlib
-import io
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from shiplab.viewer.quiet import quiet_viser
 from shiplab.viewer.scene import SceneView
 
 __all__ = ["export_html"]
@@ -61,7 +60,7 @@ def export_html(
         timeline.extend_to(timeline.max_steps)
     n = len(timeline)
     frames = np.unique(np.linspace(0, n - 1, min(max_frames, n)).round().astype(np.int64))
-    with contextlib.redirect_stdout(io.StringIO()):
+    with quiet_viser():
         server = viser.ViserServer(host="127.0.0.1", port=free_port(), label=title, verbose=False)
     try:
         view = SceneView(server, timeline.static, timeline)
@@ -74,7 +73,7 @@ def export_html(
             rec.insert_sleep(sleep)
         html = rec.as_html(dark_mode=dark_mode)
     finally:
-        with contextlib.redirect_stdout(io.StringIO()):
+        with quiet_viser():
             server.stop()
     out = Path(path)
     out.parent.mkdir(parents=True, exist_ok=True)

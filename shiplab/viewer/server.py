@@ -9,8 +9,6 @@ set it, and every frame switch is one ``server.atomic()`` block.
 
 from __future__ import annotations
 
-import contextlib
-import io
 import math
 import socket
 import sys
@@ -24,6 +22,7 @@ import numpy as np
 from shiplab.replay.static import StaticInfo
 from shiplab.replay.timeline import ENGINE_ORDERS, Timeline
 from shiplab.viewer.frames import VIEWER_UP
+from shiplab.viewer.quiet import quiet_viser
 from shiplab.viewer.readout import readout_markdown, sea_markdown, ship_readout
 from shiplab.viewer.scene import SceneView, scene_extent
 
@@ -182,7 +181,7 @@ class ViewerHandle:
         self._selected = 0
         self._stopped = False
         self.errors: list[str] = []
-        with contextlib.redirect_stdout(io.StringIO()):  # viser's banner; our callers print the URL
+        with quiet_viser():  # viser's banner; our callers print the URL
             self.server = viser.ViserServer(
                 host=host,
                 port=port if port is not None else free_port(host),
@@ -203,7 +202,7 @@ class ViewerHandle:
             self.server.on_client_connect(self._watch_camera)
             self.server.scene.on_click()(self._centre_on_click)
         except BaseException:
-            with contextlib.redirect_stdout(io.StringIO()):
+            with quiet_viser():
                 self.server.stop()
             raise
         self._thread = threading.Thread(target=self._run, name="shiplab-viewer", daemon=True)
@@ -350,7 +349,7 @@ class ViewerHandle:
         self._stop_event.set()
         self._wake.set()
         self._thread.join(timeout=10.0)
-        with contextlib.redirect_stdout(io.StringIO()):
+        with quiet_viser():
             self.server.stop()
 
     def show(self, height: int = 500) -> Any:
