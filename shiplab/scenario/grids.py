@@ -39,9 +39,13 @@ import numpy as np
 from shiplab.core.units import KNOT
 from shiplab.scenario.limits import FILE_BYTES, read_regular_file
 
-__all__ = ["GRID_FIELDS", "MAX_POINTS", "Grid", "read_grid"]
+__all__ = ["GRID_FIELDS", "MAX_ARRAYS", "MAX_ARRAY_BYTES", "MAX_POINTS", "Grid", "read_grid"]
 
 MAX_POINTS = 4_000_000  # most grid points of one file
+#: Most bytes one array of a grid file may expand to (MAX_POINTS float64 values and a header):
+#: checked on the archive's directory before anything is decompressed.
+MAX_ARRAY_BYTES = 8 * MAX_POINTS + 4096
+MAX_ARRAYS = 8  # most arrays in one grid file
 GRID_FIELDS: dict[str, tuple[str, ...]] = {
     "current": ("north_kn", "east_kn"),
     "depth": ("depth_m",),
@@ -77,6 +81,27 @@ def _axis(arrays: dict[str, np.ndarray], name: str) -> np.ndarray:
     return a
 
 
+def _check_sizes(raw: bytes) -> None:
+    """Refuse an archive whose arrays would expand beyond :data:`MAX_ARRAY_BYTES` each.
+
+    The sizes come from the zip directory, before any decompression; Python's zip reader never
+    yields more than a member's declared size, so a member cannot expand past it.
+    """
+    try:
+        with zipfile.ZipFile(io.BytesIO(raw)) as z:
+            members = z.infolist()
+    except (zipfile.BadZipFile, ValueError, OSError) as exc:
+        raise ValueError(f"not a numpy .npz archive: {exc}") from None
+    if len(members) > MAX_ARRAYS:
+        raise ValueError(f"the grid file holds {len(members)} arrays, more than {MAX_ARRAYS}")
+    for m in members:
+        if m.file_size > MAX_ARRAY_BYTES:
+            raise ValueError(
+                f"array {m.filename!r} expands to {m.file_size} bytes, more than "
+                f"{MAX_ARRAY_BYTES} (a grid has at most {MAX_POINTS} points)"
+            )
+
+
 def read_grid(path: str, kind: str, max_bytes: int = FILE_BYTES) -> Grid:
     """The grid of ``kind`` (``current`` or ``depth``) in the ``.npz`` file ``path``.
 
@@ -93,6 +118,7 @@ def read_grid(path: str, kind: str, max_bytes: int = FILE_BYTES) -> Grid:
 def _read(path: str, kind: str, max_bytes: int, mtime_ns: int, size: int) -> Grid:
     """:func:`read_grid`, cached while the file is unchanged (its time and size)."""
     raw = read_regular_file(path, f"{kind} grid file (.npz)", max_bytes)
+    _check_sizes(raw)
     try:
         with np.load(io.BytesIO(raw), allow_pickle=False) as npz:
             arrays = {k: np.asarray(npz[k]) for k in npz.files}

@@ -96,6 +96,21 @@ def test_a_decompression_bomb_image_is_refused_from_its_header(tmp_path):
     _refused(_file(tmp_path, text), "field 'image'", "12000 x 12000 pixels", "image_pixels")
 
 
+def test_a_grid_that_expands_too_far_is_refused_before_it_is_read(tmp_path):
+    """Issue 32: a 3.3 MB .npz once expanded to 3.2 GB (MemoryError). The zip directory's sizes
+    are checked before anything is decompressed: 5 M float64 zeros are 40 MB, the cap is
+    8 * MAX_POINTS + 4096 = 32 004 096 bytes."""
+    from shiplab.scenario.grids import MAX_ARRAY_BYTES, read_grid
+
+    assert MAX_ARRAY_BYTES == 8 * 4_000_000 + 4096
+    np.savez_compressed(tmp_path / "bomb.npz", x_m=np.zeros(5_000_000), y_m=[0.0, 1.0])
+    assert (tmp_path / "bomb.npz").stat().st_size < 1_000_000  # small on disk
+    with pytest.raises(ValueError, match=r"array 'x_m.npy' expands to 40000128 bytes"):
+        read_grid(str(tmp_path / "bomb.npz"), "depth")
+    text = f"scenarios: {{s: [{SHIP}]}}\nenvironment: {{depth_m: {{file: bomb.npz}}}}\n"
+    _refused(_file(tmp_path, text), "depth_m.file", "expands to")
+
+
 def test_a_decompression_bomb_is_refused_by_load_map_image(tmp_path):
     from PIL import Image
 
