@@ -628,7 +628,7 @@ def _inline_track_start(data: Mapping[str, Any]) -> Mapping[str, Any]:
         return data
     try:
         x, y, heading, speed = start_of(fixes_from_rows(rows))
-    except (ValueError, TypeError, IndexError):
+    except (ValueError, TypeError, IndexError, OverflowError):
         return data  # the track's own validation reports it, where it is
     start = {"position": (x, y), "heading_deg": heading, "speed_kn": speed}
     return {**start, **data}
@@ -900,9 +900,9 @@ def _depth(value: Any, info: ValidationInfo) -> float | DepthFile | None:
         return value
     if isinstance(value, Mapping):
         return DepthFile.model_validate(value, context=info.context)
-    if isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value):
-        if value > 0:
-            return float(value)
+    depth = _finite(value)
+    if depth is not None and depth > 0:
+        return depth
     raise problem(f"expected a depth > 0 [m] or {{file: depth.npz}}, got {short(value)}")
 
 
@@ -1041,12 +1041,24 @@ def _point(value: Any) -> Point | None:
     """``[x, y]`` of two finite numbers as floats, else None."""
     if not isinstance(value, list | tuple) or len(value) != 2:
         return None
-    out = []
-    for v in value:
-        if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
-            return None
-        out.append(float(v))
+    out = [_finite(v) for v in value]
+    if out[0] is None or out[1] is None:
+        return None
     return out[0], out[1]
+
+
+def _finite(value: Any) -> float | None:
+    """``value`` as a finite float, or None.
+
+    None for a bool, a text, NaN or infinity, and an integer too large for a float (400 digits).
+    """
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        return None
+    try:
+        f = float(value)
+    except OverflowError:
+        return None
+    return f if math.isfinite(f) else None
 
 
 def _with_origin(data: Mapping[str, Any]) -> Mapping[str, Any]:

@@ -185,3 +185,19 @@ def test_shipped_scenarios_and_presets_are_within_the_ranges():
         parse_scenarios({"scenarios": {"s": [{"id": "a", "preset": name, "position": [0, 0]}]}})
     for path in sorted(Path(__file__).parents[2].glob("scenarios/**/*.yaml")):
         load_scenarios(path)
+
+
+@pytest.mark.parametrize(
+    ("where", "text"),
+    [
+        ("land obstacle #1, corner #1", "land: [[[BIG, 0], [0, 1], [1, 1]]]"),
+        ("field 'depth_m'", "environment: {depth_m: BIG}"),
+        ("field 'position[0]'", None),
+    ],
+)
+def test_a_number_too_large_for_a_float_is_a_located_error(tmp_path, where, text):
+    """Issue 32: a land corner of 400 digits once raised OverflowError."""
+    big = "9" * 400
+    ship = SHIP if text is not None else SHIP.replace("[0, 0]", f"[{big}, 0]")
+    body = f"scenarios: {{s: [{ship}]}}\n" + (text.replace("BIG", big) + "\n" if text else "")
+    _refused(_file(tmp_path, body), where)
