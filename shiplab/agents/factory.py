@@ -12,8 +12,16 @@ from typing import Any
 
 from shiplab.agents.protocol import Agent
 from shiplab.core.registry import AGENTS
+from shiplab.scenario.limits import weights_problem
 
-__all__ = ["is_registered", "make", "make_agent", "names", "register", "unregister"]
+__all__ = [
+    "is_registered",
+    "make",
+    "make_agent",
+    "names",
+    "register",
+    "unregister",
+]
 
 
 def register(name: str, factory: Callable[..., Any]) -> None:
@@ -77,6 +85,9 @@ def make_agent(
         load = getattr(agent, "load", None)
         if load is None:
             raise TypeError(f"agent {name!r} has no load(path) method for weights {weights}")
+        why = weights_problem(weights)
+        if why is not None:
+            raise ValueError(f"weights {str(weights)!r} of agent {name!r}: {why}")
         loaded = load(str(weights))
         agent = agent if loaded is None else loaded
     if not isinstance(agent, Agent):

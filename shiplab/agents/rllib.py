@@ -26,9 +26,10 @@ from typing import Any
 
 import numpy as np
 
-from shiplab.agents.sb3 import WeightsError, check_weights_file, observe_as_trained
+from shiplab.agents.sb3 import SIDECAR_BYTES, WeightsError, check_weights_file, observe_as_trained
 from shiplab.core.state import SimState
 from shiplab.observation.config import EnvConfig
+from shiplab.scenario.limits import read_regular_file
 
 __all__ = [
     "ACTIVATIONS",
@@ -48,8 +49,9 @@ POLICY_FORMAT = "shiplab-rllib-policy/1"
 #: Hidden-layer activations a policy may name (torch ``nn`` class names).
 ACTIVATIONS: dict[str, str] = {"tanh": "Tanh", "relu": "ReLU"}
 
-#: Largest hidden layers and depth accepted from a settings file.
-_MAX_WIDTH, _MAX_DEPTH = 4096, 8
+#: Largest hidden layers and depth, observation and outputs accepted from a settings file.
+_MAX_WIDTH, _MAX_DEPTH, _MAX_OBS, _MAX_OUTPUTS = 4096, 8, 100_000, 10_000
+
 
 #: The fields of ``policy.shiplab.json`` (nothing else is allowed).
 _FIELDS = frozenset(
@@ -103,9 +105,9 @@ def _settings(side: Path, p: Path) -> dict[str, Any]:
             "never unpickled)"
         )
     try:
-        meta = json.loads(side.read_text())
+        meta = json.loads(read_regular_file(str(side), "settings file", SIDECAR_BYTES))
     except (ValueError, RecursionError, OSError):
-        raise WeightsError(f"{side}: not a JSON file") from None
+        raise WeightsError(f"{side}: not a JSON file of at most {SIDECAR_BYTES} bytes") from None
     if not isinstance(meta, dict):
         raise WeightsError(f"{side}: not a JSON object")
     unknown = sorted(set(meta) - _FIELDS)
@@ -130,9 +132,9 @@ def _settings(side: Path, p: Path) -> dict[str, Any]:
             f"{side}: field 'activation' must be one of {sorted(ACTIVATIONS)}, "
             f"got {meta.get('activation')!r}"
         )
-    for key in ("obs_size", "n_outputs"):
-        if type(meta.get(key)) is not int or meta[key] <= 0:
-            raise WeightsError(f"{side}: field {key!r} must be a positive integer")
+    for key, most in (("obs_size", _MAX_OBS), ("n_outputs", _MAX_OUTPUTS)):
+        if type(meta.get(key)) is not int or not 0 < meta[key] <= most:  # before allocating
+            raise WeightsError(f"{side}: field {key!r} must be a whole number in 1..{most}")
     try:
         meta["config"] = EnvConfig.from_dict(meta["config"])
     except (KeyError, ValueError, TypeError, AttributeError):

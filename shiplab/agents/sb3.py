@@ -26,6 +26,7 @@ import numpy as np
 
 from shiplab.core.state import SimState
 from shiplab.observation.config import EnvConfig
+from shiplab.scenario.limits import WEIGHTS_BYTES, read_regular_file, weights_problem
 
 __all__ = [
     "ALGOS",
@@ -86,8 +87,11 @@ class WeightsError(ValueError):
     """A weights file that shiplab will not load (it names the file and the field)."""
 
 
-#: Largest weights file read [bytes] (the shipped agent is about 0.2 MB).
-MAX_WEIGHTS_BYTES = 256 * 2**20
+#: Largest weights file read [bytes] (the shipped agent is about 0.2 MB): every agent's limit.
+MAX_WEIGHTS_BYTES = WEIGHTS_BYTES
+
+#: Largest settings file (``.shiplab.json``) read [bytes].
+SIDECAR_BYTES = 2**20
 
 #: Members of the zip that are read (nothing else in it is opened).
 _DATA, _POLICY = "data", "policy.pth"
@@ -129,10 +133,11 @@ def check_weights_file(p: Path) -> None:
     Raises:
         WeightsError: naming the file and what is wrong with it.
     """
-    if not p.is_file():
-        raise WeightsError(f"{p}: the weights file is not a regular file")
-    if p.stat().st_size > MAX_WEIGHTS_BYTES:
-        raise WeightsError(f"{p}: the weights file is larger than {MAX_WEIGHTS_BYTES} bytes")
+    why = weights_problem(p)
+    if why is None and not p.is_file():
+        why = "not a regular file"
+    if why is not None:
+        raise WeightsError(f"{p}: the weights file is {why}")
 
 
 def _read_zip(p: Path) -> tuple[dict[str, Any], bytes]:
@@ -316,11 +321,11 @@ class SB3Agent:
         hold = None
         if side.is_file():
             try:
-                meta = json.loads(side.read_text())
+                meta = json.loads(read_regular_file(str(side), "settings file", SIDECAR_BYTES))
                 algo = algo or meta.get("algo")
                 config = EnvConfig.from_dict(meta["config"])
                 hold = None if meta.get("hold_s") is None else float(meta["hold_s"])
-            except (ValueError, KeyError, TypeError, AttributeError, RecursionError):
+            except (ValueError, KeyError, TypeError, AttributeError, RecursionError, OSError):
                 raise WeightsError(f"{side}: not a shiplab settings file") from None
             if hold is not None and not 0.0 < hold < 1e6:
                 raise WeightsError(f"{side}: field 'hold_s' must be a positive time [s]")

@@ -229,7 +229,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     Returns:
         0 when done, 2 on any failure (one ``shiplab: error:`` line on stderr, no traceback).
     """
-    args = _parser().parse_args(argv)
+    try:
+        args = _parser().parse_args(argv)
+    except SystemExit as stop:  # argparse: --help (0) or a refused argument (2, one line said)
+        return int(stop.code or 0) if not isinstance(stop.code, str) else 2
     from shiplab.scenario.errors import ScenarioError, ScenarioWarning
 
     def show_warning(message, category, filename, lineno, file=None, line=None):  # type: ignore[no-untyped-def]

@@ -24,7 +24,16 @@ import numpy as np
 
 from shiplab.core.units import KNOT
 
-__all__ = ["REWARD_TERMS", "EnvConfig", "RandomizeEnvironment", "RandomizeSpec", "RewardWeights"]
+__all__ = [
+    "MAX_CHOICES",
+    "MAX_LIDAR_BEAMS",
+    "MAX_TARGETS",
+    "REWARD_TERMS",
+    "EnvConfig",
+    "RandomizeEnvironment",
+    "RandomizeSpec",
+    "RewardWeights",
+]
 
 #: Names of the reward terms, in the order of the kernels' term arrays (see :mod:`.rewards`).
 REWARD_TERMS: tuple[str, ...] = (
@@ -132,6 +141,11 @@ class RandomizeEnvironment:
         return self.current_kn is not None or self.wind_kn is not None
 
 
+#: The most AIS target slots, lidar beams and discrete choices per axis an EnvConfig may ask for
+#: (a settings file names them; they size the observation and the networks).
+MAX_TARGETS, MAX_LIDAR_BEAMS, MAX_CHOICES = 64, 1440, 64
+
+
 @dataclass(frozen=True, kw_only=True)
 class EnvConfig:
     """Constants of an environment.
@@ -203,8 +217,13 @@ class EnvConfig:
             raise ValueError(f"action must be 'discrete' or 'continuous', got {self.action!r}")
         if not self.heading_changes_deg or not self.speed_changes_kn:
             raise ValueError("heading_changes_deg and speed_changes_kn need at least one value")
-        if self.n_targets < 0 or self.lidar_beams < 0:
-            raise ValueError("n_targets and lidar_beams must be >= 0")
+        for name, most in (("n_targets", MAX_TARGETS), ("lidar_beams", MAX_LIDAR_BEAMS)):
+            value = getattr(self, name)
+            if type(value) is not int or not 0 <= value <= most:  # bounded before any allocation
+                raise ValueError(f"{name} must be a whole number in [0, {most}], got {value!r}")
+        for name in ("heading_changes_deg", "speed_changes_kn"):
+            if len(getattr(self, name)) > MAX_CHOICES:
+                raise ValueError(f"{name} has at most {MAX_CHOICES} values")
         if self.range_lengths is not None and not float(self.range_lengths) > 0.0:
             raise ValueError(f"range_lengths must be positive or None, got {self.range_lengths!r}")
         object.__setattr__(self, "heading_changes_deg", tuple(map(float, self.heading_changes_deg)))

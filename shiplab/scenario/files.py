@@ -10,7 +10,9 @@ the file (the same located lines as validation's, :func:`~shiplab.scenario.error
 * the track files, and with each the resolution of its ship (:mod:`shiplab.scenario.resolve`:
   the start on its track, the speed limit of its fastest leg);
 * the land: GeoJSON files and coasts with the image, built into the world once
-  (:func:`shiplab.world.build.build_world`, cached for ``make_state``).
+  (:func:`shiplab.world.build.build_world`, cached for ``make_state``);
+* each ship's ``weights``: there, a regular file or a folder, within the size limit
+  (:func:`~shiplab.scenario.limits.weights_problem`; its agent reads it).
 
 The loaders (:mod:`shiplab.scenario.io`) run it on each file they read; a scenario made in
 Python meets the same reads when it is compiled (the grids, the land) or when a track ship is
@@ -23,7 +25,7 @@ import os
 from typing import Any
 
 from shiplab.scenario.errors import Loc, ScenarioError, problems
-from shiplab.scenario.limits import Limits, read_regular_file
+from shiplab.scenario.limits import Limits, read_regular_file, weights_problem
 from shiplab.scenario.schema import (
     CoastSpec,
     DepthFile,
@@ -62,6 +64,10 @@ def read_files(spec: ScenarioFile, limits: Limits) -> ScenarioFile:
         )
         if ships != body.ships:
             bodies[name] = body.model_copy(update={"ships": ships})
+    for name, body in bodies.items():
+        for i, ship in enumerate(body.ships):
+            if ship.weights is not None:
+                _weights(ship.weights, ("scenarios", name, "ships", i, "weights"), found)
     for k in spec.items(str):
         _land_file(spec.land[k], limits, ("land", k, "file"), found)
     update = {"map": map_spec, "scenarios": bodies}
@@ -153,6 +159,16 @@ def start_on_track(ship: ShipSpec) -> ShipSpec:
     given = {k for k in START if k in ship.model_fields_set and getattr(ship, k) is not None}
     start = {k: fields[k] for k in START if k not in given}
     return ship.model_copy(update=start) if start else ship
+
+
+def _weights(path: str, at: Loc, found: Found) -> None:
+    """A ship's weights: a regular file (or folder) within the limit; read by its agent."""
+    if not os.path.exists(path):
+        found.append((at, f"weights file {path!r} not found", path))
+        return
+    why = weights_problem(path)
+    if why is not None:
+        found.append((at, f"weights file {path!r}: {why}", path))
 
 
 def _land_file(path: Any, limits: Limits, at: Loc, found: Found) -> None:

@@ -47,10 +47,12 @@ __all__ = [
     "ENV",
     "FILE_BYTES",
     "RANGES",
+    "WEIGHTS_BYTES",
     "YAML_LOADER",
     "Limits",
     "get_limits",
     "read_regular_file",
+    "weights_problem",
 ]
 
 #: The environment variable that overrides the default limits: ``name=value`` pairs, by comma.
@@ -374,3 +376,29 @@ def _compose(loader: Any, source: str, limits: Limits) -> yaml.Node | None:
         event = loader.get_event()
         raise _fail(source, event.start_mark, "a scenario file holds one YAML document, not more")
     return root
+
+
+#: Largest weights file an agent may be given [bytes] (the shipped ones are under 1 MB).
+WEIGHTS_BYTES = 256 * 2**20
+
+
+def weights_problem(weights: str | os.PathLike[str]) -> str | None:
+    """Why ``weights`` cannot be handed to an agent's ``load``, or None when it can.
+
+    A weights path is a regular file (or a folder) under :data:`WEIGHTS_BYTES`; a device, FIFO
+    or socket would block or never end (``/dev/zero``, ``/dev/stdin``).  A path that does not
+    exist is left to the agent (the scenario loader reports it).  Nothing is opened here.
+    """
+    try:
+        info = os.stat(weights)
+    except FileNotFoundError:
+        return None
+    except OSError as exc:
+        return f"cannot be read ({exc.strerror or exc})"
+    if stat.S_ISDIR(info.st_mode):
+        return None
+    if not stat.S_ISREG(info.st_mode):
+        return "not a regular file (a device, FIFO or socket)"
+    if info.st_size > WEIGHTS_BYTES:
+        return f"{info.st_size} bytes, more than the limit of {WEIGHTS_BYTES}"
+    return None

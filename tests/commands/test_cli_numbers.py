@@ -34,10 +34,7 @@ BAD = [
 
 
 def _exit(argv: list[str]) -> int:
-    try:
-        return main(argv)
-    except SystemExit as stop:  # argparse's refusal
-        return int(stop.code or 0)
+    return main(argv)  # argparse's refusals come back as 2, like every other failure
 
 
 @pytest.mark.parametrize(("command", "option"), BAD)

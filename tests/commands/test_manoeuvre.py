@@ -60,7 +60,6 @@ def test_bad_ship_or_model_exits_2(
 
 
 def test_unknown_trial_is_an_argparse_error(capsys: pytest.CaptureFixture[str]) -> None:
-    with pytest.raises(SystemExit) as exc:
-        main(["manoeuvre", "circle", "--ship", "lifeboat"])
-    assert exc.value.code == 2
-    capsys.readouterr()
+    assert main(["manoeuvre", "circle", "--ship", "lifeboat"]) == 2  # main returns argparse's 2
+    err = capsys.readouterr().err
+    assert "invalid choice: 'circle'" in err and len(err.strip().splitlines()) == 1
