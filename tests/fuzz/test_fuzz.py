@@ -7,7 +7,7 @@ must stay finite, or the step refuses them naming the ship).
 
 CI runs a few hundred inputs (``SHIPLAB_FUZZ_N``, default 240); a long run::
 
-    SHIPLAB_FUZZ_N=5000 python tests/fuzz/test_fuzz.py
+    python tests/fuzz/run.py --n 10000
 """
 
 from __future__ import annotations
@@ -92,7 +92,13 @@ _VALUES = [
     "'<script>'",
     "/dev/zero",
     '"' + "x" * 5000 + '"',
+    "9" * 400,  # an integer too large for a float (issue 32)
+    "'../../escape'",
+    "'/abs/dir'",
 ]
+
+#: Hostile ``weights:`` of a ship (issue 32): devices, a FIFO, a folder, nothing.
+_WEIGHTS = ["/dev/zero", "/dev/stdin", "pipe", "missing.json", ".", "/", "big.json"]
 
 
 class _Timeout(Exception):
@@ -197,11 +203,36 @@ def _check_run(scenarios: dict[str, object]) -> None:
             assert np.isfinite(rows).all(), "a NaN run"
 
 
+_GRID_BOMB: list[bytes] = []
+
+
+def _grid_bomb() -> bytes:
+    """A few kB of .npz that would expand to 40 MB (issue 32), made once."""
+    if not _GRID_BOMB:
+        out = io.BytesIO()
+        np.savez_compressed(out, x_m=np.zeros(5_000_000), y_m=[0.0, 1.0], depth_m=[[1.0, 1.0]])
+        _GRID_BOMB.append(out.getvalue())
+    return _GRID_BOMB[0]
+
+
 def _scenario_case(rng: random.Random, folder: Path) -> Path:
     text = _BASE_SCENARIO
     geo = json.dumps(_GEOJSON, indent=1)
-    target = rng.randrange(10)
-    if target < 6:
+    target = rng.randrange(12)
+    if target == 10:  # a hostile weights file of an agent
+        weights = rng.choice(_WEIGHTS)
+        if weights == "pipe":
+            os.mkfifo(folder / "pipe")
+        elif weights == "big.json":
+            with (folder / "big.json").open("wb") as f:
+                f.truncate(300 * 2**20)  # sparse, over the limit
+        agent = rng.choice(["colreg", "velocity_obstacle", "random", "sb3", "rllib"])
+        text = text.replace("rpm_max: 90}", f"rpm_max: 90, agent: {agent}, weights: '{weights}'}}")
+    elif target == 11:  # a grid that expands too far, or a hostile grid path
+        (folder / "bomb.npz").write_bytes(_grid_bomb())
+        grid = rng.choice(["bomb.npz", "/dev/zero", "missing.npz", "."])
+        text += f"environment: {{depth_m: {{file: '{grid}'}}}}\n"
+    elif target < 6:
         text = _mutate_text(text, rng)
     elif target < 8:
         geo = _mutate_text(geo, rng) if rng.random() < 0.7 else "[" * rng.choice([50, 100_000])
