@@ -887,6 +887,41 @@ class WavesSpec(_Strict):
     period_s: Positive = 8.0
     direction_deg: Float = 0.0
 
+    @model_validator(mode="after")
+    def _not_breaking(self) -> Self:
+        """Waves no steeper than they can be: ``H_s <= L / 7``.
+
+        ``L = g T_p^2 / (2 pi)`` is the deep-water length (Michell 1893's limit, ``H/L = 0.142``):
+        a sea of 30 m needs a period of at least 11.6 s, one of 1 s is at most 0.22 m high.
+        """
+        most = max_wave_height(self.period_s)
+        if self.height_m > most:
+            raise problems(
+                [
+                    (
+                        ("height_m",),
+                        f"waves of {self.height_m:g} m at a period of {self.period_s:g} s are "
+                        f"steeper than waves can be (at most {most:.3g} m: H <= g T^2 / (14 pi))",
+                        self.height_m,
+                    )
+                ]
+            )
+        return self
+
+
+#: The steepest waves: height over deep-water length (Michell 1893: 0.142, about 1/7).
+BREAKING_STEEPNESS = 1.0 / 7.0
+
+
+def max_wave_height(period_s: float) -> float:
+    """The highest wave of peak period ``period_s`` [s] in deep water [m] (the breaking limit).
+
+    Examples:
+        >>> round(max_wave_height(1.0), 3), round(max_wave_height(11.6), 1)
+        (0.223, 30.0)
+    """
+    return BREAKING_STEEPNESS * 9.81 * period_s**2 / (2.0 * math.pi)
+
 
 class DepthFile(_Strict):
     """A depth grid file (``depth_m: {file: depth.npz}``, :mod:`shiplab.scenario.grids`)."""
