@@ -485,7 +485,22 @@ def _ints(df: pd.DataFrame, c: str, source: str, csv: bool) -> pd.Series:
     """Column ``c`` as whole numbers (int64)."""
     col = df[c]
     if col.dtype.kind in "iu":
+        with np.errstate(over="ignore"):
+            big = (col.to_numpy() >= 2**62) | (
+                (col.to_numpy() <= -(2**62)) if col.dtype.kind == "i" else False
+            )
+        bad = _first(np.asarray(big, dtype=bool))
+        if bad is not None:  # a uint64 past int64 would turn negative
+            raise _fail(
+                source,
+                c,
+                bad,
+                f"expected a whole number below 2**62, got {_got(col.iloc[bad])}",
+                csv,
+            )
         return col.astype(np.int64)
+    if col.dtype.kind in "mM":
+        raise _fail(source, c, 0, "expected whole numbers, got a column of timestamps", csv)
     values = pd.to_numeric(col, errors="coerce").to_numpy(dtype=np.float64)
     with np.errstate(invalid="ignore"):
         ok = np.isfinite(values) & (values == np.round(values)) & (np.abs(values) < 2.0**62)
@@ -502,6 +517,9 @@ def _floats(df: pd.DataFrame, c: str, source: str, csv: bool) -> pd.Series:
     col = df[c]
     if col.dtype.kind in "fiu":
         return col.astype(np.float64)
+    if col.dtype.kind in "mM":  # read as nanoseconds it would be off by 1e9 in silence
+        unit = " [s]" if c == "t" else ""
+        raise _fail(source, c, 0, f"expected numbers{unit}, got a column of timestamps", csv)
     values = pd.to_numeric(col, errors="coerce")
     nan_text = col.astype(str).str.strip().str.lower().isin(("nan", "none", ""))
     bad = _first((values.isna() & col.notna() & ~nan_text).to_numpy() | (col.dtype == bool))
@@ -602,6 +620,15 @@ def check_records(
                 break
         text = f"{head} appears twice (first at row {first + 1})"
         raise _fail(source, "step", second, text, csv)
+    if len(checked) and "t" in checked:
+        clocks = ["scenario", "step"] if "scenario" in checked else ["step"]
+        first_t = checked.groupby(clocks, sort=False)["t"].transform("first").to_numpy()
+        bad = _first(checked["t"].to_numpy() != first_t)
+        if bad is not None:
+            step = int(checked["step"].iloc[bad])
+            t_bad, t_first = float(checked["t"].iloc[bad]), float(first_t[bad])
+            text = f"step {step} has two times, {t_first:g} s and {t_bad:g} s; a step has one"
+            raise _fail(source, "t", bad, text, csv)
     if len(checked):
         back = (checked.groupby(keys, sort=False)["step"].diff() < 0).to_numpy()
         bad = _first(back)
@@ -610,6 +637,35 @@ def check_records(
             text = f"the steps of ship {ship!r} go back to {int(checked['step'].iloc[bad])}"
             raise _fail(source, "step", bad, text + "; they may not decrease", csv)
     return checked
+
+
+#: The longest header line of a records CSV [bytes] and the most columns it may name.
+HEADER_BYTES, MAX_COLUMNS = 2**20, 4096
+
+
+def _check_header(path: Path, source: str) -> None:
+    """A CSV's header, read bounded: its length, its column count, no column named twice.
+
+    pandas would rename a second ``x`` to ``x.1`` in silence, and read a one-line file of
+    millions of fields into memory first.
+    """
+    import csv as csvlib
+
+    try:
+        with path.open(encoding="utf-8", errors="replace", newline="") as f:
+            line = f.readline(HEADER_BYTES)
+    except OSError as exc:
+        raise RecordsError(f"{path}: cannot read: {exc.strerror or exc}", source=source) from None
+    if len(line) >= HEADER_BYTES and not line.endswith("\n"):
+        raise _fail(source, None, None, f"the header line is longer than {HEADER_BYTES} bytes")
+    names = next(csvlib.reader([line]), [])
+    if len(names) > MAX_COLUMNS:
+        raise _fail(source, None, None, f"{len(names)} columns, more than {MAX_COLUMNS}")
+    seen: set[str] = set()
+    for name in names:
+        if name in seen:
+            raise _fail(source, name, None, "the column appears twice in the header")
+        seen.add(name)
 
 
 def load_records(path: str | Path, required: Sequence[str] = REQUIRED_COLUMNS) -> pd.DataFrame:
@@ -644,6 +700,8 @@ def load_records(path: str | Path, required: Sequence[str] = REQUIRED_COLUMNS) -
             source=source,
         )
     csv = path.suffix == ".csv"
+    if csv:
+        _check_header(path, source)
     try:
         if csv:
             df = pd.read_csv(
