@@ -397,6 +397,9 @@ def scene_extent(
     pts += [r for r in static.routes if len(r)]
     pts += [np.asarray(p.exterior.coords) for p in static.land]
     allp = np.vstack(pts)
+    allp = allp[np.isfinite(allp).all(axis=1)]  # a ship missing steps has no position there
+    if not len(allp):
+        allp = np.zeros((1, 2))
     lo, hi = allp.min(axis=0), allp.max(axis=0)
     pad = np.maximum(margin * (hi - lo), 300.0)
     return (lo[0] - pad[0], hi[0] + pad[0], lo[1] - pad[1], hi[1] + pad[1])

@@ -495,6 +495,8 @@ class SceneView:
         cols: list[np.ndarray] = []
         a = np.linspace(0.0, 2.0 * np.pi, STATUS_RING_SEGMENTS + 1)
         for i in range(st.n_ships):
+            if not np.isfinite(frame[[F.STATUS, F.X, F.Y], i]).all():
+                continue  # a ship missing this step in its records: nothing to mark
             code = ShipStatus(int(frame[F.STATUS, i]))
             if code not in STATUS_RGB:
                 continue
