@@ -211,6 +211,49 @@ def _dump_shared(shared: Mapping[str, Any]) -> SharedFile:
 # whether this process started the embedded Ray (and so may replace it with a connection)
 _RAY_EMBEDDED = {"started": False}
 
+#: Ray's token authentication: the variables :func:`start_local_ray` sets for its own cluster.
+RAY_AUTH_ENV = ("RAY_AUTH_MODE", "RAY_AUTH_TOKEN")
+_RAY_AUTH_SET: dict[str, bool] = {"set": False}
+
+
+def start_local_ray(num_cpus: int, **init: Any) -> None:
+    """Start the embedded single-machine Ray that shiplab uses, with token authentication.
+
+    Ray's own servers listen on every interface (Ray 2.61 has no setting to bind them to the
+    loopback), so each embedded cluster gets a fresh random token (``RAY_AUTH_MODE=token``,
+    ``RAY_AUTH_TOKEN``, which its processes inherit): nothing that reaches its ports without the
+    token can use it.  Where the caller set ``RAY_AUTH_MODE`` already, that is kept.  The
+    dashboard is off.  A start-up that times out (a loaded machine) is tried once more.
+    """
+    import secrets
+
+    import ray
+
+    if "RAY_AUTH_MODE" not in os.environ:
+        os.environ["RAY_AUTH_MODE"] = "token"
+        os.environ["RAY_AUTH_TOKEN"] = secrets.token_hex(32)
+        _RAY_AUTH_SET["set"] = True
+    kwargs = {"address": "local", "include_dashboard": False, "num_cpus": num_cpus, **init}
+    try:
+        ray.init(**kwargs)
+    except Exception as exc:
+        if "timed out" not in str(exc).lower() and "timeout" not in str(exc).lower():
+            forget_local_ray_token()
+            raise
+        ray.shutdown()
+        ray.init(**kwargs)  # once more: the first start-up ran out of time
+
+
+def forget_local_ray_token() -> None:
+    """Drop the token variables :func:`start_local_ray` set, once its Ray is shut down.
+
+    A later connection to another cluster is then not asked for them.
+    """
+    if _RAY_AUTH_SET["set"]:
+        for name in RAY_AUTH_ENV:
+            os.environ.pop(name, None)
+        _RAY_AUTH_SET["set"] = False
+
 
 class RayBackend:
     """Ray tasks, one chunk each, on an embedded Ray or the cluster at ``address``."""
@@ -262,14 +305,10 @@ class RayBackend:
                     "pass address=None to run on that connection"
                 )
             ray.shutdown()
+            forget_local_ray_token()
             _RAY_EMBEDDED["started"] = False
         if address is None:
-            ray.init(
-                address="local",
-                include_dashboard=False,
-                num_cpus=max(max_workers or 0, cpu_count()),
-                logging_level="WARNING",
-            )
+            start_local_ray(max(max_workers or 0, cpu_count()), logging_level="WARNING")
             _RAY_EMBEDDED["started"] = True
             return False
         try:

@@ -38,7 +38,12 @@ from ray.tune.registry import register_env
 from shiplab.agents.rllib import POLICY_FILE, POLICY_FORMAT, RLlibAgent, make_mlp, policy_sidecar
 from shiplab.observation.config import EnvConfig
 from shiplab.scenario.schema import Scenario
-from shiplab.sweep.backends import check_reachable, cpu_count
+from shiplab.sweep.backends import (
+    check_reachable,
+    cpu_count,
+    forget_local_ray_token,
+    start_local_ray,
+)
 from shiplab.sweep.errors import ClusterError
 
 __all__ = [
@@ -144,13 +149,7 @@ def _connect(address: str | None, n_cpus: int) -> tuple[bool, bool]:
     if address is None:
         if ray.is_initialized():
             return False, False  # the caller's Ray (or a sweep's embedded one): use it
-        ray.init(
-            address="local",
-            include_dashboard=False,
-            num_cpus=n_cpus,
-            logging_level=logging.WARNING,
-            log_to_driver=False,
-        )
+        start_local_ray(n_cpus, logging_level=logging.WARNING, log_to_driver=False)
         return True, False
     if address != "auto":
         check_reachable(address)
@@ -371,6 +370,8 @@ def train_rllib(
     finally:
         if started or connected:
             ray.shutdown()  # the embedded Ray, or this driver's connection (a cluster stays up)
+        if started:
+            forget_local_ray_token()
     return {
         "agent": agent,
         "path": path,

@@ -72,6 +72,31 @@ def test_ray_embedded_is_started_locally_and_kept_for_the_next_sweep(
     assert set(spots["node"]) == {ray.get_runtime_context().get_node_id()}
 
 
+def test_the_embedded_ray_takes_no_one_without_its_token(
+    reference: dict[str, pd.DataFrame],
+) -> None:
+    """Issue 32: Ray's servers listen on every interface, so the embedded Ray is started with
+    token authentication; a driver without the token is turned away."""
+    import os
+    import subprocess
+    import sys
+
+    ray = pytest.importorskip("ray")
+    sweep.run(sweepfns.draw, PARAMS, backend="ray", max_workers=1, **KW)  # started or kept
+    assert os.environ.get("RAY_AUTH_MODE") == "token" and len(os.environ["RAY_AUTH_TOKEN"]) == 64
+    address = ray.get_runtime_context().gcs_address
+    env = {k: v for k, v in os.environ.items() if not k.startswith("RAY_AUTH")}
+    probe = (
+        f"import ray; ray.init(address={address!r}, logging_level='ERROR'); "
+        "print('CONNECTED', ray.cluster_resources())"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", probe], env=env, capture_output=True, text=True, timeout=180
+    )
+    assert out.returncode != 0 and "CONNECTED" not in out.stdout
+    assert "token" in (out.stdout + out.stderr).lower()
+
+
 def test_dask_on_a_client_records_errors_the_same(
     dask_client: Any, reference: dict[str, pd.DataFrame]
 ) -> None:
