@@ -32,9 +32,11 @@ __all__ = [
     "run_scenario_file",
 ]
 
-#: Memory a run takes per ship and step [bytes]: the state, the records frame and the copy that
-#: the records file is written from (measured about 140; rounded up).
-BYTES_PER_SHIP_STEP = 400
+#: Memory a run takes per ship and step [bytes]: the stacked states, the records frame and the
+#: Parquet copy it is written from.  Measured as the growth of the process's peak resident memory
+#: between runs of 10 ships over 2 000 and 22 000 steps: 1 790 B (Python 3.11, pandas 3,
+#: pyarrow); a third more for other machines (tests/commands/test_cli_memory.py measures it).
+BYTES_PER_SHIP_STEP = 2400
 
 #: Share of the machine's memory that one run may take.
 MEMORY_SHARE = 0.5
