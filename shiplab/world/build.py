@@ -89,9 +89,13 @@ def check_polygon(corners: Any) -> str | None:
     A polygon whose edges cross each other is refused; one whose corners are all on a line is a
     zero-area obstacle and is accepted (it still blocks ships).
     """
-    pts = np.asarray(corners, dtype=np.float64)
-    if len(np.unique(pts, axis=0)) < 3:
-        return f"a polygon needs at least 3 distinct corners, got {len(np.unique(pts, axis=0))}"
+    listed = [(float(x), float(y)) for x, y in corners]
+    distinct = len(set(listed))
+    if distinct < 3:
+        return f"a polygon needs at least 3 distinct corners, got {distinct}"
+    if len(listed) == 3:  # a triangle: valid unless its corners are on a line (then accepted)
+        return None
+    pts = np.asarray(listed, dtype=np.float64)
     sv = np.linalg.svd(pts - pts.mean(axis=0), compute_uv=False)
     if sv[1] <= 1e-9 * sv[0]:
         return None  # all corners on one line
