@@ -13,8 +13,11 @@ graph built here without recursion, which bounds:
 * the length of each text value (:attr:`Limits.text_chars`).
 
 The schema (:mod:`shiplab.scenario.schema`) bounds the rest: ships per scenario and per file,
-map image pixels (read from the image's header before anything is decoded) and GeoJSON land
-files (regular files of at most :attr:`Limits.file_bytes`).
+route points and orders per ship (:attr:`Limits.points_per_ship`, counted before each is
+validated); the resolve step (:mod:`shiplab.scenario.files`) the files: map image pixels (read
+from the image's header before anything is decoded), GeoJSON land files (regular files of at
+most :attr:`Limits.file_bytes`), grids (their decompressed sizes) and weights
+(:func:`weights_problem`).
 
 Physical values have plausible ranges too (finding 4: ``mass_t: 1e308`` divided by zero,
 ``dt_s: 1e300`` ran into non-finite states, land at 1e200 m switched collisions off): the
@@ -73,6 +76,7 @@ IMAGE_PIXELS = 50_000_000
 SHIPS_PER_SCENARIO = 20_000
 #: Most ships in one file (all scenarios together).
 SHIPS_PER_FILE = 100_000
+POINTS_PER_SHIP = 10_000  # route points or orders of one ship (650 000 once took 30 s, 1.5 GB)
 
 #: Largest coordinate of a position, route point, land corner or map offset [m] (10 000 km).
 COORDINATE_M = 1e7
@@ -154,6 +158,7 @@ class Limits:
         image_pixels: most pixels of a map image (width x height).
         ships_per_scenario: most ships in a scenario.
         ships_per_file: most ships in a file.
+        points_per_ship: most route points (waypoints) and scheduled orders of one ship.
         ranges: ranges ``(low, high)`` that replace those of :data:`RANGES`, by field name.
         unchecked_ranges: no range check at all (the schema's signs still hold).
     """
@@ -166,6 +171,7 @@ class Limits:
     image_pixels: int = IMAGE_PIXELS
     ships_per_scenario: int = SHIPS_PER_SCENARIO
     ships_per_file: int = SHIPS_PER_FILE
+    points_per_ship: int = POINTS_PER_SHIP
     ranges: Mapping[str, tuple[float, float]] = dataclasses.field(default_factory=dict)
     unchecked_ranges: bool = False
 

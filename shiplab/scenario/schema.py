@@ -525,6 +525,18 @@ class ShipSpec(_Strict):
             return data
         raise problem(f"expected a mapping of ship fields, got {short(data)}")
 
+    @field_validator("waypoints", "orders", mode="before")
+    @classmethod
+    def _not_too_many(cls, value: Any, info: ValidationInfo) -> Any:
+        """A bounded count, checked before pydantic validates each item."""
+        most = _limits(info).points_per_ship
+        if isinstance(value, list | tuple) and len(value) > most:
+            raise problem(
+                f"{len(value)} {info.field_name}, more than the limit of {most} per ship "
+                "(limit: points_per_ship, see shiplab.scenario.limits)"
+            )
+        return value
+
     @field_validator("preset")
     @classmethod
     def _known_preset(cls, name: str | None) -> str | None:

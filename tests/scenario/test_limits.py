@@ -201,3 +201,20 @@ def test_a_number_too_large_for_a_float_is_a_located_error(tmp_path, where, text
     ship = SHIP if text is not None else SHIP.replace("[0, 0]", f"[{big}, 0]")
     body = f"scenarios: {{s: [{ship}]}}\n" + (text.replace("BIG", big) + "\n" if text else "")
     _refused(_file(tmp_path, body), where)
+
+
+def test_route_points_per_ship_are_bounded_before_they_are_validated():
+    """Issue 32: 650 000 waypoints (6.4 MB, every other limit kept) once took 30 s and 1.5 GB."""
+    ship = {"id": "a", "preset": "lifeboat", "position": [0, 0]}
+    ship["waypoints"] = [[float(k), 0.0] for k in range(650_000)]
+    start = time.perf_counter()
+    with pytest.raises(
+        ScenarioError, match=r"field 'waypoints': 650000 waypoints, more than the limit of 10000"
+    ):
+        parse_scenarios({"scenarios": {"s": {"ships": [ship]}}})
+    assert time.perf_counter() - start < 5.0
+    ship["waypoints"] = ship["waypoints"][:20_000]
+    (sc,) = parse_scenarios(
+        {"scenarios": {"s": {"ships": [ship]}}}, limits={"points_per_ship": 20_000}
+    ).values()
+    assert len(sc.ships[0].waypoints) == 20_000
