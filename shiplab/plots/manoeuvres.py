@@ -35,6 +35,7 @@ from shiplab.core.registry import FIGURES
 from shiplab.core.units import KNOT
 
 if TYPE_CHECKING:
+    from shiplab.analysis.manoeuvres.compare import TrialComparison
     from shiplab.analysis.manoeuvres.pullout import PullOutResult
     from shiplab.analysis.manoeuvres.spiral import SpiralResult
     from shiplab.analysis.manoeuvres.stopping import CrashStopResult
@@ -44,6 +45,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "animate",
+    "draw_comparison",
     "draw_crash_stop",
     "draw_imo",
     "draw_pull_out",
@@ -688,6 +690,59 @@ def _zigzag_frames(result: Any, hull: _Hull, figsize: Any) -> tuple[Any, Any]:
     return fig, update
 
 
+_STYLES = ("-", "--", "-.", ":")  # line styles of the compared ships, beside the colour cycle
+
+
+def draw_comparison(c: TrialComparison, ax: Any = None) -> Any:
+    """Several ships' trials on one axes (:func:`shiplab.analysis.manoeuvres.compare`)."""
+    key, normalise = c.trial, c.normalise
+    ax = new_axes(ax, (8.0, 6.0) if key == "turning" else (9.0, 4.8))
+    unit = "L" if normalise else "m"
+    for k, (name, r) in enumerate(c.runs):
+        length = r.length_m if normalise else 1.0
+        style = {"color": CYCLE[k % len(CYCLE)], "ls": _STYLES[k % len(_STYLES)], "lw": 1.5}
+        if key == "turning":
+            s = 1.0 if r.side == "starboard" else -1.0
+            label = f"{name}: tactical diameter {r.tactical_diameter / r.length_m:.2f} L"
+            ax.plot(s * r.lateral / length, r.along / length, label=label, **style)
+        elif key == "zigzag":
+            scale = r.length_m / (r.approach_speed_kn * KNOT) if normalise else 1.0
+            label = f"{name}: 1st overshoot {r.first_overshoot_deg:.1f}°"
+            ax.plot(r.t / scale, np.degrees(r.heading_change), label=label, **style)
+        else:
+            label = f"{name}: head reach {r.head_reach / r.length_m:.2f} L"
+            ax.plot(r.t, r.along / length, label=label, **style)
+    if key == "turning":
+        if normalise:
+            from shiplab.analysis.manoeuvres.criteria import IMO_ADVANCE_L, IMO_TACTICAL_L
+
+            ax.axhline(
+                IMO_ADVANCE_L, color=LIMIT_COLOUR, ls="--", lw=1.0, label="IMO advance 4.5 L"
+            )
+            ax.axvline(
+                IMO_TACTICAL_L,
+                color=LIMIT_COLOUR,
+                ls="-.",
+                lw=1.0,
+                label="IMO tactical diameter 5 L",
+            )
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.set_xlabel("transfer / L [-]" if normalise else "transfer [m]")
+        ax.set_ylabel("advance / L [-]" if normalise else "advance [m]")
+        ax.set_title("Turning circles compared" + (", in ship lengths" if normalise else ""))
+    elif key == "zigzag":
+        ax.set_xlabel("time / (L/V) [-]" if normalise else "time [s]")
+        ax.set_ylabel("heading change [°]")
+        ax.set_title("Zig-zag trials compared" + (", time in L/V" if normalise else ""))
+    else:
+        ax.set_xlabel("time since full astern [s]")
+        ax.set_ylabel(f"head reach [{unit}]")
+        ax.set_title("Crash stops compared" + (", in ship lengths" if normalise else ""))
+    readable_ticks(ax)
+    legend_outside(ax)
+    return ax
+
+
 for _result, _draw in (
     ("TurningCircleResult", draw_turning_circle),
     ("ZigzagResult", draw_zigzag),
@@ -695,5 +750,6 @@ for _result, _draw in (
     ("SpiralResult", draw_spiral),
     ("PullOutResult", draw_pull_out),
     ("ManoeuvreSweep", draw_sweep),
+    ("TrialComparison", draw_comparison),
 ):
     FIGURES.register(_result, _draw)  # result.plot() draws through the registry

@@ -19,6 +19,7 @@ RESULTS = {
     "SpiralResult": drawings.draw_spiral,
     "PullOutResult": drawings.draw_pull_out,
     "ManoeuvreSweep": drawings.draw_sweep,
+    "TrialComparison": drawings.draw_comparison,
 }
 
 
