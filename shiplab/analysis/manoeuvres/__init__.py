@@ -33,7 +33,7 @@ frame, tables and plots), one per trial (:mod:`~shiplab.analysis.manoeuvres.turn
 from __future__ import annotations
 
 from shiplab.analysis.manoeuvres.common import midship_position, ship_with_model
-from shiplab.analysis.manoeuvres.compare import compare
+from shiplab.analysis.manoeuvres.compare import TrialComparison, compare
 from shiplab.analysis.manoeuvres.imo import (
     IMO_ADVANCE_L,
     IMO_INITIAL_TURNING_L,
@@ -69,6 +69,7 @@ __all__ = [
     "ManoeuvreSweep",
     "PullOutResult",
     "SpiralResult",
+    "TrialComparison",
     "TurningCircleResult",
     "ZigzagResult",
     "check_imo",
