@@ -67,14 +67,20 @@ def test_an_env_config_is_bounded_before_it_sizes_anything(field: str, value: ob
     assert EnvConfig(lidar_beams=MAX_LIDAR_BEAMS, n_targets=MAX_TARGETS).lidar_beams == 1440
 
 
-def test_an_sb3_sidecar_that_asks_for_a_huge_observation_is_refused(tmp_path: Path) -> None:
-    """A 1 kB settings file once made load() allocate 25.6 GB (lidar_beams: 1e8)."""
+def _shipped_copy(tmp_path: Path) -> tuple[Path, Path]:
+    """A copy of a shipped SB3 agent's weights, and the shipped weights it came from."""
     shipped = sorted(SHIPPED.glob("*.zip"))
     if not shipped:
         pytest.skip("no shipped sb3 agent")
     weights = tmp_path / "agent.zip"
     shutil.copy(shipped[0], weights)
-    side = json.loads(shipped[0].with_name(shipped[0].stem + ".shiplab.json").read_text())
+    return weights, shipped[0]
+
+
+def test_an_sb3_sidecar_that_asks_for_a_huge_observation_is_refused(tmp_path: Path) -> None:
+    """A 1 kB settings file once made load() allocate 25.6 GB (lidar_beams: 1e8)."""
+    weights, source = _shipped_copy(tmp_path)
+    side = json.loads(source.with_name(source.stem + ".shiplab.json").read_text())
     side["config"]["lidar_beams"] = 10**8
     (tmp_path / "agent.shiplab.json").write_text(json.dumps(side))
     with pytest.raises(Exception, match="not a shiplab settings file"):
@@ -82,11 +88,7 @@ def test_an_sb3_sidecar_that_asks_for_a_huge_observation_is_refused(tmp_path: Pa
 
 
 def test_an_oversized_sidecar_is_not_read(tmp_path: Path) -> None:
-    shipped = sorted(SHIPPED.glob("*.zip"))
-    if not shipped:
-        pytest.skip("no shipped sb3 agent")
-    weights = tmp_path / "agent.zip"
-    shutil.copy(shipped[0], weights)
+    weights, _ = _shipped_copy(tmp_path)
     with (tmp_path / "agent.shiplab.json").open("wb") as f:
         f.truncate(2**20 + 1)
     with pytest.raises(Exception, match="not a shiplab settings file"):
