@@ -122,6 +122,8 @@ class ShipParallelEnv(ParallelEnv):
                 "arrived": flag == 1,
                 "collided": flag == 2,
             }
+            if terms[a] or truncs[a]:
+                infos[a]["is_success"] = flag == 1
         self.agents = [a for a in self.agents if not (terms[a] or truncs[a])]
         return obs, rewards, terms, truncs, infos
 

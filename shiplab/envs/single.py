@@ -5,7 +5,8 @@ one compiled action decode, one ``shiplab.step`` and one compiled observation-an
 
 Episodes end (``terminated``) when the learning ship arrives or collides, and are truncated at the
 step limit.  ``info["reward_terms"]`` has the weighted reward terms by name (they sum to the
-reward); ``info["arrived"]``, ``info["collided"]`` and ``info["scenario"]`` say how and where.
+reward); ``info["arrived"]``, ``info["collided"]`` and ``info["scenario"]`` say how and where;
+at an episode's end ``info["is_success"]`` says whether the ship arrived (SB3's success rate).
 
 Examples:
     >>> from shiplab.envs import ShipEnv
@@ -129,6 +130,8 @@ class ShipEnv(gym.Env):
             "collided": flag == 2,
             "scenario": self._scenario_name,
         }
+        if terminated or truncated:  # SB3's success rate reads it at the episode's end
+            info["is_success"] = flag == 1
         return r.obs[0].copy(), float(r.reward[0]), terminated, truncated, info
 
     def render(self) -> np.ndarray | None:  # type: ignore[override, unused-ignore]  # gymnasium 1.2

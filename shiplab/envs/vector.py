@@ -131,7 +131,7 @@ class ShipVecEnv(VecEnv):
                 info = infos[i]
                 info["terminal_observation"] = obs[i].copy()
                 info["TimeLimit.truncated"] = bool(r.truncated[i] and not terminated[i])
-                info["arrived"] = bool(r.flags[i] == 1)
+                info["arrived"] = info["is_success"] = bool(r.flags[i] == 1)
                 info["collided"] = bool(r.flags[i] == 2)
                 info["scenario"] = self.scenarios[int(self.sim.slots.candidate[i])].name
             self.sim.reset_slots(idx.tolist(), [self._rngs[i] for i in idx])

@@ -87,3 +87,38 @@ def test_the_parallel_env_checks_every_agent() -> None:
     with pytest.raises(ValueError, match=r"action 7 .*Discrete\(5\)"):
         env.step(dict.fromkeys(agents, 7))
     env.step(dict.fromkeys(agents, 2))
+
+
+def test_is_success_is_set_at_the_end_of_every_episode() -> None:
+    """Issue 29: SB3's success logging reads info['is_success'] at an episode's end."""
+    import shiplab
+
+    sc = (
+        shiplab.ScenarioBuilder("ahead")
+        .ship(
+            "own",
+            preset="lifeboat",
+            position=(0, 0),
+            heading_deg=0,
+            speed_kn=6,
+            destination=(300, 0),
+            train=True,
+        )
+        .build()
+    )
+    env = ShipEnv(sc)
+    env.reset(seed=0)
+    for _ in range(2000):
+        _, _, terminated, truncated, info = env.step(2)  # hold the heading, straight at it
+        if terminated or truncated:
+            break
+        assert "is_success" not in info  # only at the end
+    assert terminated and info["arrived"] and info["is_success"] is True
+    venv = ShipVecEnv(sc, n_envs=2)
+    venv.seed(0)
+    venv.reset()
+    for _ in range(2000):
+        _, _, dones, infos = venv.step(np.full(2, 2))
+        if dones.any():
+            break
+    assert all(infos[i]["is_success"] for i in np.flatnonzero(dones))
