@@ -36,6 +36,7 @@ def test_the_budget_covers_what_a_run_takes(tmp_path: Path) -> None:
     )
     path = tmp_path / "ten.yaml"
     path.write_text(f"scenarios:\n  ten:\n    ships:\n{ships}\nsimulation: {{max_steps: 100000}}\n")
+    _peak(path, 5)  # fills the compile cache: a cold compile's peak would hide the records'
     small, large = 1_000, 11_000
     per = (_peak(path, large) - _peak(path, small)) / (n * (large - small))
     assert 300 < per <= BYTES_PER_SHIP_STEP, per  # the peak's growth per ship-step [bytes]
