@@ -10,13 +10,16 @@ from pathlib import Path
 from shiplab.commands.cli import BYTES_PER_SHIP_STEP
 
 PROBE = r"""
-import contextlib, io, pathlib, resource, sys, tempfile
+import contextlib, io, pathlib, sys, tempfile
 from shiplab.commands.cli import run_scenario_file
 steps = int(sys.argv[2])
 with tempfile.TemporaryDirectory() as d, contextlib.redirect_stdout(io.StringIO()):
     run_scenario_file(pathlib.Path(sys.argv[1]), None, steps, pathlib.Path(d), plot=False,
                       progress=False)
-print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024)
+# the peak of this process's own memory: /proc's VmHWM (ru_maxrss would keep the forking
+# parent's peak across exec, and a large pytest worker would hide the run)
+hwm = [line for line in open("/proc/self/status") if line.startswith("VmHWM:")][0]
+print(int(hwm.split()[1]) * 1024)
 """
 
 
