@@ -70,8 +70,7 @@ def test_an_env_config_is_bounded_before_it_sizes_anything(field: str, value: ob
 def _shipped_copy(tmp_path: Path) -> tuple[Path, Path]:
     """A copy of a shipped SB3 agent's weights, and the shipped weights it came from."""
     shipped = sorted(SHIPPED.glob("*.zip"))
-    if not shipped:
-        pytest.skip("no shipped sb3 agent")
+    assert shipped, f"the package ships its SB3 agents in {SHIPPED}"
     weights = tmp_path / "agent.zip"
     shutil.copy(shipped[0], weights)
     return weights, shipped[0]

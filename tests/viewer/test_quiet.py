@@ -14,7 +14,8 @@ from shiplab.viewer.quiet import quiet_viser
 def test_servers_made_and_stopped_in_threads_leave_stdout_alone(
     capfd: pytest.CaptureFixture[str],
 ) -> None:
-    viser = pytest.importorskip("viser")
+    import viser  # the viewer extra, installed by scripts/test.sh
+
     stdout = sys.stdout
     errors: list[BaseException] = []
 
